@@ -32,6 +32,33 @@ double cornerSine(const Point2 q[4], int c) {
   return std::fabs(cross(a, b)) / (la * lb);
 }
 
+// The edge spread assumed before a side has been fitted (a sharp camera: a 0.6 px Gaussian PSF with the
+// pixel's box), and how many spreads away the next edge must stay for a fit to be unbiased: the band is
+// held that far from the inner edge of the black border (the marker's first cells, a bright one blurring
+// into the border) and from the outer edge of a one-cell quiet zone. With less room, a blurred neighbour
+// step of a few per cent of the contrast in the band's last pixels shifts the fitted line by a sizeable
+// fraction of its own uncertainty, the same way on every side: the marker looks larger, the pose nearer.
+constexpr double kAssumedSpreadPx = 0.7;
+constexpr double kClearanceSpreads = 2.5;
+// A short band's fit is kept while its offset variance is within this factor of the wider band's (about
+// the ratio of their pixel counts and plateau coverage for a well-posed fit).
+constexpr double kNarrowVarianceRatio = 4.0;
+
+// The sampling of side i of quad q with a band reaching `band` pixels either side (held to 1..3).
+EdgeFitParams sideParams(const Point2 q[4], int i, double band, int max_columns, int iterations) {
+  EdgeFitParams params;
+  params.max_columns = max_columns;
+  params.iterations = iterations;
+  params.band_px = std::clamp(band, 1.0, 3.0);
+  // Near a corner the other side's transition is within reach: skip pixels closer to the corner than
+  // the band reaches across the other side, which grows as the corner's angle gets sharper.
+  const double side = length(q[(i + 1) % 4] - q[i]);
+  const double sa = std::max(cornerSine(q, i), 0.2);
+  const double sb = std::max(cornerSine(q, (i + 1) % 4), 0.2);
+  params.corner_gap_px = std::clamp((params.band_px + 1.0) / std::min(sa, sb), 2.0, 0.3 * side);
+  return params;
+}
+
 // Fits the four sides of quad `q` (clockwise on screen); band and corner gaps per side from the depth of
 // one cell of the marker's grid measured at the side's middle. Returns the number of sides fitted.
 int fitSides(const ImageView& image, const Point2 q[4], int grid, int max_columns, int iterations,
@@ -42,28 +69,46 @@ int fitSides(const ImageView& image, const Point2 q[4], int grid, int max_column
   constexpr double kMid[4][2] = {{0.5, 0.0}, {1.0, 0.5}, {0.5, 1.0}, {0.0, 0.5}};
   constexpr double kIn[4][2] = {{0.0, 1.0}, {-1.0, 0.0}, {0.0, -1.0}, {1.0, 0.0}};
   EdgeFitParams side_params[4];
+  double wide_band[4];
   for (int i = 0; i < 4; ++i) {
     const Point2 a = q[i];
     const Point2 b = q[(i + 1) % 4];
-    const double side = length(b - a);
-    double cell = side / grid;
+    double cell = length(b - a) / grid;
     if (have_map) {
       const Point2 mid = hmap.map(kMid[i][0], kMid[i][1]);
       const Point2 in = hmap.map(kMid[i][0] + kIn[i][0] / grid, kMid[i][1] + kIn[i][1] / grid);
       cell = length(in - mid);
     }
-    EdgeFitParams params;
-    params.max_columns = max_columns;
-    params.iterations = iterations;
-    // Stay within the black border cell inside (and about as far into the quiet zone outside), leaving
-    // room for the blur of the next cell's edge.
-    params.band_px = std::clamp(cell - 1.0, 1.0, 3.0);
-    // Near a corner the other side's transition is within reach: skip pixels closer to the corner than
-    // the band reaches across the other side, which grows as the corner's angle gets sharper.
-    const double sa = std::max(cornerSine(q, i), 0.2);
-    const double sb = std::max(cornerSine(q, (i + 1) % 4), 0.2);
-    params.corner_gap_px = std::clamp((params.band_px + 1.0) / std::min(sa, sb), 2.0, 0.3 * side);
+    const bool held_short = cell - kClearanceSpreads * kAssumedSpreadPx < 3.0;
+    EdgeFitParams params =
+        sideParams(q, i, cell - kClearanceSpreads * kAssumedSpreadPx, max_columns, iterations);
     ok[i] = fitEdge(image, a, b, params, &lines[i]);
+    // A blurrier image than assumed needs more room where the band was held short by the clearance.
+    const double spread = ok[i] ? lines[i].blur_sigma_px : 0.0;
+    if (held_short && spread > 1.15 * kAssumedSpreadPx) {
+      EdgeLine line;
+      const EdgeFitParams wider =
+          sideParams(q, i, cell - kClearanceSpreads * spread, max_columns, iterations);
+      if (fitEdge(image, a, b, wider, &line)) {
+        lines[i] = line;
+        params = wider;
+      }
+    }
+    wide_band[i] = held_short ? cell - 1.0 : 0.0;
+    // A band held short can leave too little of the plateaus for the levels and the spread to be told
+    // from the offset (the fit's offset variance then explodes), or fail outright (cells of a pixel or two,
+    // a blurred or compressed image): the border cell less a pixel is fitted too and kept instead, a
+    // slightly biased line being better than an undetermined one.
+    const EdgeFitParams wide = sideParams(q, i, wide_band[i], max_columns, iterations);
+    if (held_short && wide.band_px > params.band_px) {
+      EdgeLine wide_line;
+      if (fitEdge(image, a, b, wide, &wide_line) &&
+          (!ok[i] || lines[i].cov[1][1] > kNarrowVarianceRatio * wide_line.cov[1][1])) {
+        lines[i] = wide_line;
+        params = wide;
+        ok[i] = true;
+      }
+    }
     side_params[i] = params;
   }
   // The typical residual: the median of the fitted sides (the mean of the middle two of four).
@@ -76,8 +121,18 @@ int fitSides(const ImageView& image, const Point2 q[4], int grid, int max_column
   const double typical = n == 0 ? 0.0 : (n % 2 ? res[n / 2] : 0.5 * (res[n / 2 - 1] + res[n / 2]));
   int fitted = 0;
   for (int i = 0; i < 4; ++i) {
-    // A failed or suspect fit is tried again in narrower bands, then given up.
     EdgeFitParams& params = side_params[i];
+    // A band held short that fitted suspectly is widened to the border cell less a pixel.
+    if ((!ok[i] || suspect(lines[i], typical)) && wide_band[i] > params.band_px) {
+      EdgeLine line;
+      const EdgeFitParams wider = sideParams(q, i, wide_band[i], max_columns, iterations);
+      if (fitEdge(image, q[i], q[(i + 1) % 4], wider, &line) && !suspect(line, typical)) {
+        lines[i] = line;
+        params = wider;
+        ok[i] = true;
+      }
+    }
+    // A failed or suspect fit is tried again in narrower bands, then given up.
     while ((!ok[i] || suspect(lines[i], typical)) && params.band_px > 1.0) {
       params.band_px = std::max(1.0, 0.6 * params.band_px);
       ok[i] = fitEdge(image, q[i], q[(i + 1) % 4], params, &lines[i]);
@@ -124,7 +179,8 @@ void jointCovariance(const EdgeLine lines[4], const bool have[4], const double j
   for (int c = 0; c < 4; ++c) {
     if (have[c]) continue;
     det->corners_cov_px2[2 * c][2 * c] = det->corner_cov_px2[c][0];
-    det->corners_cov_px2[2 * c][2 * c + 1] = det->corners_cov_px2[2 * c + 1][2 * c] = det->corner_cov_px2[c][1];
+    det->corners_cov_px2[2 * c][2 * c + 1] = det->corners_cov_px2[2 * c + 1][2 * c] =
+        det->corner_cov_px2[c][1];
     det->corners_cov_px2[2 * c + 1][2 * c + 1] = det->corner_cov_px2[c][2];
   }
 }
