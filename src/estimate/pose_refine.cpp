@@ -11,55 +11,121 @@ namespace {
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat8 = Eigen::Matrix<double, 8, 8>;
-using Vec8 = Eigen::Matrix<double, 8, 1>;
-using Mat86 = Eigen::Matrix<double, 8, 6>;
+using Mat7 = Eigen::Matrix<double, 7, 7>;
+/// One block's Jacobian (columns 0..5) and residuals (column kResidualColumn), a row per pixel coordinate.
+using BlockSystem = Eigen::Matrix<double, 8, 7>;
+constexpr int kResidualColumn = 6;
+
+// The Cholesky factor L (S = L L^T, lower triangular) of a symmetric 2x2 matrix (lower triangle read) and
+// L^-1; false when S is not positive definite.
+bool cholesky2(const Eigen::Matrix2d& S, Eigen::Matrix2d* L, Eigen::Matrix2d* L_inv) {
+  if (!(S(0, 0) > 0.0)) return false;
+  const double l00 = std::sqrt(S(0, 0));
+  const double l10 = S(1, 0) / l00;
+  const double pivot = S(1, 1) - l10 * l10;
+  if (!(pivot > 0.0)) return false;
+  const double l11 = std::sqrt(pivot);
+  *L << l00, 0.0, l10, l11;
+  *L_inv << 1.0 / l00, 0.0, -l10 / (l00 * l11), 1.0 / l11;
+  return true;
+}
+
+// W = L^-1 for the Cholesky factor L (cov = L L^T) of the top-left 2 count square of `cov` (lower triangle
+// read), identity elsewhere; W r whitens the residuals. False when that square is not positive definite.
+// Computed in 2x2 blocks, one per pair of points (fixed-size arithmetic; Eigen's general LLT and triangular
+// solve cost several times more at this size).
+bool whiteningOf(const Mat8& cov, int count, Mat8* W) {
+  Eigen::Matrix2d L[4][4], L_inv[4];  // blocks of L on and below the diagonal; inverses of the diagonal ones
+  for (int j = 0; j < count; ++j) {
+    Eigen::Matrix2d S = cov.block<2, 2>(2 * j, 2 * j);
+    for (int k = 0; k < j; ++k) S.noalias() -= L[j][k] * L[j][k].transpose();
+    if (!cholesky2(S, &L[j][j], &L_inv[j])) return false;
+    for (int i = j + 1; i < count; ++i) {
+      Eigen::Matrix2d B = cov.block<2, 2>(2 * i, 2 * j);
+      for (int k = 0; k < j; ++k) B.noalias() -= L[i][k] * L[j][k].transpose();
+      L[i][j].noalias() = B * L_inv[j].transpose();
+    }
+  }
+  // Forward substitution L W = I by blocks: W_jj = L_jj^-1, W_ij = -L_ii^-1 sum_{k=j}^{i-1} L_ik W_kj.
+  W->setIdentity();
+  for (int j = 0; j < count; ++j) {
+    W->block<2, 2>(2 * j, 2 * j) = L_inv[j];
+    for (int i = j + 1; i < count; ++i) {
+      Eigen::Matrix2d sum = Eigen::Matrix2d::Zero();
+      for (int k = j; k < i; ++k) sum.noalias() += L[i][k] * W->block<2, 2>(2 * k, 2 * j);
+      W->block<2, 2>(2 * i, 2 * j).noalias() = -L_inv[i] * sum;
+    }
+  }
+  return W->allFinite();
+}
+
+// The whitening of a block: its own when whiten() prepared it, else factored into `scratch` now.
+const Mat8* blockWhitening(const ObservationBlock& blk, Mat8* scratch) {
+  if (blk.whitening_ready) return &blk.whitening;
+  return whiteningOf(blk.cov_px2, blk.count, scratch) ? scratch : nullptr;
+}
+
+// One block at T, one row per pixel coordinate: the residuals r = px - project(T p) in column 6 of `A`
+// and, when `with_jacobian`, the Jacobian of the projections in columns 0..5, for the left perturbation in
+// the camera frame p_C(delta) = exp(dtheta) R p + t + dt (the residuals move by -J delta). Rows past
+// 2 count are zero. False when a point is not in front of the camera.
+bool linearise(const CameraModel& camera, const ObservationBlock& blk, const Pose& T, bool with_jacobian,
+               BlockSystem* A, double* px2) {
+  A->setZero();
+  *px2 = 0.0;
+  for (int i = 0; i < blk.count; ++i) {
+    const Eigen::Vector3d Rp = T.linear() * blk.p_T[i];
+    Eigen::Vector2d px;
+    Eigen::Matrix<double, 2, 3> J_p;
+    if (!camera.project(Rp + T.translation(), &px, with_jacobian ? &J_p : nullptr)) return false;
+    const Eigen::Vector2d r = blk.px[i] - px;
+    A->block<2, 1>(2 * i, kResidualColumn) = r;
+    *px2 += r.squaredNorm();
+    if (with_jacobian) {
+      // d px / d dtheta = -J_p [Rp]x, whose rows are (Rp x J_p_row)^T.
+      A->block<2, 3>(2 * i, 0) = J_p;
+      A->block<1, 3>(2 * i, 3) = Rp.cross(J_p.row(0).transpose()).transpose();
+      A->block<1, 3>(2 * i + 1, 3) = Rp.cross(J_p.row(1).transpose()).transpose();
+    }
+  }
+  return true;
+}
+
+// W A with W lower triangular, by pairs of W's columns (columns 2j and 2j + 1 are zero above row 2j). Rows
+// past 2 count are zero in A and the identity in W, so they can be taken along.
+BlockSystem whitenRows(const Mat8& W, const BlockSystem& A) {
+  BlockSystem Aw;
+  Aw.noalias() = W.leftCols<2>() * A.topRows<2>();
+  Aw.bottomRows<6>().noalias() += W.block<6, 2>(2, 2) * A.middleRows<2>(2);
+  Aw.bottomRows<4>().noalias() += W.block<4, 2>(4, 4) * A.middleRows<2>(4);
+  Aw.bottomRows<2>().noalias() += W.block<2, 2>(6, 6) * A.middleRows<2>(6);
+  return Aw;
+}
 
 // Normal equations of the whitened, robustly weighted problem at T. False when a point is behind the
 // camera or a block's covariance is not positive definite.
 bool normalEquations(const CameraModel& camera, const ObservationBlock* blocks, int block_count,
                      const Pose& T, double huber_sigmas, Mat6* H, Vec6* g, double* cost, double* sum_px2,
-                     int* points, int* inliers, double* block_chi2 = nullptr) {
-  H->setZero();
-  g->setZero();
+                     int* points, int* inliers) {
+  // Accumulates the lower triangle of [J r]^T [J r] over the whitened, weighted blocks: H = J^T J in the
+  // top-left 6x6 square, g = J^T r below it.
+  Mat7 normal = Mat7::Zero();
   *cost = 0.0;
   *sum_px2 = 0.0;
   *points = 0;
   *inliers = 0;
-  const Eigen::Matrix3d R = T.linear();
   for (int b = 0; b < block_count; ++b) {
     const ObservationBlock& blk = blocks[b];
     const int n = blk.count;
     if (n < 1 || n > ObservationBlock::kMaxPoints) return false;
-    Vec8 r = Vec8::Zero();
-    Mat86 J = Mat86::Zero();
-    Mat8 cov = Mat8::Identity();
-    if (!blk.whitening_ready) cov.topLeftCorner(2 * n, 2 * n) = blk.cov_px2.topLeftCorner(2 * n, 2 * n);
+    Mat8 scratch;
+    const Mat8* W = blockWhitening(blk, &scratch);
+    if (W == nullptr) return false;
+    BlockSystem A;
     double block_px2 = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const Eigen::Vector3d Rp = R * blk.p_T[i];
-      const Eigen::Vector3d p_C = Rp + T.translation();
-      Eigen::Vector2d px;
-      Eigen::Matrix<double, 2, 3> J_p;
-      if (!camera.project(p_C, &px, &J_p)) return false;
-      r.segment<2>(2 * i) = blk.px[i] - px;
-      block_px2 += r.segment<2>(2 * i).squaredNorm();
-      // Left perturbation in the camera frame: p_C(delta) = exp(dtheta) R p + t + dt.
-      J.block<2, 3>(2 * i, 0) = J_p;
-      J.block<2, 3>(2 * i, 3) = -J_p * skew(Rp);
-    }
-    Vec8 w;
-    Mat86 Jw;
-    if (blk.whitening_ready) {
-      w.noalias() = blk.whitening.triangularView<Eigen::Lower>() * r;
-      Jw.noalias() = blk.whitening.triangularView<Eigen::Lower>() * J;
-    } else {
-      const Eigen::LLT<Mat8> llt(cov);
-      if (llt.info() != Eigen::Success) return false;
-      w = llt.matrixL().solve(r);
-      Jw = llt.matrixL().solve(J);
-    }
-    const double d2 = w.squaredNorm();
-    if (block_chi2) block_chi2[b] = d2;
+    if (!linearise(camera, blk, T, true, &A, &block_px2)) return false;
+    const BlockSystem Aw = whitenRows(*W, A);
+    const double d2 = Aw.col(kResidualColumn).squaredNorm();
     const double c = huber_sigmas * std::sqrt(2.0 * n);
     const double d = std::sqrt(d2);
     double weight = 1.0;
@@ -72,8 +138,38 @@ bool normalEquations(const CameraModel& camera, const ObservationBlock* blocks, 
       *sum_px2 += block_px2;
       *points += n;
     }
-    H->noalias() += weight * Jw.transpose() * Jw;
-    g->noalias() += weight * Jw.transpose() * w;
+    for (int col = 0; col < kResidualColumn; ++col) {
+      for (int row = col; row <= kResidualColumn; ++row)
+        normal(row, col) += weight * Aw.col(row).dot(Aw.col(col));
+    }
+  }
+  *H = normal.topLeftCorner<6, 6>().selfadjointView<Eigen::Lower>();
+  *g = normal.block<1, 6>(kResidualColumn, 0).transpose();
+  return true;
+}
+
+// Unweighted chi-square of each block at T into `block_chi2`, and of all of them with the pixel residuals'
+// squared sum; no Jacobians. False as normalEquations.
+bool chiSquare(const CameraModel& camera, const ObservationBlock* blocks, int block_count, const Pose& T,
+               double* chi2, double* sum_px2, int* points, double* block_chi2) {
+  *chi2 = 0.0;
+  *sum_px2 = 0.0;
+  *points = 0;
+  for (int b = 0; b < block_count; ++b) {
+    const ObservationBlock& blk = blocks[b];
+    const int n = blk.count;
+    if (n < 1 || n > ObservationBlock::kMaxPoints) return false;
+    Mat8 scratch;
+    const Mat8* W = blockWhitening(blk, &scratch);
+    if (W == nullptr) return false;
+    BlockSystem A;
+    double block_px2 = 0.0;
+    if (!linearise(camera, blk, T, false, &A, &block_px2)) return false;
+    const double d2 = W->lazyProduct(A.col(kResidualColumn)).squaredNorm();
+    if (block_chi2 != nullptr) block_chi2[b] = d2;
+    *chi2 += d2;
+    *sum_px2 += block_px2;
+    *points += n;
   }
   return true;
 }
@@ -82,16 +178,7 @@ bool normalEquations(const CameraModel& camera, const ObservationBlock* blocks, 
 
 bool ObservationBlock::whiten() {
   if (count < 1 || count > kMaxPoints) return false;
-  Mat8 cov = Mat8::Identity();
-  cov.topLeftCorner(2 * count, 2 * count) = cov_px2.topLeftCorner(2 * count, 2 * count);
-  const Eigen::LLT<Mat8> llt(cov);
-  if (llt.info() != Eigen::Success) {
-    whitening_ready = false;
-    return false;
-  }
-  // L^-1 is lower triangular: W r = L^-1 r whitens the residuals.
-  whitening = llt.matrixL().solve(Mat8::Identity());
-  whitening_ready = whitening.allFinite();
+  whitening_ready = whiteningOf(cov_px2, count, &whitening);
   return whitening_ready;
 }
 
@@ -134,6 +221,16 @@ Status refinePose(const CameraModel& camera, const ObservationBlock* blocks, int
     A.diagonal() *= 1.0 + lambda;
     const Vec6 delta = A.ldlt().solve(g);
     if (!delta.allFinite()) break;
+    // The linearised problem predicts the step to lower the cost by 2 g.delta - delta^T H delta. Below the
+    // tolerance, evaluating it could only have rounding accept or refuse it (a refusal starting a futile
+    // search with ever more damping): the step is taken as it is and the refinement ends.
+    const double predicted_decrease = 2.0 * g.dot(delta) - delta.dot(H * delta);
+    if (predicted_decrease <= options.cost_tolerance * cost || delta.norm() < options.step_tolerance) {
+      T = applyUpdate(T, delta);
+      converged = true;
+      ++it;
+      break;
+    }
     const Pose T_try = applyUpdate(T, delta);
     Mat6 H_try;
     Vec6 g_try;
@@ -164,13 +261,10 @@ Status refinePose(const CameraModel& camera, const ObservationBlock* blocks, int
       }
     }
   }
-  if (block_chi2) {
-    Mat6 H_final;
-    Vec6 g_final;
-    double c_final = 0.0, px2_final = 0.0;
-    int p_final = 0, i_final = 0;
-    normalEquations(camera, blocks, block_count, T, options.huber_sigmas, &H_final, &g_final, &c_final,
-                    &px2_final, &p_final, &i_final, block_chi2);
+  if (block_chi2 != nullptr) {
+    double chi2_all = 0.0, px2_all = 0.0;
+    int points_all = 0;
+    chiSquare(camera, blocks, block_count, T, &chi2_all, &px2_all, &points_all, block_chi2);
   }
   const Eigen::LDLT<Mat6> ldlt(H);
   if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) {
@@ -192,13 +286,9 @@ Status refinePose(const CameraModel& camera, const ObservationBlock* blocks, int
 
 bool evaluatePose(const CameraModel& camera, const ObservationBlock* blocks, int block_count,
                   const Pose& T_C_T, double* chi2, double* rms_px) {
-  Mat6 H;
-  Vec6 g;
-  double cost = 0.0, px2 = 0.0;
-  int points = 0, inliers = 0;
-  if (!normalEquations(camera, blocks, block_count, T_C_T, 1e9, &H, &g, &cost, &px2, &points, &inliers))
-    return false;
-  *chi2 = cost;
+  double px2 = 0.0;
+  int points = 0;
+  if (!chiSquare(camera, blocks, block_count, T_C_T, chi2, &px2, &points, nullptr)) return false;
   *rms_px = points > 0 ? std::sqrt(px2 / points) : 0.0;
   return true;
 }

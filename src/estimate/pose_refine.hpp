@@ -40,7 +40,11 @@ struct RefineOptions {
   /// it are down-weighted, so one bad marker cannot drag the pose.
   double huber_sigmas = 3.0;
   double step_tolerance = 1e-10;  ///< stop when the update's norm (metres + radians) falls below it
-  double cost_tolerance = 1e-12;  ///< or when an accepted step lowers the cost by less than this fraction
+  /// Or stop when a step lowers the cost by less than this fraction, or the linearised problem predicts
+  /// the next one to. That last step is then taken without evaluating it: it moves the pose by less than
+  /// sqrt(cost_tolerance * cost) standard deviations, so the chi2 and covariance evaluated just before it
+  /// stand for the result, to far below their own precision.
+  double cost_tolerance = 1e-12;
 };
 
 /// The refined pose and what it rests on.

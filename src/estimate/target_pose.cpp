@@ -101,7 +101,7 @@ Status TargetPoseEstimator::estimate(const CameraModel& camera, const MarkerMap&
     for (int k = 0; k < 4; ++k) {
       const Correspondence& pixel_side = correspondences_[static_cast<std::size_t>(grp.first + k)];
       const Correspondence& point_side =
-          correspondences_[static_cast<std::size_t>(ransac_.matchedPointIndex(grp.first + k))];
+          correspondences_[static_cast<std::size_t>(grp.first + (k + grp.shift) % 4)];
       blk.px[k] = {pixel_side.pixel.x, pixel_side.pixel.y};
       blk.p_T[k] = {point_side.point_T[0], point_side.point_T[1], point_side.point_T[2]};
     }
@@ -115,14 +115,19 @@ Status TargetPoseEstimator::estimate(const CameraModel& camera, const MarkerMap&
   Pose T = makePose(rr.R_C_T, rr.t_C_T);
   int used = 0;
   for (int round = 0; round < 4; ++round) {
-    used = 0;
-    for (int i = 0; i < all; ++i) {
-      if (selected_[static_cast<std::size_t>(i)])
-        active_[static_cast<std::size_t>(used++)] = blocks_[static_cast<std::size_t>(i)];
-    }
+    used = static_cast<int>(std::count(selected_.get(), selected_.get() + all, std::uint8_t{1}));
     if (used < 1)
       return Status::failure(StatusCode::kNotFound, "target pose: no marker agrees with the consensus");
-    const Status s = refinePose(camera, active_.get(), used, T, refine_options_, &pose->refined);
+    // Usually every marker is in: then the blocks need no copying.
+    const ObservationBlock* refined_blocks = blocks_.get();
+    if (used < all) {
+      for (int i = 0, j = 0; i < all; ++i) {
+        if (selected_[static_cast<std::size_t>(i)])
+          active_[static_cast<std::size_t>(j++)] = blocks_[static_cast<std::size_t>(i)];
+      }
+      refined_blocks = active_.get();
+    }
+    const Status s = refinePose(camera, refined_blocks, used, T, refine_options_, &pose->refined);
     if (!s.ok()) return s;
     T = pose->refined.T_C_T;
     bool changed = false;

@@ -76,6 +76,9 @@ Status PoseRansac::init(std::size_t max_correspondences) {
   px_.reset(new Vector2d[capacity_]);
   px_ok_.reset(new std::uint8_t[capacity_]);
   best_mask_.reset(new std::uint8_t[capacity_]);
+  scored_mask_.reset(new std::uint8_t[capacity_]);
+  scored_shift_.reset(new int[capacity_]);
+  scored_group_inliers_.reset(new int[capacity_]);
   tangent_.reset(new Eigen::Matrix<double, 2, 3>[capacity_]);
   return Status::success();
 }
@@ -167,55 +170,80 @@ Status PoseRansac::prepare(const Correspondence* correspondences, std::size_t co
   return Status::success();
 }
 
-double PoseRansac::score(const Matrix3d& R, const Vector3d& t, double stop_above, Counts* counts,
-                         bool record) {
+double PoseRansac::score(const Matrix3d& R, const Vector3d& t, double stop_above, Counts* counts) {
   double cost = 0.0;
   int n_in = 0, n_units = 0, n_sym = 0;
   for (int g = 0; g < group_count_; ++g) {
-    RansacGroup& grp = groups_[g];
+    const RansacGroup& grp = groups_[g];
     const int first = grp.first, n = grp.count;
-    for (int k = first; k < first + n; ++k) {
-      Vector2d px;
-      px_ok_[k] = project_(ctx_, R * corr_[k].point() + t, &px) && px.allFinite();
-      px_[k] = px;
-    }
-    // e^2 of image corner k against the projection of 3D point j.
-    auto errorSq = [&](int k, int j) {
-      if (!px_ok_[j]) return kInfinity;
-      const Correspondence& c = corr_[k];
-      const double dx = px_[j].x() - c.pixel.x, dy = px_[j].y() - c.pixel.y;
-      return (dx * dx + dy * dy) / (c.sigma_px * c.sigma_px);
-    };
-    int best_shift = 0;
-    double best_group_cost = kInfinity;
-    const int shifts = grp.symmetric ? n : 1;
-    for (int s = 0; s < shifts; ++s) {
-      double c = 0.0;
-      for (int k = 0; k < n; ++k) c += std::min(errorSq(first + k, first + (k + s) % n), threshold_sq_);
-      if (c < best_group_cost) best_group_cost = c, best_shift = s;
-    }
-    cost += best_group_cost;
-    if (cost > stop_above) return kInfinity;
     int group_in = 0;
-    for (int k = 0; k < n; ++k) {
-      const bool in = errorSq(first + k, first + (k + best_shift) % n) <= threshold_sq_;
-      group_in += in ? 1 : 0;
-      if (record) best_mask_[first + k] = in ? 1 : 0;
-    }
-    n_in += group_in;
-    // Units: each ordered corner; a symmetric quad's centre counts when all four corners are inliers.
     if (!grp.symmetric) {
-      n_units += group_in;
+      // Corner by corner, giving up as soon as the hypothesis cannot beat `stop_above`.
+      double group_cost = 0.0;
+      for (int k = first; k < first + n; ++k) {
+        const Correspondence& c = corr_[k];
+        Vector2d px;
+        double e2 = kInfinity;
+        if (project_(ctx_, R * c.point() + t, &px) && px.allFinite()) {
+          const double dx = px.x() - c.pixel.x, dy = px.y() - c.pixel.y;
+          e2 = (dx * dx + dy * dy) / (c.sigma_px * c.sigma_px);
+        }
+        group_cost += std::min(e2, threshold_sq_);
+        if (cost + group_cost > stop_above) return kInfinity;
+        const bool in = e2 <= threshold_sq_;
+        scored_mask_[k] = in ? 1 : 0;
+        group_in += in ? 1 : 0;
+      }
+      cost += group_cost;
+      n_units += group_in;  // each ordered corner is a sampling unit
+      scored_shift_[g] = 0;
     } else {
+      for (int k = first; k < first + n; ++k) {
+        Vector2d px;
+        px_ok_[k] = project_(ctx_, R * corr_[k].point() + t, &px) && px.allFinite();
+        px_[k] = px;
+      }
+      // e^2 of image corner k against the projection of 3D point j.
+      auto errorSq = [&](int k, int j) {
+        if (!px_ok_[j]) return kInfinity;
+        const Correspondence& c = corr_[k];
+        const double dx = px_[j].x() - c.pixel.x, dy = px_[j].y() - c.pixel.y;
+        return (dx * dx + dy * dy) / (c.sigma_px * c.sigma_px);
+      };
+      int best_shift = 0;
+      double best_group_cost = kInfinity;
+      for (int s = 0; s < n; ++s) {
+        double c = 0.0;
+        for (int k = 0; k < n; ++k) c += std::min(errorSq(first + k, first + (k + s) % n), threshold_sq_);
+        if (c < best_group_cost) best_group_cost = c, best_shift = s;
+      }
+      cost += best_group_cost;
+      if (cost > stop_above) return kInfinity;
+      for (int k = 0; k < n; ++k) {
+        const bool in = errorSq(first + k, first + (k + best_shift) % n) <= threshold_sq_;
+        scored_mask_[first + k] = in ? 1 : 0;
+        group_in += in ? 1 : 0;
+      }
+      // A symmetric quad's centre is a unit when all four corners are inliers.
       if (n >= kSampleSize) n_sym += group_in;
       if (n == 4 && group_in == 4) ++n_units;
+      scored_shift_[g] = best_shift;
     }
-    if (record) grp.shift = grp.symmetric ? best_shift : 0, grp.inliers = group_in;
+    n_in += group_in;
+    scored_group_inliers_[g] = group_in;
   }
   counts->inliers = n_in;
   counts->inlier_units = n_units;
   counts->symmetric_inliers = n_sym;
   return cost;
+}
+
+void PoseRansac::keepScored() {
+  std::copy(scored_mask_.get(), scored_mask_.get() + count_, best_mask_.get());
+  for (int g = 0; g < group_count_; ++g) {
+    groups_[g].shift = scored_shift_[g];
+    groups_[g].inliers = scored_group_inliers_[g];
+  }
 }
 
 bool PoseRansac::singleGroupSample(int iteration) const {
@@ -242,7 +270,7 @@ bool PoseRansac::refinePose(Matrix3d* R, Vector3d* t) const {
   // Gauss-Newton on r_i = B_i u_i, u_i = p_i / |p_i|, p_i = R X_i + t, with B_i (2x3) an orthonormal basis
   // of the tangent plane at the measured bearing b_i; perturbation R <- exp(dtheta) R, t <- t + dt, so
   // dr/dt = B (I - u u^T) / |p| =: D and dr/dtheta = -D [R X]x, whose rows are (R X x D_row)^T.
-  // Uses the inlier mask and shifts of the last recorded score.
+  // Uses the inlier mask and shifts of the best hypothesis.
   for (int it = 0; it < kRefineIterations; ++it) {
     Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
@@ -251,21 +279,25 @@ bool PoseRansac::refinePose(Matrix3d* R, Vector3d* t) const {
       const RansacGroup& grp = groups_[gi];
       for (int k = grp.first; k < grp.first + grp.count; ++k) {
         if (!best_mask_[k]) continue;
-        const Vector3d RX = *R * corr_[matchedIndex(gi, k)].point();
+        const int j = grp.shift == 0 ? k : matchedIndex(gi, k);
+        const Vector3d RX = *R * corr_[j].point();
         const Vector3d p = RX + *t;
         const double pn = p.norm();
         if (!(pn > 0.0)) continue;
-        const Vector3d u = p / pn;
+        const double inv_pn = 1.0 / pn;
+        const Vector3d u = p * inv_pn;
         const Eigen::Matrix<double, 2, 3>& B = tangent_[k];
         const Eigen::Vector2d r = B * u;
-        const Eigen::Matrix<double, 2, 3> D = (B - r * u.transpose()) / pn;
-        Eigen::Matrix<double, 2, 6> J;
+        const Eigen::Matrix<double, 2, 3> D = (B - r * u.transpose()) * inv_pn;
+        // Rows of J, each contiguous, so that J^T J adds two outer products of whole rows.
+        Eigen::Matrix<double, 2, 6, Eigen::RowMajor> J;
         J.block<1, 3>(0, 0) = RX.cross(D.row(0).transpose()).transpose();
         J.block<1, 3>(1, 0) = RX.cross(D.row(1).transpose()).transpose();
         J.rightCols<3>() = D;
         const double w = 1.0 / (corr_[k].sigma_px * corr_[k].sigma_px);
-        H.noalias() += w * J.transpose() * J;
-        g.noalias() += w * J.transpose() * r;
+        const Eigen::Matrix<double, 1, 6> a = w * J.row(0), b = w * J.row(1);
+        H.noalias() += a.transpose() * J.row(0) + b.transpose() * J.row(1);
+        g.noalias() += a.transpose() * r.x() + b.transpose() * r.y();
         ++used;
       }
     }
@@ -284,19 +316,19 @@ bool PoseRansac::refinePose(Matrix3d* R, Vector3d* t) const {
 void PoseRansac::localOptimization(RansacResult* best, int* needed, const RansacOptions& options) {
   const int rounds = std::clamp(options.local_optimization_rounds, 0, kLocalOptimizationRounds);
   for (int round = 0; round < rounds; ++round) {
-    Counts counts;
-    score(best->R_C_T, best->t_C_T, kInfinity, &counts, true);  // mask and shifts
-    const int inliers_before = counts.inliers;
+    const int inliers_before = best->inliers;
     Matrix3d R = best->R_C_T;
     Vector3d t = best->t_C_T;
-    if (!refinePose(&R, &t)) return;
-    const double cost = score(R, t, best->cost, &counts, false);
+    if (!refinePose(&R, &t)) return;  // on the best's mask and shifts
+    Counts counts;
+    const double cost = score(R, t, best->cost, &counts);
     if (!(cost < best->cost)) return;
     const double gain = best->cost - cost;
     best->R_C_T = R;
     best->t_C_T = t;
     best->cost = cost;
     best->inliers = counts.inliers;
+    keepScored();
     *needed = std::min(*needed, samplesNeeded(counts, options));
     // Another round only pays when the inlier set changed or the cost (a chi-square) still fell by more
     // than a tenth.
@@ -313,12 +345,13 @@ void PoseRansac::tryHypotheses(const std::array<Vector3d, 3>& bearings_C,
   for (int h = 0; h < sols.count; ++h) {
     const P3PSolution& s = sols.solutions[h];
     Counts counts;
-    const double cost = score(s.R_C_T, s.t_C_T, best->cost, &counts, false);
+    const double cost = score(s.R_C_T, s.t_C_T, best->cost, &counts);
     if (!(cost < best->cost)) continue;
     best->cost = cost;
     best->R_C_T = s.R_C_T;
     best->t_C_T = s.t_C_T;
     best->inliers = counts.inliers;
+    keepScored();
     *needed = std::min(*needed, samplesNeeded(counts, options));
     improved = true;
   }
@@ -384,9 +417,7 @@ RansacResult PoseRansac::run(const Correspondence* correspondences, std::size_t 
     std::fill(best_mask_.get(), best_mask_.get() + count_, std::uint8_t{0});
     return result;
   }
-  Counts counts;
-  result.cost = score(result.R_C_T, result.t_C_T, kInfinity, &counts, true);
-  result.inliers = counts.inliers;
+  // The best's mask, shifts, cost and inliers were kept when it was scored.
   if (result.inliers < options.min_inliers)
     result.status = Status::failure(StatusCode::kNotFound, "RANSAC: too few inliers");
   return result;

@@ -118,8 +118,8 @@ class PoseRansac {
     int inlier_units = 0;       // ordered corners and intact symmetric quads
     int symmetric_inliers = 0;  // corners of symmetric groups
   };
-  double score(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double stop_above, Counts* counts,
-               bool record);
+  double score(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, double stop_above, Counts* counts);
+  void keepScored();
   int samplesNeeded(const Counts& counts, const RansacOptions& options) const;
   [[nodiscard]] bool singleGroupSample(int iteration) const;
   bool refinePose(Eigen::Matrix3d* R, Eigen::Vector3d* t) const;
@@ -145,10 +145,15 @@ class PoseRansac {
   int group_count_ = 0;
   std::unique_ptr<int[]> symmetric_groups_;  // indices into groups_ of symmetric groups with >= 3 members
   int symmetric_group_count_ = 0;
-  int symmetric_corner_count_ = 0;                          // corners in those groups
-  std::unique_ptr<Eigen::Vector2d[]> px_;                   // projection of each correspondence's 3D point
-  std::unique_ptr<std::uint8_t[]> px_ok_;                   // whether it projected
-  std::unique_ptr<std::uint8_t[]> best_mask_;               // inliers of the best hypothesis
+  int symmetric_corner_count_ = 0;             // corners in those groups
+  std::unique_ptr<Eigen::Vector2d[]> px_;      // projections of a symmetric group's 3D points
+  std::unique_ptr<std::uint8_t[]> px_ok_;      // whether they projected
+  std::unique_ptr<std::uint8_t[]> best_mask_;  // inliers of the best hypothesis
+  // Inlier mask, shift and inliers per group of the hypothesis last scored; keepScored() makes them the
+  // best's, so that the best never needs scoring again.
+  std::unique_ptr<std::uint8_t[]> scored_mask_;
+  std::unique_ptr<int[]> scored_shift_;
+  std::unique_ptr<int[]> scored_group_inliers_;
   std::unique_ptr<Eigen::Matrix<double, 2, 3>[]> tangent_;  // tangent-plane basis at each bearing
 };
 
