@@ -41,7 +41,7 @@ no worse than the best OpenCV method, a covariance where OpenCV has none).
   --frames N   frames per case (default 10)
   --quick      3 frames per case (unless --frames is given)
   --pose       only the pose section (a few seconds)
-  --problems N pose problems per case (default 300)
+  --problems N pose problems per case (default 3000)
   --json       JSON lines on stdout (one {"row": ...} per row, then {"targets": [...]}; then
                {"p3p_ns_per_solve"}, one {"pose_row": ...} per pose row, {"pose_targets": [...]});
                the tables go to stderr
@@ -55,7 +55,7 @@ moment: they are not tests.
 
 constexpr int kDefaultFrames = 10;
 constexpr int kQuickFrames = 3;
-constexpr int kDefaultPoseProblems = 300;
+constexpr int kDefaultPoseProblems = 3000;
 constexpr std::uint64_t kPoseSeed = 7;
 
 struct BenchCase {

@@ -30,6 +30,9 @@ struct Estimate {
   std::optional<Pose> T_C_T;
   std::optional<PoseCovariance> cov;
   bool ambiguous = false;
+  /// The other solution of a single marker's planar pair, when the method gives one.
+  std::optional<Pose> T_alt;
+  std::optional<PoseCovariance> cov_alt;
 };
 
 /// A method under test: solves problem `p`; its wall time is measured around the call.
@@ -76,7 +79,7 @@ PoseBenchRow measure(const std::string& case_label, const std::string& name,
   method(problems.front());
   std::vector<double> times_us, t_err_mm, r_err_deg;
   double nees_sum = 0.0;
-  int with_cov = 0, inside95 = 0;
+  int with_cov = 0, inside95 = 0, confident = 0;
   for (const PoseProblem& p : problems) {
     const std::int64_t t0 = platform::monotonicNs();
     const Estimate e = method(p);
@@ -90,12 +93,22 @@ PoseBenchRow measure(const std::string& case_label, const std::string& name,
     t_err_mm.push_back(err.head<3>().norm() * 1e3);
     r_err_deg.push_back(err.tail<3>().norm() * kRadToDeg);
     if (e.cov) {
+      ++with_cov;
+      if (e.ambiguous) {
+        ++row.ambiguous;
+        continue;
+      }
       const double nees = err.dot(e.cov->ldlt().solve(err));
       nees_sum += nees;
       inside95 += nees <= kChi2Six95;
-      row.confident_outliers += nees > kChi2Six999 && !e.ambiguous;
-      row.ambiguous += e.ambiguous;
-      ++with_cov;
+      ++confident;
+      if (nees > kChi2Six999) {
+        ++row.confident_outliers;
+        if (e.T_alt && e.cov_alt) {
+          const Eigen::Matrix<double, 6, 1> err_alt = poseError(p.T_C_T, *e.T_alt);
+          row.confident_flips += err_alt.dot(e.cov_alt->ldlt().solve(err_alt)) < nees;
+        }
+      }
     }
   }
   row.median_us = quantile(times_us, 0.5);
@@ -105,9 +118,10 @@ PoseBenchRow measure(const std::string& case_label, const std::string& name,
   row.r_err_deg_p95 = quantile(r_err_deg, 0.95);
   row.has_covariance = with_cov > 0;
   row.with_covariance = with_cov;
-  if (with_cov > 0) {
-    row.nees_mean = nees_sum / with_cov;
-    row.coverage95 = static_cast<double>(inside95) / with_cov;
+  row.confident = confident;
+  if (confident > 0) {
+    row.nees_mean = nees_sum / confident;
+    row.coverage95 = static_cast<double>(inside95) / confident;
   }
   return row;
 }
@@ -207,6 +221,10 @@ std::vector<PoseBenchRow> singleCase(const CameraModel& camera, const cv::Mat& K
       e.T_C_T = pose.best.T_C_T;
       e.cov = pose.best.cov;
       e.ambiguous = pose.ambiguous;
+      if (pose.has_alternative) {
+        e.T_alt = pose.alternative.T_C_T;
+        e.cov_alt = pose.alternative.cov;
+      }
     }
     return e;
   }));

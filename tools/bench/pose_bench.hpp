@@ -23,10 +23,16 @@ struct PoseBenchRow {
   bool has_covariance = false;  ///< the method gives a pose covariance
   int with_covariance = 0;      ///< poses that came with a covariance
   int ambiguous = 0;            ///< single-marker poses flagged ambiguous (fidpose only)
-  /// Poses not flagged ambiguous whose truth lies outside their 99.9 % ellipsoid ("confidently wrong").
+  int confident = 0;            ///< poses with a covariance, not flagged ambiguous
+  /// Confident poses whose truth lies outside their 99.9 % ellipsoid (0.1 % of them for a Gaussian).
   int confident_outliers = 0;
-  double nees_mean = 0.0;    ///< mean of e^T cov^-1 e (6 for an honest covariance); fidpose only
-  double coverage95 = 0.0;   ///< fraction of truths inside the 95 % ellipsoid; fidpose only
+  /// Of those, single-marker poses in the wrong branch of the planar pair: the truth nearer (Mahalanobis)
+  /// the other solution. Confidently wrong; must not happen.
+  int confident_flips = 0;
+  /// Mean of e^T cov^-1 e over the confident poses (6 for an honest covariance); fidpose only. A pose
+  /// flagged ambiguous states that its covariance describes only its own branch of the planar pair.
+  double nees_mean = 0.0;
+  double coverage95 = 0.0;   ///< fraction of the confident poses' truths inside their 95 % ellipsoid
   double time_ratio = 0.0;   ///< this method's median time / fidpose's on the same case
   double t_err_ratio = 0.0;  ///< this method's median translation error / fidpose's
   double r_err_ratio = 0.0;  ///< this method's median rotation error / fidpose's
@@ -49,7 +55,9 @@ PoseBenchResult runPoseBench(int problems, std::uint64_t seed);
 
 /// The targets of the issue, each with its measurement: P3P <= 500 ns per solve; the board's full pose
 /// <= 50 us (median); on each case fidpose's median translation and rotation errors no larger than the
-/// best OpenCV method's; a covariance for every pose, whose mean NEES is within 10 % of 6.
+/// best OpenCV method's; a covariance for every pose, whose mean NEES (poses not flagged ambiguous) is
+/// within 10 % of 6; no confidently flipped single-marker pose; outside-99.9 % poses within three binomial
+/// standard deviations of 0.1 %.
 std::vector<BenchTarget> poseBenchTargets(const PoseBenchResult& result);
 
 /// The table, the notes on how it was measured and the targets ("holds" / "FAILS").

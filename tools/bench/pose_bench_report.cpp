@@ -14,8 +14,9 @@ constexpr double kFullPoseLimitUs = 50.0;
 constexpr double kNeesExpected = 6.0;
 constexpr double kNeesTolerance = 0.10;
 /// "No worse" compares medians of the same problems; two methods that converge to the same minimum differ
-/// only in the last digits, which this relative tolerance absorbs (it is not a statistical allowance).
-constexpr double kSameSolution = 1e-9;
+/// only by their stopping rules (fidpose stops when a step would lower the cost by less than 1e-12 of
+/// it, about 1e-6 sigma), which this relative tolerance absorbs (it is not a statistical allowance).
+constexpr double kSameSolution = 1e-6;
 
 /// The rows of one case: fidpose's first, then the OpenCV methods.
 std::vector<const PoseBenchRow*> caseRows(const PoseBenchResult& r, const std::string& label) {
@@ -59,14 +60,19 @@ std::vector<BenchTarget> poseBenchTargets(const PoseBenchResult& result) {
       }
     }
     targets.push_back({label + ": median t error mm <= best OpenCV (" + best_t_name + ")",
-                       ours.t_err_mm_median, best_t, ours.t_err_mm_median <= best_t});
+                       ours.t_err_mm_median, best_t, ours.t_err_mm_median <= best_t * (1 + kSameSolution)});
     targets.push_back({label + ": median rot error deg <= best OpenCV (" + best_r_name + ")",
                        ours.r_err_deg_median, best_r, ours.r_err_deg_median <= best_r * (1 + kSameSolution)});
     const double covered = static_cast<double>(ours.with_covariance) / ours.problems;
     targets.push_back({label + ": poses with a covariance (OpenCV: none)", covered, 1.0, covered >= 1.0});
-    targets.push_back({label + ": confidently wrong poses (outside 99.9 %, not ambiguous)",
-                       static_cast<double>(ours.confident_outliers), 0.001 * ours.problems,
-                       ours.confident_outliers <= 0.001 * ours.problems});
+    // A Gaussian puts 0.1 % outside the 99.9 % ellipsoid: allow three binomial standard deviations more.
+    const double n = ours.confident;
+    const double outlier_limit = 0.001 * n + 3.0 * std::sqrt(0.001 * 0.999 * n);
+    targets.push_back({label + ": confident poses outside their 99.9 % ellipsoid",
+                       static_cast<double>(ours.confident_outliers), outlier_limit,
+                       ours.confident_outliers <= outlier_limit});
+    targets.push_back({label + ": confidently flipped poses (wrong planar solution, not ambiguous)",
+                       static_cast<double>(ours.confident_flips), 0.0, ours.confident_flips == 0});
     targets.push_back({label + ": mean NEES within 10 % of 6", ours.nees_mean,
                        kNeesExpected * (1 + kNeesTolerance),
                        std::abs(ours.nees_mean - kNeesExpected) <= kNeesTolerance * kNeesExpected});
@@ -85,38 +91,42 @@ std::string poseBenchText(const PoseBenchResult& result) {
   out += buf;
   std::snprintf(buf, sizeof buf, "P3P (Lambda Twist): %.1f ns per solve\n\n", result.p3p_ns);
   out += buf;
-  std::snprintf(buf, sizeof buf, "%-30s %-19s %9s %7s %17s %17s %7s %7s %5s %7s %6s %4s %5s %6s\n", "case",
-                "method", "median us", "time x", "t err mm med/p95", "rot deg med/p95", "t err x", "rot x",
-                "fail", "NEES", "cov95", "cov", "ambig", ">99.9%");
+  std::snprintf(buf, sizeof buf, "%-30s %-19s %9s %7s %17s %17s %7s %7s %5s %7s %6s %4s %5s %6s %5s\n",
+                "case", "method", "median us", "time x", "t err mm med/p95", "rot deg med/p95", "t err x",
+                "rot x", "fail", "NEES", "cov95", "cov", "ambig", ">99.9%", "flips");
   out += buf;
   for (const PoseBenchRow& r : result.rows) {
-    char nees[16] = "-", cover[16] = "-", ambig[16] = "-", outliers[16] = "-";
+    char nees[16] = "-", cover[16] = "-", ambig[16] = "-", outliers[16] = "-", flips[16] = "-";
     if (r.has_covariance) {
       std::snprintf(nees, sizeof nees, "%.2f", r.nees_mean);
       std::snprintf(cover, sizeof cover, "%.1f%%", 100.0 * r.coverage95);
       std::snprintf(ambig, sizeof ambig, "%d", r.ambiguous);
       std::snprintf(outliers, sizeof outliers, "%d", r.confident_outliers);
+      std::snprintf(flips, sizeof flips, "%d", r.confident_flips);
     }
-    std::snprintf(buf, sizeof buf,
-                  "%-30s %-19s %9.2f %7.2f %8.4f/%-8.4f %8.4f/%-8.4f %7.2f %7.2f %5d %7s %6s %4s %5s %6s\n",
-                  r.case_label.c_str(), r.method.c_str(), r.median_us, r.time_ratio, r.t_err_mm_median,
-                  r.t_err_mm_p95, r.r_err_deg_median, r.r_err_deg_p95, r.t_err_ratio, r.r_err_ratio,
-                  r.failures, nees, cover, r.has_covariance ? "yes" : "no", ambig, outliers);
+    std::snprintf(
+        buf, sizeof buf,
+        "%-30s %-19s %9.2f %7.2f %8.4f/%-8.4f %8.4f/%-8.4f %7.2f %7.2f %5d %7s %6s %4s %5s %6s %5s\n",
+        r.case_label.c_str(), r.method.c_str(), r.median_us, r.time_ratio, r.t_err_mm_median, r.t_err_mm_p95,
+        r.r_err_deg_median, r.r_err_deg_p95, r.t_err_ratio, r.r_err_ratio, r.failures, nees, cover,
+        r.has_covariance ? "yes" : "no", ambig, outliers, flips);
     out += buf;
   }
   out +=
       "\n\"time x\", \"t err x\", \"rot x\": the method's median time, translation error and rotation error "
       "/ "
       "fidpose's (above 1: fidpose faster or more accurate). fidpose: board = TargetPoseEstimator "
-      "(P3P-RANSAC, LM "
-      "on the corners' covariances, pose covariance), single marker = estimateMarkerPose (both planar "
-      "solutions, "
-      "best reported). OpenCV: cv::solvePnP without a guess, cv::solvePnPRansac with its defaults. Times are "
-      "single calls on this machine now, inputs converted beforehand. NEES = e^T cov^-1 e (6 when the "
-      "covariance "
-      "is honest), cov95 = truths inside the 95 % ellipsoid, ambig = poses flagged ambiguous, >99.9% = poses "
-      "not flagged ambiguous whose truth is outside their 99.9 % ellipsoid. \"No worse\" compares medians "
-      "over the same problems, equal to 1e-9 relative (methods reaching the same minimum).\n\n";
+      "(P3P-RANSAC, "
+      "LM on the corners' covariances, pose covariance), single marker = estimateMarkerPose (both planar "
+      "solutions, best reported). OpenCV: cv::solvePnP without a guess, cv::solvePnPRansac with its "
+      "defaults. "
+      "Times are single calls on this machine now, inputs converted beforehand. NEES = e^T cov^-1 e (6 when "
+      "the "
+      "covariance is honest) and cov95 = truths inside the 95 % ellipsoid, both over the poses not flagged "
+      "ambiguous (an ambiguous pose's covariance describes its own branch of the planar pair only); ambig = "
+      "poses flagged ambiguous; >99.9% = poses not flagged ambiguous whose truth is outside their 99.9 % "
+      "ellipsoid (0.1 % expected), flips = those of them in the wrong planar branch. \"No worse\" compares "
+      "medians over the same problems, equal to 1e-6 relative (methods reaching the same minimum).\n\n";
   for (const BenchTarget& t : result.targets) {
     std::snprintf(buf, sizeof buf, "target pose: %-84s measured %10.4f, limit %10.4f: %s\n", t.what.c_str(),
                   t.measured, t.limit, t.holds ? "holds" : "FAILS");
@@ -143,6 +153,7 @@ std::string poseBenchJson(const PoseBenchResult& result) {
     if (r.has_covariance) {
       w.key("nees_mean").number(r.nees_mean, 4).key("coverage95").number(r.coverage95, 4);
       w.key("ambiguous").number(r.ambiguous).key("confident_outliers").number(r.confident_outliers);
+      w.key("confident_flips").number(r.confident_flips);
     }
     w.key("time_ratio").number(r.time_ratio, 3).key("t_err_ratio").number(r.t_err_ratio, 3);
     w.key("r_err_ratio").number(r.r_err_ratio, 3);
