@@ -221,15 +221,15 @@ Status refinePose(const CameraModel& camera, const ObservationBlock* blocks, int
     A.diagonal() *= 1.0 + lambda;
     const Vec6 delta = A.ldlt().solve(g);
     if (!delta.allFinite()) break;
-    // The linearised problem predicts the step to lower the cost by 2 g.delta - delta^T H delta. Below the
-    // tolerance, evaluating it could only have rounding accept or refuse it (a refusal starting a futile
-    // search with ever more damping): the step is taken as it is and the refinement ends.
-    const double predicted_decrease = 2.0 * g.dot(delta) - delta.dot(H * delta);
-    if (predicted_decrease <= options.cost_tolerance * cost || delta.norm() < options.step_tolerance) {
-      T = applyUpdate(T, delta);
-      converged = true;
-      ++it;
-      break;
+    if (options.stop_on_predicted_decrease) {
+      // The linearised problem predicts the step to lower the cost by 2 g.delta - delta^T H delta.
+      const double predicted_decrease = 2.0 * g.dot(delta) - delta.dot(H * delta);
+      if (predicted_decrease <= options.cost_tolerance * cost || delta.norm() < options.step_tolerance) {
+        T = applyUpdate(T, delta);
+        converged = true;
+        ++it;
+        break;
+      }
     }
     const Pose T_try = applyUpdate(T, delta);
     Mat6 H_try;

@@ -40,11 +40,15 @@ struct RefineOptions {
   /// it are down-weighted, so one bad marker cannot drag the pose.
   double huber_sigmas = 3.0;
   double step_tolerance = 1e-10;  ///< stop when the update's norm (metres + radians) falls below it
-  /// Or stop when a step lowers the cost by less than this fraction, or the linearised problem predicts
-  /// the next one to. That last step is then taken without evaluating it: it moves the pose by less than
-  /// sqrt(cost_tolerance * cost) standard deviations, so the chi2 and covariance evaluated just before it
-  /// stand for the result, to far below their own precision.
-  double cost_tolerance = 1e-12;
+  double cost_tolerance = 1e-12;  ///< or when an accepted step lowers the cost by less than this fraction
+  /// Also stop when the linearised problem predicts the next step to lower the cost by less than
+  /// cost_tolerance (or the step is shorter than step_tolerance), taking that step without evaluating it.
+  /// It moves the pose by less than sqrt(cost_tolerance * cost) standard deviations: evaluating it could
+  /// only have rounding accept or refuse it, and a refusal sets off a search with ever more damping that
+  /// can take many evaluations. The chi2 and covariance are then those evaluated just before the step.
+  /// Off by default: two refinements that reach the same minimum then end closer together, which changes
+  /// how often a single marker's two starts are found to be one solution (estimate/marker_pose).
+  bool stop_on_predicted_decrease = false;
 };
 
 /// The refined pose and what it rests on.

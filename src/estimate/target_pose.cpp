@@ -29,6 +29,9 @@ Status TargetPoseEstimator::init(int max_markers, const RansacOptions& ransac, c
   ransac_options_.polish_final = false;
   ransac_options_.local_optimization_rounds = std::min(ransac_options_.local_optimization_rounds, 1);
   refine_options_ = refine;
+  // No two refinements are compared here, so the refinement may end on the predicted decrease, saving the
+  // evaluations that rounding would decide.
+  refine_options_.stop_on_predicted_decrease = true;
   correspondences_.allocate(static_cast<std::size_t>(4 * max_markers));
   blocks_.reset(new ObservationBlock[static_cast<std::size_t>(max_markers)]);
   active_.reset(new ObservationBlock[static_cast<std::size_t>(max_markers)]);

@@ -27,6 +27,9 @@ struct TargetPose {
 /// `max_markers` markers per frame; estimate() then allocates nothing.
 class TargetPoseEstimator {
  public:
+  /// Sizes the estimator for `max_markers` markers per frame (1..65536). Whatever the options say, RANSAC
+  /// runs without its final polish and with at most one round of local optimisation (the refinement
+  /// polishes), and the refinement with RefineOptions::stop_on_predicted_decrease.
   Status init(int max_markers, const RansacOptions& ransac = {}, const RefineOptions& refine = {});
 
   /// Detections not in the map are ignored (counted out of markers_matched). kNotFound when fewer than
