@@ -37,34 +37,34 @@ void checkHonest(const test::HonestyCase& c, std::uint64_t seed) {
 
 }  // namespace
 
-TEST_CASE("rendered honesty: 12-marker board at 0.5 m, facing the camera", "[estimate][honesty]") {
+TEST_CASE("rendered honesty: 12-marker board at 0.5 m facing the camera", "[estimate][honesty]") {
   checkHonest({true, 0.5, 0.0}, 100000);
 }
 
-TEST_CASE("rendered honesty: 12-marker board at 0.5 m, tilted 45 degrees", "[estimate][honesty]") {
+TEST_CASE("rendered honesty: 12-marker board at 0.5 m tilted 45 degrees", "[estimate][honesty]") {
   checkHonest({true, 0.5, 45.0}, 200000);
 }
 
-TEST_CASE("rendered honesty: 12-marker board at 2 m, facing the camera", "[estimate][honesty]") {
+TEST_CASE("rendered honesty: 12-marker board at 2 m facing the camera", "[estimate][honesty]") {
   checkHonest({true, 2.0, 0.0}, 300000);
 }
 
-TEST_CASE("rendered honesty: 12-marker board at 2 m, tilted 45 degrees", "[estimate][honesty]") {
+TEST_CASE("rendered honesty: 12-marker board at 2 m tilted 45 degrees", "[estimate][honesty]") {
   checkHonest({true, 2.0, 45.0}, 400000);
 }
 
-TEST_CASE("rendered honesty: single marker at 0.3 m, facing the camera", "[estimate][honesty]") {
+TEST_CASE("rendered honesty: single marker at 0.3 m facing the camera", "[estimate][honesty]") {
   checkHonest({false, 0.3, 0.0}, 500000);
 }
 
-TEST_CASE("rendered honesty: single marker at 0.3 m, tilted 45 degrees", "[estimate][honesty]") {
+TEST_CASE("rendered honesty: single marker at 0.3 m tilted 45 degrees", "[estimate][honesty]") {
   checkHonest({false, 0.3, 45.0}, 600000);
 }
 
-TEST_CASE("rendered honesty: single marker at 1 m, facing the camera", "[estimate][honesty]") {
+TEST_CASE("rendered honesty: single marker at 1 m facing the camera", "[estimate][honesty]") {
   checkHonest({false, 1.0, 0.0}, 700000);
 }
 
-TEST_CASE("rendered honesty: single marker at 1 m, tilted 45 degrees", "[estimate][honesty]") {
+TEST_CASE("rendered honesty: single marker at 1 m tilted 45 degrees", "[estimate][honesty]") {
   checkHonest({false, 1.0, 45.0}, 800000);
 }
