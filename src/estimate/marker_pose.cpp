@@ -147,28 +147,29 @@ Status estimateMarkerPose(const CameraModel& camera, const MarkerDetection& dete
     pose->alternative = r1;
     pose->has_alternative = s1.ok();
   }
-  // Two starts can land on the same minimum: then there is no second solution.
+  // The alternative's offset from the best pose, in the best pose's covariance units (squared).
+  double separation2 = INFINITY;
   if (pose->has_alternative) {
-    const Pose d = inversePose(pose->best.T_C_T) * pose->alternative.T_C_T;
-    if (d.translation().norm() < 1e-9 * (1.0 + pose->best.T_C_T.translation().norm()) &&
-        logSO3(d.linear()).norm() < 1e-9) {
-      pose->has_alternative = false;
-    }
+    Eigen::Matrix<double, 6, 1> d;
+    d.head<3>() = pose->alternative.T_C_T.translation() - pose->best.T_C_T.translation();
+    d.tail<3>() = logSO3(pose->alternative.T_C_T.linear() * pose->best.T_C_T.linear().transpose());
+    separation2 = d.dot(pose->best.cov.ldlt().solve(d));
   }
+  // Two starts can land on the same minimum (within what the refinement's stopping rule leaves, far
+  // below a sigma): there is no second solution, but the pose sits where the two branches of the planar
+  // pair merge, the fold at which the cost is far from quadratic in the tilt. Its errors have heavier tails
+  // than the covariance says, so the pose is ambiguous.
+  const bool merged = separation2 < kSameMinimumChi2;
+  if (merged) pose->has_alternative = false;
   pose->chi2_gap = pose->has_alternative ? pose->alternative.chi2 - pose->best.chi2 : INFINITY;
-  pose->ambiguous = pose->has_alternative && pose->chi2_gap < kAmbiguityChi2;
+  pose->ambiguous = merged || (pose->has_alternative && pose->chi2_gap < kAmbiguityChi2);
   // An unfinished refinement says nothing reliable about which solution is better.
   if (!pose->best.converged || (pose->has_alternative && !pose->alternative.converged))
     pose->ambiguous = true;
   // Where the corners say little about the tilt (a small marker), the best pose's own confidence region
   // can reach the other solution: then the linearised covariance does not describe the error either, and
   // the pose is ambiguous whatever the chi-square gap.
-  if (pose->has_alternative && !pose->ambiguous) {
-    Eigen::Matrix<double, 6, 1> d;
-    d.head<3>() = pose->alternative.T_C_T.translation() - pose->best.T_C_T.translation();
-    d.tail<3>() = logSO3(pose->alternative.T_C_T.linear() * pose->best.T_C_T.linear().transpose());
-    pose->ambiguous = d.dot(pose->best.cov.ldlt().solve(d)) < kReachChi2;
-  }
+  if (pose->has_alternative && separation2 < kReachChi2) pose->ambiguous = true;
   return Status::success();
 }
 

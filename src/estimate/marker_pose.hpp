@@ -13,7 +13,9 @@ namespace fidpose {
 /// mirror way about the line of sight. Both are computed (a homography decomposition and its mirror, each
 /// refined by refinePose on the corners' joint covariance) and compared by their chi-square. The pose is
 /// `ambiguous` when the worse one is within `kAmbiguityChi2` of the better (the data cannot tell them
-/// apart at 99.9 %), or when the alternative lies inside the best one's 99.9 % confidence ellipsoid. A
+/// apart at 99.9 %), when the alternative lies inside the best one's 99.9 % confidence ellipsoid, or when
+/// both starts reach the same minimum (the fold where the two branches merge, nearly frontal views of
+/// small markers, where the errors' tails are far heavier than the covariance's). A
 /// confident answer (ambiguous false) is then never the wrong one of the pair except with probability below
 /// 0.1 % under the reported corner noise.
 struct MarkerPose {
@@ -31,6 +33,10 @@ inline constexpr double kAmbiguityChi2 = 10.83;
 /// The pose is also ambiguous when the alternative lies within the best pose's 99.9 % confidence
 /// ellipsoid (chi-square with 6 degrees of freedom).
 inline constexpr double kReachChi2 = 22.46;
+/// Two refinements whose poses are closer than this (squared Mahalanobis distance under the best pose's
+/// covariance: a thousandth of a sigma) reached the same minimum: a single solution, at the fold where the
+/// two branches merge, which is flagged ambiguous.
+inline constexpr double kSameMinimumChi2 = 1e-6;
 
 /// The pose T_C_M of a marker of side `side_m` (metres, marker frame per DESIGN.md) from its detection.
 /// Uses the joint corner covariance of the detection. Allocation-free.
