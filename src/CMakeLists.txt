@@ -46,7 +46,7 @@ fidpose_module_sources(SIM_SRC sim)
 fidpose_core_module(NAME sim SOURCES ${SIM_SRC} DEPS fidpose::camera fidpose::dict fidpose::dots)
 
 fidpose_module_sources(DETECT_SRC detect)
-fidpose_core_module(NAME detect SOURCES ${DETECT_SRC} DEPS fidpose::dict fidpose::dots)
+fidpose_core_module(NAME detect SOURCES ${DETECT_SRC} DEPS fidpose::camera fidpose::dict fidpose::dots)
 
 fidpose_module_sources(GEOMETRY_SRC geometry)
 fidpose_core_module(NAME geometry SOURCES ${GEOMETRY_SRC})

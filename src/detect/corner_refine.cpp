@@ -5,6 +5,7 @@
 
 #include "detect/edge_refine.hpp"
 #include "detect/homography.hpp"
+#include "detect/side_frame.hpp"
 
 namespace fidpose {
 namespace {
@@ -60,9 +61,22 @@ EdgeFitParams sideParams(const Point2 q[4], int i, double band, int max_columns,
 }
 
 // Fits the four sides of quad `q` (clockwise on screen); band and corner gaps per side from the depth of
-// one cell of the marker's grid measured at the side's middle. Returns the number of sides fitted.
+// one cell of the marker's grid measured at the side's middle. With `undistortion`, each side is fitted as
+// a straight line of its frame (frames[i], placed at the side's middle) instead of the image. Returns the
+// number of sides fitted.
 int fitSides(const ImageView& image, const Point2 q[4], int grid, int max_columns, int iterations,
-             EdgeLine lines[4], bool ok[4]) {
+             const UndistortionMap* undistortion, SideFrame frames[4], EdgeLine lines[4], bool ok[4]) {
+  bool framed[4] = {false, false, false, false};
+  if (undistortion != nullptr) {
+    for (int i = 0; i < 4; ++i)
+      framed[i] = makeSideFrame(*undistortion, 0.5 * (q[i] + q[(i + 1) % 4]), &frames[i]);
+  }
+  const auto fit = [&](int i, const EdgeFitParams& params, EdgeLine* line) {
+    const Point2 a = q[i];
+    const Point2 b = q[(i + 1) % 4];
+    if (undistortion == nullptr) return fitEdge(image, a, b, params, line);
+    return framed[i] && fitEdgeInFrame(image, *undistortion, frames[i], a, b, params, line);
+  };
   SquareHomography hmap;
   const bool have_map = hmap.fit(q);
   // Middles of the sides, and one cell inwards from each, in square coordinates.
@@ -82,14 +96,14 @@ int fitSides(const ImageView& image, const Point2 q[4], int grid, int max_column
     const bool held_short = cell - kClearanceSpreads * kAssumedSpreadPx < 3.0;
     EdgeFitParams params =
         sideParams(q, i, cell - kClearanceSpreads * kAssumedSpreadPx, max_columns, iterations);
-    ok[i] = fitEdge(image, a, b, params, &lines[i]);
+    ok[i] = fit(i, params, &lines[i]);
     // A blurrier image than assumed needs more room where the band was held short by the clearance.
     const double spread = ok[i] ? lines[i].blur_sigma_px : 0.0;
     if (held_short && spread > 1.15 * kAssumedSpreadPx) {
       EdgeLine line;
       const EdgeFitParams wider =
           sideParams(q, i, cell - kClearanceSpreads * spread, max_columns, iterations);
-      if (fitEdge(image, a, b, wider, &line)) {
+      if (fit(i, wider, &line)) {
         lines[i] = line;
         params = wider;
       }
@@ -102,7 +116,7 @@ int fitSides(const ImageView& image, const Point2 q[4], int grid, int max_column
     const EdgeFitParams wide = sideParams(q, i, wide_band[i], max_columns, iterations);
     if (held_short && wide.band_px > params.band_px) {
       EdgeLine wide_line;
-      if (fitEdge(image, a, b, wide, &wide_line) &&
+      if (fit(i, wide, &wide_line) &&
           (!ok[i] || lines[i].cov[1][1] > kNarrowVarianceRatio * wide_line.cov[1][1])) {
         lines[i] = wide_line;
         params = wide;
@@ -126,7 +140,7 @@ int fitSides(const ImageView& image, const Point2 q[4], int grid, int max_column
     if ((!ok[i] || suspect(lines[i], typical)) && wide_band[i] > params.band_px) {
       EdgeLine line;
       const EdgeFitParams wider = sideParams(q, i, wide_band[i], max_columns, iterations);
-      if (fitEdge(image, q[i], q[(i + 1) % 4], wider, &line) && !suspect(line, typical)) {
+      if (fit(i, wider, &line) && !suspect(line, typical)) {
         lines[i] = line;
         params = wider;
         ok[i] = true;
@@ -135,7 +149,7 @@ int fitSides(const ImageView& image, const Point2 q[4], int grid, int max_column
     // A failed or suspect fit is tried again in narrower bands, then given up.
     while ((!ok[i] || suspect(lines[i], typical)) && params.band_px > 1.0) {
       params.band_px = std::max(1.0, 0.6 * params.band_px);
-      ok[i] = fitEdge(image, q[i], q[(i + 1) % 4], params, &lines[i]);
+      ok[i] = fit(i, params, &lines[i]);
     }
     if (ok[i] && suspect(lines[i], typical)) ok[i] = false;
     fitted += ok[i];
@@ -201,12 +215,14 @@ void setCoarseCornerSigma(MarkerDetection* det, int c) {
   det->corner_cov_px2[c][2] = v;
 }
 
-void refineCorners(const ImageView& image, int grid, MarkerDetection* det) {
+void refineCorners(const ImageView& image, int grid, MarkerDetection* det,
+                   const UndistortionMap* undistortion) {
   // The detection's corners are in printed order, which keeps the quad's clockwise cyclic order.
   Point2 q[4];
   for (int i = 0; i < 4; ++i) q[i] = det->corners[i];
   const double max_shift = 0.25 * std::min(length(q[1] - q[0]), length(q[3] - q[0]));
   EdgeLine lines[4];
+  SideFrame frames[4];
   bool ok[4];
   Point2 refined[4];
   double cov[4][3];
@@ -216,13 +232,17 @@ void refineCorners(const ImageView& image, int grid, MarkerDetection* det) {
   // than kReplaceShiftPx they were placed from a poor estimate (pixels near a corner in the band, the band
   // off the edge): the sides are fitted again from the refined corners.
   for (int pass = 0; pass < 2; ++pass) {
-    if (fitSides(image, q, grid, 32, 6, lines, ok) == 0) break;
+    if (fitSides(image, q, grid, 32, 6, undistortion, frames, lines, ok) == 0) break;
     for (int c = 0; c < 4; ++c) {
       const int prev = (c + 3) % 4;
       Point2 p;
       double cv[3];
-      have[c] = ok[prev] && ok[c] && intersectEdges(lines[prev], lines[c], &p, cv, jac[c]) &&
-                length(p - det->corners[c]) <= std::max(max_shift, 2.0);
+      const bool crossed =
+          ok[prev] && ok[c] &&
+          (undistortion == nullptr ? intersectEdges(lines[prev], lines[c], &p, cv, jac[c])
+                                   : intersectInFrames(*undistortion, lines[prev], frames[prev], lines[c],
+                                                       frames[c], &p, cv, jac[c]));
+      have[c] = crossed && length(p - det->corners[c]) <= std::max(max_shift, 2.0);
       if (have[c]) {
         refined[c] = p;
         for (int k = 0; k < 3; ++k) cov[c][k] = cv[k];

@@ -5,6 +5,8 @@
 
 namespace fidpose {
 
+class UndistortionMap;
+
 /// Standard deviation given to a corner that could not be refined: the pixel-level corner of the traced
 /// contour, uniform quantisation over one pixel (1/sqrt(12)) inflated for the contour's jaggedness.
 inline constexpr double kCoarseCornerSigmaPx = 0.5;
@@ -13,7 +15,13 @@ inline constexpr double kCoarseCornerSigmaPx = 0.5;
 /// blurred step edge (edge_refine.hpp) in a band that stays inside the black border (`grid` cells per side)
 /// and intersects neighbouring sides. Fills corner_sigma_px and corner_cov_px2 from the fits. A side whose
 /// fit fails leaves its two corners at the pixel-level estimate with kCoarseCornerSigmaPx.
-void refineCorners(const ImageView& image, int grid, MarkerDetection* det);
+///
+/// With `undistortion` (the camera's table, its size the image's), each side is fitted as a straight line
+/// of the undistorted normalised plane (side_frame.hpp) in a band that follows its curve in the image, the
+/// sides are intersected there, and the corners and their covariances are mapped back to pixels through the
+/// camera's projection and its Jacobian. Without it, the sides are straight lines of the image.
+void refineCorners(const ImageView& image, int grid, MarkerDetection* det,
+                   const UndistortionMap* undistortion = nullptr);
 
 /// Sets corner `c` of `det` to the pixel-level uncertainty.
 void setCoarseCornerSigma(MarkerDetection* det, int c);

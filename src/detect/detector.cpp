@@ -11,6 +11,7 @@
 #include "detect/edge_refine.hpp"
 #include "detect/quad_fit.hpp"
 #include "detect/threshold.hpp"
+#include "detect/undistortion_map.hpp"
 #include "dots/dot_layout.hpp"
 
 namespace fidpose {
@@ -19,6 +20,8 @@ class DetectorImpl {
  public:
   Status init(const DetectorLimits& limits, const DetectorParams& params, MonotonicClockNs clock);
   Status detect(const ImageView& image);
+  Status setCamera(const CameraModel& camera);
+  void clearCamera();
 
   DetectorLimits limits_;
   DetectorParams params_;
@@ -33,6 +36,11 @@ class DetectorImpl {
   QuadFilter quad_filter_;
   ImageView image_;
   bool initialized_ = false;
+  // The camera of setCamera: its image size, and its undistortion table when it has distortion.
+  bool has_camera_ = false;
+  int camera_width_ = 0;
+  int camera_height_ = 0;
+  UndistortionMap undistortion_;
 
  private:
   std::int64_t now() const { return clock_ ? clock_() : 0; }
@@ -171,8 +179,41 @@ Status DetectorImpl::init(const DetectorLimits& limits, const DetectorParams& pa
   markers_.allocate(static_cast<std::size_t>(limits.max_markers));
   for (int i = 0; i < kMaxDictionariesPerPass; ++i) matchers_[i] = std::move(matchers[i]);
   prepareEdgeModel();
+  clearCamera();
   initialized_ = true;
   return Status::success();
+}
+
+Status DetectorImpl::setCamera(const CameraModel& camera) {
+  if (!initialized_) {
+    return Status::failure(StatusCode::kInvalidArgument, "detector: setCamera before a successful init");
+  }
+  const Status valid = camera.validate();
+  if (!valid.ok()) return valid;
+  if (camera.width() > limits_.max_width || camera.height() > limits_.max_height) {
+    return Status::failure(StatusCode::kCapacityExceeded,
+                           "detector: the camera's image is larger than the detector's limits");
+  }
+  if (camera.hasDistortion()) {
+    const Status s = undistortion_.init(camera);
+    if (!s.ok()) {
+      clearCamera();
+      return s;
+    }
+  } else {
+    undistortion_.reset();
+  }
+  has_camera_ = true;
+  camera_width_ = camera.width();
+  camera_height_ = camera.height();
+  return Status::success();
+}
+
+void DetectorImpl::clearCamera() {
+  undistortion_.reset();
+  has_camera_ = false;
+  camera_width_ = 0;
+  camera_height_ = 0;
 }
 
 bool DetectorImpl::onContour(void* self, const ContourPoint* points, int count) {
@@ -250,7 +291,7 @@ bool DetectorImpl::decodeQuad(const Quad& quad, MarkerDetection* out) {
   if (!ok) return false;
   if (params_.refine_corners) {
     const std::int64_t t0 = now();
-    refineCorners(image_, grid, out);
+    refineCorners(image_, grid, out, undistortion_.active() ? &undistortion_ : nullptr);
     timings_.refine_ns += now() - t0;
     // A code that needed corrections when read through the pixel-level corners is read again through
     // the refined ones, which place the cells better; it is kept only when it reads as the same marker
@@ -288,6 +329,9 @@ Status DetectorImpl::detect(const ImageView& image) {
   }
   if (image.width > limits_.max_width || image.height > limits_.max_height) {
     return Status::failure(StatusCode::kCapacityExceeded, "detect: image larger than the detector's limits");
+  }
+  if (has_camera_ && (image.width != camera_width_ || image.height != camera_height_)) {
+    return Status::failure(StatusCode::kInvalidArgument, "detect: image size differs from the camera's");
   }
   image_ = image;
   const std::int64_t t0 = now();
@@ -331,6 +375,8 @@ Detector::~Detector() = default;
 Status Detector::init(const DetectorLimits& limits, const DetectorParams& params, MonotonicClockNs clock) {
   return impl_->init(limits, params, clock);
 }
+Status Detector::setCamera(const CameraModel& camera) { return impl_->setCamera(camera); }
+void Detector::clearCamera() { impl_->clearCamera(); }
 Status Detector::detect(const ImageView& image) { return impl_->detect(image); }
 const FixedVector<MarkerDetection>& Detector::markers() const { return impl_->markers_; }
 const DetectorStats& Detector::stats() const { return impl_->stats_; }

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "camera/camera_model.hpp"
 #include "core/clock.hpp"
 #include "core/fixed_vector.hpp"
 #include "core/status.hpp"
@@ -86,6 +87,9 @@ class DetectorImpl;
 ///     if (!det.init(DetectorLimits{}, DetectorParams{}).ok()) ...;   // allocates everything
 ///     det.detect(view);                                              // allocates nothing
 ///     for (const MarkerDetection& m : det.markers()) ...
+///
+/// With a calibrated, distorted lens, give the detector the camera once after init (setCamera): the
+/// corners are then refined with the distortion taken out, still reported in pixels.
 class Detector {
  public:
   Detector();
@@ -96,8 +100,24 @@ class Detector {
   /// Checks the limits and parameters and allocates all scratch memory. `clock` may be null.
   Status init(const DetectorLimits& limits, const DetectorParams& params, MonotonicClockNs clock = nullptr);
 
+  /// The camera the images come from. With lens distortion, the subpixel refinement fits each side of a
+  /// marker as a straight line of the undistorted normalised plane (where a straight edge is straight), in
+  /// a pixel band that follows the side's curve, intersects the sides there and maps the corners and their
+  /// covariances back to pixels through the camera's projection: corners stay in pixels (OpenCV's
+  /// convention), unbiased by the distortion. Without distortion nothing changes.
+  ///
+  /// Not for the frame path: with distortion it allocates a table of 8 bytes per pixel and unprojects
+  /// every pixel once (about 0.2 s per megapixel on a desktop core). Call after init(); a new init() forgets
+  /// the camera. Afterwards detect() refuses images whose size is not the camera's. Fails, keeping the
+  /// previous camera, when the detector is not initialised, the camera does not validate, or its image
+  /// is larger than the limits.
+  Status setCamera(const CameraModel& camera);
+
+  /// Forgets the camera given by setCamera (and frees its table): sides are straight image lines again.
+  void clearCamera();
+
   /// Detects markers in `image`. Fails (and reports nothing) when the image is invalid or larger than
-  /// the limits. Never allocates.
+  /// the limits, or, with a camera set, not of the camera's size. Never allocates.
   Status detect(const ImageView& image);
 
   /// Results of the last detect().

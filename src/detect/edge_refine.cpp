@@ -1,7 +1,11 @@
 #include "detect/edge_refine.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+
+#include "detect/side_frame.hpp"
+#include "detect/undistortion_map.hpp"
 
 namespace fidpose {
 namespace {
@@ -116,16 +120,115 @@ void forEachPixel(const ImageView& img, Point2 a, Point2 d, Point2 n0, Point2 m,
   }
 }
 
+// The pixels of a straight edge's band in the image.
+struct PixelBand {
+  const ImageView& img;
+  Point2 a, d, n0, m;
+  double length;
+  const EdgeFitParams& p;
+  template <typename F>
+  void operator()(const Model& model, F&& f) const {
+    forEachPixel(img, a, d, n0, m, length, p, model, f);
+  }
+};
+
+// The pixels of an edge that is straight in a side frame: the band follows its curve in the image. The
+// model's line and a, d, n0, m are in frame coordinates; so is the q handed to f (frame point - m).
+template <typename F>
+void forEachFramePixel(const ImageView& img, const UndistortionMap& map, const SideFrame& frame, Point2 a,
+                       Point2 d, Point2 n0, Point2 m, double length, const EdgeFitParams& p,
+                       const Model& model, F&& f) {
+  const double ct = std::cos(model.theta), st = std::sin(model.theta);
+  const Point2 n = {ct * n0.x - st * n0.y, st * n0.x + ct * n0.y};
+  const Point2 dir = {-n.y, n.x};
+  const Point2 m_line = m + model.rho * n;
+  const bool horizontal = std::fabs(dir.x) >= std::fabs(dir.y);
+  const double t0 = p.corner_gap_px;
+  const double t1 = length - p.corner_gap_px;
+  // The band's ends in the image.
+  Point2 e0, e1;
+  double unused[2][2];
+  if (!map.distort(frame.toNormalized(a + t0 * d), &e0, unused) ||
+      !map.distort(frame.toNormalized(a + t1 * d), &e1, unused)) {
+    return;
+  }
+  double lo = horizontal ? std::min(e0.x, e1.x) : std::min(e0.y, e1.y);
+  double hi = horizontal ? std::max(e0.x, e1.x) : std::max(e0.y, e1.y);
+  int first = static_cast<int>(std::ceil(lo));
+  int last = static_cast<int>(std::floor(hi));
+  const int limit = horizontal ? img.width - 1 : img.height - 1;
+  const int cross_limit = horizontal ? img.height - 1 : img.width - 1;
+  first = std::max(first, 0);
+  last = std::min(last, limit);
+  if (last < first || cross_limit < 1) return;
+  const int count = last - first + 1;
+  const int stride = (count + p.max_columns - 1) / p.max_columns;
+  // Frame point of pixel (k, j) of the column (row) k.
+  const auto framePoint = [&](int k, int j, Point2* r) {
+    Point2 xn;
+    if (!map.at(horizontal ? k : j, horizontal ? j : k, &xn)) return false;
+    *r = frame.fromNormalized(xn);
+    return true;
+  };
+  const double span = horizontal ? e1.x - e0.x : e1.y - e0.y;
+  for (int k = first; k <= last; k += stride) {
+    // Where the line crosses this column (row) in the image: from the chord between the band's ends, Newton
+    // steps on the signed distance tabulated at the pixel centres (linear between them). The curve lies
+    // within a pixel or two of the chord, so a few steps bracket it.
+    const double t = std::fabs(span) > 1e-9 ? (k - (horizontal ? e0.x : e0.y)) / span : 0.0;
+    double centre = horizontal ? e0.y + t * (e1.y - e0.y) : e0.x + t * (e1.x - e0.x);
+    double slope = 0.0;
+    bool located = false;
+    for (int it = 0; it < 4; ++it) {
+      if (!(std::fabs(centre) < 1e9)) break;
+      const int j0 = std::clamp(static_cast<int>(std::floor(centre)), 0, cross_limit - 1);
+      Point2 r0, r1;
+      if (!framePoint(k, j0, &r0) || !framePoint(k, j0 + 1, &r1)) break;
+      const double u0 = dot(n, r0 - m_line);
+      slope = dot(n, r1 - m_line) - u0;
+      if (std::fabs(slope) < 1e-6) break;
+      centre = j0 - u0 / slope;
+      located = true;
+      if (centre >= j0 && centre <= j0 + 1) break;
+    }
+    if (!located) continue;
+    const double reach = p.band_px / std::fabs(slope);
+    const int j0 = std::max(static_cast<int>(std::ceil(centre - reach)), 0);
+    const int j1 = std::min(static_cast<int>(std::floor(centre + reach)), cross_limit);
+    for (int j = j0; j <= j1; ++j) {
+      Point2 r;
+      if (!framePoint(k, j, &r)) continue;
+      const Point2 q = r - m;
+      const double along = dot(q, d) + 0.5 * length;
+      if (along < t0 || along > t1) continue;
+      f(q, static_cast<double>(horizontal ? img.at(k, j) : img.at(j, k)), n, dir);
+    }
+  }
+}
+
+struct FrameBand {
+  const ImageView& img;
+  const UndistortionMap& map;
+  const SideFrame& frame;
+  Point2 a, d, n0, m;
+  double length;
+  const EdgeFitParams& p;
+  template <typename F>
+  void operator()(const Model& model, F&& f) const {
+    forEachFramePixel(img, map, frame, a, d, n0, m, length, p, model, f);
+  }
+};
+
 // Normal equations of the model at the current parameters. Returns the number of pixels.
-int accumulate(const ImageView& img, Point2 a, Point2 d, Point2 n0, Point2 m, double length,
-               const EdgeFitParams& p, const Model& model, Mat5* jtj, Vec5* jtr, double* ssr) {
+template <typename Band>
+int accumulate(const Band& band, const Model& model, Mat5* jtj, Vec5* jtr, double* ssr) {
   // Upper triangle of J^T J, row by row, and J^T r, in plain accumulators.
   double h[15] = {};
   double g5[5] = {};
   double sum_r2 = 0.0;
   int count = 0;
   const double inv_s = 1.0 / model.s;
-  forEachPixel(img, a, d, n0, m, length, p, model, [&](Point2 q, double value, Point2 n, Point2 dir) {
+  band(model, [&](Point2 q, double value, Point2 n, Point2 dir) {
     const double u = dot(n, q) - model.rho;
     const double z = u * inv_s;
     double cdf, pdf;
@@ -154,25 +257,15 @@ int accumulate(const ImageView& img, Point2 a, Point2 d, Point2 n0, Point2 m, do
   return count;
 }
 
-}  // namespace
-
-void prepareEdgeModel() { (void)tables(); }
-
-bool fitEdge(const ImageView& img, Point2 a, Point2 b, const EdgeFitParams& p, EdgeLine* line) {
-  const Point2 ab = b - a;
-  const double length = std::sqrt(dot(ab, ab));
-  if (length < 2.0 * p.corner_gap_px + 2.0) return false;
-  const Point2 d = (1.0 / length) * ab;
-  // Outside of a clockwise (y-down) quad: (dy, -dx).
-  const Point2 n0 = {d.y, -d.x};
-  const Point2 m = a + (0.5 * length) * d;
-
+// The fit of the edge model to the pixels of `band`, its initial line through m with normal n0.
+template <typename Band>
+bool fitLine(const Band& band, Point2 n0, Point2 m, double length, const EdgeFitParams& p, EdgeLine* line) {
   // Initial levels from the two sides of the initial line.
   Model model;
   {
     double dark_sum = 0, bright_sum = 0;
     int dark_n = 0, bright_n = 0;
-    forEachPixel(img, a, d, n0, m, length, p, model, [&](Point2 q, double v, Point2 n, Point2) {
+    band(model, [&](Point2 q, double v, Point2 n, Point2) {
       const double u = dot(n, q);
       if (u < -0.75) {
         dark_sum += v;
@@ -191,7 +284,7 @@ bool fitEdge(const ImageView& img, Point2 a, Point2 b, const EdgeFitParams& p, E
   Mat5 jtj;
   Vec5 jtr;
   double ssr = 0.0;
-  int count = accumulate(img, a, d, n0, m, length, p, model, &jtj, &jtr, &ssr);
+  int count = accumulate(band, model, &jtj, &jtr, &ssr);
   double lambda = 1e-3;
   for (int it = 0; it < p.iterations && count >= 8; ++it) {
     Mat5 damped = jtj;
@@ -209,7 +302,7 @@ bool fitEdge(const ImageView& img, Point2 a, Point2 b, const EdgeFitParams& p, E
     Mat5 jtj2;
     Vec5 jtr2;
     double ssr2 = 0.0;
-    const int count2 = accumulate(img, a, d, n0, m, length, p, trial, &jtj2, &jtr2, &ssr2);
+    const int count2 = accumulate(band, trial, &jtj2, &jtr2, &ssr2);
     // The pixel set follows the line, so compare mean squared residuals.
     if (count2 >= 8 && ssr2 / count2 <= ssr / count * (1.0 + 1e-9)) {
       // Converged when the line moves by less than a thousandth of a pixel.
@@ -252,6 +345,35 @@ bool fitEdge(const ImageView& img, Point2 a, Point2 b, const EdgeFitParams& p, E
   line->contrast_grey = model.contrast;
   line->pixels = count;
   return true;
+}
+
+}  // namespace
+
+void prepareEdgeModel() { (void)tables(); }
+
+bool fitEdge(const ImageView& img, Point2 a, Point2 b, const EdgeFitParams& p, EdgeLine* line) {
+  const Point2 ab = b - a;
+  const double length = std::sqrt(dot(ab, ab));
+  if (length < 2.0 * p.corner_gap_px + 2.0) return false;
+  const Point2 d = (1.0 / length) * ab;
+  // Outside of a clockwise (y-down) quad: (dy, -dx).
+  const Point2 n0 = {d.y, -d.x};
+  const Point2 m = a + (0.5 * length) * d;
+  return fitLine(PixelBand{img, a, d, n0, m, length, p}, n0, m, length, p, line);
+}
+
+bool fitEdgeInFrame(const ImageView& img, const UndistortionMap& map, const SideFrame& frame, Point2 a,
+                    Point2 b, const EdgeFitParams& p, EdgeLine* line) {
+  Point2 xa, xb;
+  if (!map.undistort(a, &xa) || !map.undistort(b, &xb)) return false;
+  const Point2 ar = frame.fromNormalized(xa);
+  const Point2 ab = frame.fromNormalized(xb) - ar;
+  const double length = std::sqrt(dot(ab, ab));
+  if (!(length >= 2.0 * p.corner_gap_px + 2.0)) return false;
+  const Point2 d = (1.0 / length) * ab;
+  const Point2 n0 = {d.y, -d.x};
+  const Point2 m = ar + (0.5 * length) * d;
+  return fitLine(FrameBand{img, map, frame, ar, d, n0, m, length, p}, n0, m, length, p, line);
 }
 
 bool intersectEdges(const EdgeLine& l0, const EdgeLine& l1, Point2* p, double cov[3], double jac[2][2][2]) {

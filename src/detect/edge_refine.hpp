@@ -5,6 +5,9 @@
 
 namespace fidpose {
 
+class UndistortionMap;
+struct SideFrame;
+
 /// A straight edge between a dark side and a bright side, fitted to the grey image.
 /// The line is {p : n . (p - m) = 0} with n the unit normal towards the bright side; `cov` is the 2x2
 /// covariance of (rotation angle of n in radians, offset along n in pixels) about the reference point m.
@@ -31,6 +34,13 @@ struct EdgeFitParams {
 /// outside of a clockwise quad). Least squares over (angle, offset, dark, contrast, s); the covariance is
 /// the residual variance times the inverse normal matrix. Allocation-free. False when the fit fails.
 bool fitEdge(const ImageView& image, Point2 a, Point2 b, const EdgeFitParams& params, EdgeLine* line);
+
+/// As fitEdge, with the camera's distortion taken out (detect/side_frame.hpp): the line is straight in the
+/// coordinates r of `frame` (the undistorted plane, scaled to pixels at the side's middle) and the pixel
+/// band follows the side's curve in the image. `a` and `b` are the side's ends in pixels; the result's
+/// n, m and cov are in frame coordinates. Allocation-free.
+bool fitEdgeInFrame(const ImageView& image, const UndistortionMap& map, const SideFrame& frame, Point2 a,
+                    Point2 b, const EdgeFitParams& params, EdgeLine* line);
 
 /// Intersection of two fitted lines and its 2x2 covariance (xx, xy, yy), the lines' errors independent.
 /// When `jac` is given it receives d(p) / d(angle, offset) of each line: jac[k][row][col] for line k,

@@ -1,6 +1,7 @@
 #include "tools/common/host_detector.hpp"
 
 #include <algorithm>
+#include <span>
 #include <string>
 
 #include "platform/clock/monotonic_clock.hpp"
@@ -15,6 +16,16 @@ std::string describe(const Status& status) {
   std::string text = statusMessage(status.code);
   if (status.detail != nullptr) text += std::string(": ") + status.detail;
   return text;
+}
+
+bool sameCamera(const CameraModel& a, const CameraModel& b) {
+  if (a.lens() != b.lens() || a.width() != b.width() || a.height() != b.height() || a.fx() != b.fx() ||
+      a.fy() != b.fy() || a.cx() != b.cx() || a.cy() != b.cy() ||
+      a.coefficientCount() != b.coefficientCount()) {
+    return false;
+  }
+  const std::span<const double> ka = a.coefficients(), kb = b.coefficients();
+  return std::equal(ka.begin(), ka.end(), kb.begin(), kb.end());
 }
 
 }  // namespace
@@ -35,13 +46,25 @@ void HostDetector::ensureFits(int width, int height) {
   if (!status.ok()) throw ToolError("cannot create the detector: " + describe(status));
   limits_ = limits;
   initialised_ = true;
+  camera_applied_ = false;  // init() forgets the camera
   ++creations_;
+}
+
+void HostDetector::setCamera(const CameraModel& camera) {
+  if (camera_ && sameCamera(*camera_, camera)) return;
+  camera_ = camera;
+  camera_applied_ = false;
 }
 
 DetectionRun HostDetector::detect(const cv::Mat& grey) {
   if (grey.empty() || grey.type() != CV_8UC1)
     throw ToolError("detector input must be a non-empty 8-bit grey image");
   ensureFits(grey.cols, grey.rows);
+  if (camera_ && !camera_applied_) {
+    const Status status = detector_.setCamera(*camera_);
+    if (!status.ok()) throw ToolError("cannot give the camera to the detector: " + describe(status));
+    camera_applied_ = true;
+  }
   const ImageView view = viewOf(grey);
   const std::int64_t t0 = platform::monotonicNs();
   const Status status = detector_.detect(view);

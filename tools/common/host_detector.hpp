@@ -1,9 +1,11 @@
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
 
+#include "camera/camera_model.hpp"
 #include "detect/detector.hpp"
 
 namespace fidpose::tools {
@@ -26,6 +28,12 @@ class HostDetector {
   /// parameters or the image.
   DetectionRun detect(const cv::Mat& grey);
 
+  /// The calibrated camera of the next images (Detector::setCamera: corners refined with the lens
+  /// distortion taken out). Handed to the detector before the next detect(), outside the timed part, and
+  /// again whenever the detector is created anew; setting the same camera again costs nothing. Throws
+  /// ToolError when the core refuses it.
+  void setCamera(const CameraModel& camera);
+
   /// The detector's counters and stage timings of the last image.
   [[nodiscard]] const DetectorStats& stats() const { return detector_.stats(); }
   [[nodiscard]] const DetectorTimings& timings() const { return detector_.timings(); }
@@ -40,6 +48,8 @@ class HostDetector {
   DetectorLimits limits_{};
   bool initialised_ = false;
   int creations_ = 0;
+  std::optional<CameraModel> camera_;
+  bool camera_applied_ = false;  ///< camera_ has been given to the current detector
 };
 
 }  // namespace fidpose::tools

@@ -39,7 +39,8 @@ Detects fiducial markers in images, folders of images (their image files, sorted
                       "markers": [{"id", "dictionary", "corners", "corner_sigma_px", "margin"}]}
   --camera FILE       camera calibration (OpenCV FileStorage or ROS camera_info YAML); needed for poses.
                       Each image must have the calibration's size; a file without a size takes the
-                      image's
+                      image's. The corner refinement then takes the lens distortion out (sides fitted
+                      as straight lines of the undistorted image; corners still in pixels)
   --marker-length M   side of the markers' black square, metres: a pose per marker, T_C_M. In --json
                       each marker gains "pose": {"q_wxyz", "t", "cov", "ambiguous", "rms_px", "side_m"}
                       (null when the estimate failed)
@@ -150,7 +151,10 @@ int runDetect(const std::vector<std::string>& argv) {
     try {
       // The camera first: an image the calibration does not fit is not detected in at all.
       std::optional<CameraModel> camera;
-      if (pose_stage) camera = pose_stage->cameraFor(frame.image.cols, frame.image.rows);
+      if (pose_stage) {
+        camera = pose_stage->cameraFor(frame.image.cols, frame.image.rows);
+        detector.setCamera(*camera);  // corners refined with the lens distortion taken out
+      }
       const DetectionRun run = detector.detect(toGrey(frame.image));
       std::optional<FramePoses> poses;
       double pose_time_ms = 0.0;

@@ -3,3 +3,5 @@ fidpose_add_test(NAME test_detect_fixed_memory SOURCES test_fixed_memory.cpp
   LIBS fidpose::detect fidpose::sim fidpose_alloc_counter)
 fidpose_add_test(NAME test_detect_synthetic NATIVE SOURCES test_synthetic.cpp LIBS fidpose::detect fidpose::sim)
 fidpose_add_test(NAME test_detect_images HOST SOURCES test_images.cpp LIBS fidpose::detect ${OpenCV_LIBS})
+fidpose_add_test(NAME test_detect_distortion NATIVE SOURCES test_distortion.cpp
+  LIBS fidpose::detect fidpose::estimate fidpose::sim)

@@ -89,6 +89,38 @@ TEST_CASE("detect() performs no heap allocation after init", "[detect]") {
   CHECK(markers > 300);  // the frames did exercise decoding and refinement
 }
 
+TEST_CASE("detect() with a distorted camera performs no heap allocation after setCamera", "[detect]") {
+  REQUIRE(test::allocationCountingActive());
+  PinholeRadtan cam = PinholeRadtan::ideal(800, 600, 700.0);
+  cam.dist[0] = -0.12;
+  cam.dist[1] = 0.02;
+  cam.dist[2] = 0.001;
+  const std::vector<ImageBuffer> frames = variedFrames(cam);
+  Detector det;
+  DetectorParams params;
+  params.dictionaries[0] = DictionaryId::DICT_6X6_250;
+  params.dictionaries[1] = DictionaryId::DICT_APRILTAG_36h11;
+  params.dictionary_count = 2;
+  params.detect_dots = true;
+  DetectorLimits limits;
+  limits.max_width = 800;
+  limits.max_height = 600;
+  REQUIRE(det.init(limits, params, nullptr).ok());
+  REQUIRE(det.setCamera(cam.toCameraModel()).ok());  // allocates the undistortion table, once
+  int markers = 0;
+  std::uint64_t allocations = 0;
+  {
+    const test::AllocationScope scope;
+    for (const ImageBuffer& frame : frames) {
+      if (!det.detect(frame.view()).ok()) break;
+      markers += static_cast<int>(det.markers().size());
+    }
+    allocations = scope.count();
+  }
+  CHECK(allocations == 0);
+  CHECK(markers > 300);
+}
+
 TEST_CASE("more candidates or markers than the limits are dropped and counted", "[detect]") {
   const PinholeRadtan cam = PinholeRadtan::ideal(800, 600, 700.0);
   sim::Renderer renderer;
