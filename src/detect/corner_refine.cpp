@@ -41,8 +41,11 @@ double cornerSine(const Point2 q[4], int c) {
 // fraction of its own uncertainty, the same way on every side: the marker looks larger, the pose nearer.
 constexpr double kAssumedSpreadPx = 0.7;
 constexpr double kClearanceSpreads = 2.5;
-// A short band's fit is kept while its offset variance is within this factor of the wider band's (about
-// the ratio of their pixel counts and plateau coverage for a well-posed fit).
+// A short band's fit whose offset variance is inflated beyond kMaxOffsetInflation by the other parameters
+// (1-15 for well-posed fits, thousands when the plateaus are not seen) is checked against the wider band's,
+// and kept while its offset variance is within kNarrowVarianceRatio of that one's (about the ratio of
+// their pixel counts and plateau coverage for a well-posed fit).
+constexpr double kMaxOffsetInflation = 20.0;
 constexpr double kNarrowVarianceRatio = 4.0;
 
 // The sampling of side i of quad q with a band reaching `band` pixels either side (held to 1..3).
@@ -111,10 +114,11 @@ int fitSides(const ImageView& image, const Point2 q[4], int grid, int max_column
     wide_band[i] = held_short ? cell - 1.0 : 0.0;
     // A band held short can leave too little of the plateaus for the levels and the spread to be told
     // from the offset (the fit's offset variance then explodes), or fail outright (cells of a pixel or two,
-    // a blurred or compressed image): the border cell less a pixel is fitted too and kept instead, a
-    // slightly biased line being better than an undetermined one.
+    // a blurred or compressed image): then the border cell less a pixel is fitted as well and kept
+    // instead, a slightly biased line being better than an undetermined one.
     const EdgeFitParams wide = sideParams(q, i, wide_band[i], max_columns, iterations);
-    if (held_short && wide.band_px > params.band_px) {
+    if (held_short && wide.band_px > params.band_px &&
+        (!ok[i] || lines[i].offset_inflation > kMaxOffsetInflation)) {
       EdgeLine wide_line;
       if (fit(i, wide, &wide_line) &&
           (!ok[i] || lines[i].cov[1][1] > kNarrowVarianceRatio * wide_line.cov[1][1])) {

@@ -344,6 +344,7 @@ bool fitLine(const Band& band, Point2 n0, Point2 m, double length, const EdgeFit
   line->residual_grey = std::sqrt(var);
   line->contrast_grey = model.contrast;
   line->pixels = count;
+  line->offset_inflation = jtj(1, 1) > 0.0 ? cov(1, 1) * jtj(1, 1) / var : 1.0;
   return true;
 }
 

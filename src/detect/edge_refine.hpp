@@ -19,6 +19,9 @@ struct EdgeLine {
   double residual_grey = 0.0;  ///< RMS residual of the fit, grey levels
   double contrast_grey = 0.0;  ///< fitted bright minus dark level, grey levels
   int pixels = 0;              ///< pixels used
+  /// The offset's variance over what it would be with the other four parameters known (>= 1): how much
+  /// the levels and the spread, poorly seen in a narrow band, leave the offset undetermined.
+  double offset_inflation = 1.0;
 };
 
 /// How the edge fit samples the image.
