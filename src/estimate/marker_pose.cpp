@@ -1,6 +1,7 @@
 #include "estimate/marker_pose.hpp"
 
 #include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 
 #include "geometry/so3.hpp"
@@ -156,13 +157,20 @@ Status estimateMarkerPose(const CameraModel& camera, const MarkerDetection& dete
     separation2 = d.dot(pose->best.cov.ldlt().solve(d));
   }
   // Two starts can land on the same minimum (within what the refinement's stopping rule leaves, far
-  // below a sigma): there is no second solution, but the pose sits where the two branches of the planar
-  // pair merge, the fold at which the cost is far from quadratic in the tilt. Its errors have heavier tails
-  // than the covariance says, so the pose is ambiguous.
+  // below a sigma): there is no second solution, the pose sits where the two branches of the planar pair
+  // merge. Where the tilt is well determined the cost is still quadratic there and the covariance holds;
+  // where the 99.9 % region spans several degrees of rotation the fold makes the cost far from quadratic
+  // in the tilt, the errors have heavier tails than the covariance says, and the pose is ambiguous.
   const bool merged = separation2 < kSameMinimumChi2;
-  if (merged) pose->has_alternative = false;
+  bool fold_unresolved = false;
+  if (merged) {
+    pose->has_alternative = false;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> rot(pose->best.cov.bottomRightCorner<3, 3>(),
+                                                             Eigen::EigenvaluesOnly);
+    fold_unresolved = rot.eigenvalues().maxCoeff() * kReachChi2 > kFoldReachRad * kFoldReachRad;
+  }
   pose->chi2_gap = pose->has_alternative ? pose->alternative.chi2 - pose->best.chi2 : INFINITY;
-  pose->ambiguous = merged || (pose->has_alternative && pose->chi2_gap < kAmbiguityChi2);
+  pose->ambiguous = fold_unresolved || (pose->has_alternative && pose->chi2_gap < kAmbiguityChi2);
   // An unfinished refinement says nothing reliable about which solution is better.
   if (!pose->best.converged || (pose->has_alternative && !pose->alternative.converged))
     pose->ambiguous = true;
