@@ -102,6 +102,16 @@ BlockSystem whitenRows(const Mat8& W, const BlockSystem& A) {
   return Aw;
 }
 
+// One block at T: its whitening (W, possibly pointing into `scratch`), its rows [J r] (the Jacobian only
+// when asked) and its squared pixel residuals. False when the block's point count is out of range, its
+// covariance is not positive definite or a point is behind the camera.
+bool prepareBlock(const CameraModel& camera, const ObservationBlock& blk, const Pose& T, bool with_jacobian,
+                  Mat8* scratch, const Mat8** W, BlockSystem* A, double* block_px2) {
+  if (blk.count < 1 || blk.count > ObservationBlock::kMaxPoints) return false;
+  *W = blockWhitening(blk, scratch);
+  return *W != nullptr && linearise(camera, blk, T, with_jacobian, A, block_px2);
+}
+
 // Normal equations of the whitened, robustly weighted problem at T. False when a point is behind the
 // camera or a block's covariance is not positive definite.
 bool normalEquations(const CameraModel& camera, const ObservationBlock* blocks, int block_count,
@@ -117,13 +127,11 @@ bool normalEquations(const CameraModel& camera, const ObservationBlock* blocks, 
   for (int b = 0; b < block_count; ++b) {
     const ObservationBlock& blk = blocks[b];
     const int n = blk.count;
-    if (n < 1 || n > ObservationBlock::kMaxPoints) return false;
     Mat8 scratch;
-    const Mat8* W = blockWhitening(blk, &scratch);
-    if (W == nullptr) return false;
+    const Mat8* W = nullptr;
     BlockSystem A;
     double block_px2 = 0.0;
-    if (!linearise(camera, blk, T, true, &A, &block_px2)) return false;
+    if (!prepareBlock(camera, blk, T, true, &scratch, &W, &A, &block_px2)) return false;
     const BlockSystem Aw = whitenRows(*W, A);
     const double d2 = Aw.col(kResidualColumn).squaredNorm();
     const double c = huber_sigmas * std::sqrt(2.0 * n);
@@ -158,13 +166,11 @@ bool chiSquare(const CameraModel& camera, const ObservationBlock* blocks, int bl
   for (int b = 0; b < block_count; ++b) {
     const ObservationBlock& blk = blocks[b];
     const int n = blk.count;
-    if (n < 1 || n > ObservationBlock::kMaxPoints) return false;
     Mat8 scratch;
-    const Mat8* W = blockWhitening(blk, &scratch);
-    if (W == nullptr) return false;
+    const Mat8* W = nullptr;
     BlockSystem A;
     double block_px2 = 0.0;
-    if (!linearise(camera, blk, T, false, &A, &block_px2)) return false;
+    if (!prepareBlock(camera, blk, T, false, &scratch, &W, &A, &block_px2)) return false;
     const double d2 = W->lazyProduct(A.col(kResidualColumn)).squaredNorm();
     if (block_chi2 != nullptr) block_chi2[b] = d2;
     *chi2 += d2;

@@ -59,11 +59,9 @@ std::vector<ImageBuffer> variedFrames(const PinholeRadtan& cam) {
   return frames;
 }
 
-}  // namespace
-
-TEST_CASE("detect() performs no heap allocation after init", "[detect]") {
-  REQUIRE(test::allocationCountingActive());
-  const PinholeRadtan cam = PinholeRadtan::ideal(800, 600, 700.0);
+// Detects every frame with a detector initialised for them (and given `cam` as its camera when asked),
+// counting heap allocations over the detect() calls only. Returns the markers found.
+int detectCountingAllocations(const PinholeRadtan& cam, bool with_camera, std::uint64_t* allocations) {
   const std::vector<ImageBuffer> frames = variedFrames(cam);
   Detector det;
   DetectorParams params;
@@ -72,19 +70,27 @@ TEST_CASE("detect() performs no heap allocation after init", "[detect]") {
   params.dictionary_count = 2;
   params.detect_dots = true;
   DetectorLimits limits;
-  limits.max_width = 800;
-  limits.max_height = 600;
+  limits.max_width = cam.width;
+  limits.max_height = cam.height;
   REQUIRE(det.init(limits, params, nullptr).ok());
+  if (with_camera)
+    REQUIRE(det.setCamera(cam.toCameraModel()).ok());  // allocates the undistortion table, once
   int markers = 0;
-  std::uint64_t allocations = 0;
-  {
-    const test::AllocationScope scope;
-    for (const ImageBuffer& frame : frames) {
-      if (!det.detect(frame.view()).ok()) break;
-      markers += static_cast<int>(det.markers().size());
-    }
-    allocations = scope.count();
+  const test::AllocationScope scope;
+  for (const ImageBuffer& frame : frames) {
+    if (!det.detect(frame.view()).ok()) break;
+    markers += static_cast<int>(det.markers().size());
   }
+  *allocations = scope.count();
+  return markers;
+}
+
+}  // namespace
+
+TEST_CASE("detect() performs no heap allocation after init", "[detect]") {
+  REQUIRE(test::allocationCountingActive());
+  std::uint64_t allocations = 0;
+  const int markers = detectCountingAllocations(PinholeRadtan::ideal(800, 600, 700.0), false, &allocations);
   CHECK(allocations == 0);
   CHECK(markers > 300);  // the frames did exercise decoding and refinement
 }
@@ -95,28 +101,8 @@ TEST_CASE("detect() with a distorted camera performs no heap allocation after se
   cam.dist[0] = -0.12;
   cam.dist[1] = 0.02;
   cam.dist[2] = 0.001;
-  const std::vector<ImageBuffer> frames = variedFrames(cam);
-  Detector det;
-  DetectorParams params;
-  params.dictionaries[0] = DictionaryId::DICT_6X6_250;
-  params.dictionaries[1] = DictionaryId::DICT_APRILTAG_36h11;
-  params.dictionary_count = 2;
-  params.detect_dots = true;
-  DetectorLimits limits;
-  limits.max_width = 800;
-  limits.max_height = 600;
-  REQUIRE(det.init(limits, params, nullptr).ok());
-  REQUIRE(det.setCamera(cam.toCameraModel()).ok());  // allocates the undistortion table, once
-  int markers = 0;
   std::uint64_t allocations = 0;
-  {
-    const test::AllocationScope scope;
-    for (const ImageBuffer& frame : frames) {
-      if (!det.detect(frame.view()).ok()) break;
-      markers += static_cast<int>(det.markers().size());
-    }
-    allocations = scope.count();
-  }
+  const int markers = detectCountingAllocations(cam, true, &allocations);
   CHECK(allocations == 0);
   CHECK(markers > 300);
 }
