@@ -43,7 +43,7 @@ fidpose_module_sources(DOTS_SRC dots)
 fidpose_core_module(NAME dots SOURCES ${DOTS_SRC} DEPS fidpose::base)
 
 fidpose_module_sources(SIM_SRC sim)
-fidpose_core_module(NAME sim SOURCES ${SIM_SRC} DEPS fidpose::camera fidpose::dict fidpose::dots)
+fidpose_core_module(NAME sim SOURCES ${SIM_SRC} DEPS fidpose::camera fidpose::dict fidpose::dots fidpose::geometry)
 
 fidpose_module_sources(DETECT_SRC detect)
 fidpose_core_module(NAME detect SOURCES ${DETECT_SRC} DEPS fidpose::camera fidpose::dict fidpose::dots)
