@@ -50,6 +50,7 @@ Status rotationWithSlide(const RotationSlideParams& p, std::vector<TrajectorySam
     s.T_B_T = makePose(R * p.T_B_T0.linear(), p.pivot_B + p.speed_m_s * t * slide + arm);
     s.v_B = p.speed_m_s * slide + w.cross(arm);
     s.w_B = w;
+    s.rotation_centre_B = p.pivot_B + p.speed_m_s * t * slide;
   }
   *out = std::move(samples);
   return Status::success();
@@ -113,11 +114,20 @@ Status poseTableTrajectory(const std::vector<Pose>& poses, int frames_per_pose, 
       s.utime = frameUtime(frame, frame_rate_hz);
       s.T_B_T = poses[i];
       s.pose_index = static_cast<int>(i);
+      s.rotation_centre_B = poses[i].translation();
       samples.push_back(s);
     }
   }
   *out = std::move(samples);
   return Status::success();
+}
+
+Pose poseAtOffset(const TrajectorySample& s, double dt_s) {
+  const Eigen::Vector3d origin = s.T_B_T.translation();
+  const Eigen::Vector3d common = s.v_B - s.w_B.cross(origin - s.rotation_centre_B);
+  const Eigen::Matrix3d dR = expSO3(s.w_B * dt_s);
+  return makePose(dR * s.T_B_T.linear(),
+                  s.rotation_centre_B + common * dt_s + dR * (origin - s.rotation_centre_B));
 }
 
 Status repeatRuns(const std::vector<TrajectorySample>& once, int runs, double gap_s, double frame_rate_hz,

@@ -21,6 +21,11 @@ struct TrajectorySample {
   /// Velocity of the target's origin in B (m/s) and its angular velocity in B (rad/s) at utime.
   Eigen::Vector3d v_B = Eigen::Vector3d::Zero();
   Eigen::Vector3d w_B = Eigen::Vector3d::Zero();
+  /// The point of B about which the target turns at utime (on the rotation axis), metres. A point p of the
+  /// target moves at v_B + w_B x (p - origin); split about this centre, w_B x (p - centre) is its tangential
+  /// velocity and v_B - w_B x (origin - centre) the translation common to all points (the slide's motion).
+  /// The target's origin when the motion has no rotation axis of its own.
+  Eigen::Vector3d rotation_centre_B = Eigen::Vector3d::Zero();
   int pose_index = -1;  ///< nominal pose of a table (0-based), -1 on a continuous motion
   int run = 0;          ///< repetition of the whole trajectory, 0-based
 };
@@ -68,6 +73,11 @@ std::vector<Pose> iso9283Poses(const Eigen::Vector3d& centre_B, const Eigen::Vec
 /// non-positive frame count or frame rate.
 Status poseTableTrajectory(const std::vector<Pose>& poses, int frames_per_pose, double frame_rate_hz,
                            std::vector<TrajectorySample>* out);
+
+/// The pose `dt_s` seconds after the sample's time, the motion held constant over dt (the turn about
+/// rotation_centre_B at w_B and the common translation): exact for rotationWithSlide's motion, a
+/// constant-velocity extrapolation otherwise. Sub-exposure poses for motion blur.
+Pose poseAtOffset(const TrajectorySample& sample, double dt_s);
 
 /// The trajectory `once` repeated `runs` times, run k starting `gap_s` seconds after run k-1 ended (its
 /// last sample plus one frame period, `frame_rate_hz`), run indices set. kInvalidArgument (output untouched)

@@ -60,6 +60,28 @@ TEST_CASE("a rotation on a slide starts at its pose and moves as its velocities 
   }
 }
 
+TEST_CASE("sub-exposure poses follow the motion: a rotation on a slide extrapolates exactly",
+          "[sim][trajectory]") {
+  const RotationSlideParams p = benchParams();
+  std::vector<TrajectorySample> traj;
+  REQUIRE(rotationWithSlide(p, &traj).ok());
+  const double dt = 1.0 / p.frame_rate_hz;
+  for (std::size_t k : {0u, 17u, 150u}) {
+    // The rotation centre is on the moving axis.
+    const Eigen::Vector3d pivot = p.pivot_B + p.speed_m_s * (k * dt) * p.slide_B.normalized();
+    CHECK((traj[k].rotation_centre_B - pivot).norm() < 1e-12);
+    CHECK((poseAtOffset(traj[k], 0.0).matrix() - traj[k].T_B_T.matrix()).norm() < 1e-14);
+    // Forward and backward by whole frames lands on the neighbouring samples.
+    CHECK((poseAtOffset(traj[k], 3 * dt).matrix() - traj[k + 3].T_B_T.matrix()).norm() < 1e-12);
+    if (k > 0) CHECK((poseAtOffset(traj[k], -dt).matrix() - traj[k - 1].T_B_T.matrix()).norm() < 1e-12);
+  }
+  // A held pose stays where it is.
+  std::vector<TrajectorySample> table;
+  REQUIRE(poseTableTrajectory({p.T_B_T0}, 2, 10.0, &table).ok());
+  CHECK((table[0].rotation_centre_B - p.T_B_T0.translation()).norm() == 0.0);
+  CHECK((poseAtOffset(table[1], 0.05).matrix() - p.T_B_T0.matrix()).norm() == 0.0);
+}
+
 TEST_CASE("a rotation on a slide refuses what it cannot sample", "[sim][trajectory]") {
   std::vector<TrajectorySample> traj(3);
   RotationSlideParams p = benchParams();

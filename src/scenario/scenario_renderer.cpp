@@ -1,0 +1,38 @@
+#include "scenario/scenario_renderer.hpp"
+
+#include <algorithm>
+
+namespace fidpose::scenario {
+
+Status ScenarioRenderer::init(const SceneSpec& spec) {
+  spec_ = &spec;
+  frame_ = -1;
+  sim::RendererLimits limits;
+  limits.max_width = spec.camera.camera.width;
+  limits.max_height = spec.camera.camera.height;
+  limits.max_supersample = spec.camera.supersample;
+  limits.max_sub_exposures = spec.camera.motion_samples;
+  std::size_t markers = 0;
+  for (const TargetSpec& t : spec.targets) markers += t.markers.size();
+  limits.max_markers = static_cast<int>(std::max<std::size_t>(markers, 1));
+  return renderer_.init(limits);
+}
+
+Status ScenarioRenderer::renderFrame(int frame) {
+  if (spec_ == nullptr) return Status::failure(StatusCode::kInvalidArgument, "renderFrame before init");
+  if (frame < 0 || frame >= spec_->frames) return Status::failure(StatusCode::kInvalidArgument, "frame out of range");
+  buildFrame(*spec_, frame, &scenes_, &truth_);
+  sim::RenderParams params;
+  params.supersample = spec_->camera.supersample;
+  const Status s = renderer_.renderCleanExposure(scenes_.data(), static_cast<int>(scenes_.size()), spec_->camera.camera,
+                                                 params, frameTimeSubExposure(*spec_));
+  frame_ = s.ok() ? frame : -1;
+  return s;
+}
+
+Status ScenarioRenderer::exposeFrame(int realisation, ImageViewMut out) {
+  if (frame_ < 0) return Status::failure(StatusCode::kInvalidArgument, "exposeFrame without a rendered frame");
+  return renderer_.applySensor(spec_->camera.sensor, frameNoiseSeed(spec_->seed, frame_, realisation), out);
+}
+
+}  // namespace fidpose::scenario

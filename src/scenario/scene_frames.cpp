@@ -1,0 +1,106 @@
+#include "scenario/scene_frames.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+#include "sim/rng.hpp"
+
+namespace fidpose::scenario {
+namespace {
+
+// A plane (z out of its printed side, origin on it) faces a camera at the origin of C when the camera
+// lies on the printed side.
+bool facesCamera(const Pose& T_C_P) {
+  const Eigen::Vector3d n = T_C_P.linear().col(2);
+  return n.dot(T_C_P.translation()) < 0.0;
+}
+
+sim::MarkerItem markerItem(const MapMarker& m, const TargetSpec& target, const Pose& T_C_M) {
+  sim::MarkerItem item;
+  item.style = m.kind == MarkerKind::kDots ? sim::MarkerStyle::kDots : sim::MarkerStyle::kCoded;
+  item.dictionary = m.dictionary;
+  item.id = m.id;
+  item.side_m = m.side_m;
+  item.T_C_M = T_C_M;
+  item.quiet_zone_cells = target.marker_quiet_zone_cells;
+  item.black_reflectance = target.marker_black;
+  item.white_reflectance = target.marker_white;
+  return item;
+}
+
+}  // namespace
+
+std::uint64_t frameNoiseSeed(std::uint64_t scene_seed, int frame, int realisation) {
+  return sim::mix64(sim::mix64(scene_seed ^ 0x6e015e5eedULL) + (static_cast<std::uint64_t>(frame) << 24) +
+                    static_cast<std::uint64_t>(realisation));
+}
+
+void buildFrame(const SceneSpec& spec, int frame, std::vector<sim::Scene>* sub_scenes, FrameTruth* truth) {
+  const int n_sub = std::max(1, spec.camera.motion_samples);
+  sub_scenes->resize(static_cast<std::size_t>(n_sub));
+  const Pose T_C_B = inversePose(spec.camera.T_B_C);
+  const Eigen::Matrix3d& R_C_B = T_C_B.linear();
+
+  truth->frame = frame;
+  truth->utime = 0;
+  truth->targets.clear();
+  truth->owners.clear();
+  std::vector<sim::TrajectorySample> samples;
+  for (std::size_t t = 0; t < spec.targets.size(); ++t) {
+    const sim::TrajectorySample s = targetSample(spec.targets[t], frame);
+    samples.push_back(s);
+    TargetTruth tt;
+    tt.target = static_cast<int>(t);
+    tt.T_C_T = T_C_B * s.T_B_T;
+    tt.v_C = R_C_B * s.v_B;
+    tt.w_C = R_C_B * s.w_B;
+    tt.rotation_centre_C = T_C_B * s.rotation_centre_B;
+    tt.pose_index = s.pose_index;
+    tt.run = s.run;
+    truth->targets.push_back(tt);
+  }
+  // The frame clock: the time of the first trajectory that reaches this frame.
+  for (const TargetSpec& target : spec.targets) {
+    if (static_cast<int>(target.trajectory.size()) > frame) {
+      truth->utime = target.trajectory[static_cast<std::size_t>(frame)].utime;
+      break;
+    }
+  }
+
+  // Farthest target first, so that a nearer one is drawn over it.
+  std::vector<std::size_t> order(spec.targets.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return truth->targets[a].T_C_T.translation().norm() > truth->targets[b].T_C_T.translation().norm();
+  });
+
+  const int mid = n_sub / 2;
+  for (int k = 0; k < n_sub; ++k) {
+    sim::Scene& scene = (*sub_scenes)[static_cast<std::size_t>(k)];
+    scene.clear();
+    scene.background = spec.background;
+    const double dt = n_sub > 1 ? spec.camera.exposure_s * ((k + 0.5) / n_sub - 0.5) : 0.0;
+    for (std::size_t t : order) {
+      const TargetSpec& target = spec.targets[t];
+      const Pose T_C_T_mid = truth->targets[t].T_C_T;
+      const Pose T_C_T = k == mid && (n_sub % 2 == 1) ? T_C_T_mid : T_C_B * sim::poseAtOffset(samples[t], dt);
+      for (const Plate& plate : target.plates) {
+        if (!facesCamera(T_C_T_mid * plate.T_T_P)) continue;
+        sim::PolygonItem poly;
+        poly.T_C_P = T_C_T * plate.T_T_P;
+        poly.first_vertex = static_cast<int>(scene.polygon_vertices.size());
+        poly.vertex_count = static_cast<int>(plate.vertices_m.size());
+        poly.reflectance = plate.reflectance;
+        for (const Eigen::Vector2d& v : plate.vertices_m) scene.polygon_vertices.push_back(v);
+        scene.polygons.push_back(poly);
+      }
+      for (std::size_t i = 0; i < target.markers.size(); ++i) {
+        if (!facesCamera(T_C_T_mid * target.T_T_M_actual[i])) continue;
+        scene.markers.push_back(markerItem(target.markers[i], target, T_C_T * target.T_T_M_actual[i]));
+        if (k == 0) truth->owners.push_back({static_cast<int>(t), static_cast<int>(i)});
+      }
+    }
+  }
+}
+
+}  // namespace fidpose::scenario

@@ -1,0 +1,82 @@
+#pragma once
+
+// `fidpose eval`'s per-frame comparison: each pipeline pose against the truth of its frame, with the
+// propagated uncertainty and the influencing parameters, and the summaries over a sequence.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "map/marker_map.hpp"
+#include "metrology/consistency.hpp"
+#include "metrology/error_stats.hpp"
+#include "metrology/influencing_params.hpp"
+#include "metrology/iso9283.hpp"
+#include "metrology/pose_errors.hpp"
+#include "tools/common/truth_file.hpp"
+#include "tools/eval/pose_log.hpp"
+
+namespace fidpose::tools {
+
+/// One frame of the evaluated sequence.
+struct FrameResult {
+  int frame = 0;
+  std::string image;
+  std::int64_t utime = 0;
+  int pose_index = -1;
+  int run = 0;
+  int markers_visible = 0;  ///< markers of the target entirely in the image (truth)
+  int markers_matched = 0;  ///< map markers the pipeline detected
+  int inliers = 0;          ///< markers the pose used
+  bool has_estimate = false;
+  std::string failure;  ///< why there is no estimate
+  Pose T_true = Pose::Identity();
+  Pose T_est = Pose::Identity();
+  Matrix6d cov = Matrix6d::Zero();  ///< the pipeline's covariance (DESIGN.md convention)
+  PoseErrors errors;
+  std::optional<ReportedSigmas> sigmas;  ///< per-axis sigmas of the reported errors
+  CovarianceCheck check;
+  std::optional<InfluencingParams> influence;
+  double rotation_sigma_rad = 0.0;  ///< RU: sqrt(trace) of the rotation block
+  double position_sigma_m = 0.0;    ///< PU: sqrt(trace) of the position block
+};
+
+/// Pairs every line of the pipeline's output with its truth frame (by image file name) for target
+/// `target` (an index of the truth header), and computes errors, sigmas and influencing parameters (over
+/// the corners of the markers the pose used, at their map positions seen from the true pose). Throws
+/// ToolError when a line's image is not in the truth or appears twice, naming both files.
+std::vector<FrameResult> evaluateFrames(const TruthFile& truth, int target, const MarkerMap& map,
+                                        const std::vector<LoggedFrame>& log, const std::string& log_path);
+
+/// Summaries over the frames with an estimate.
+struct SequenceSummary {
+  int frames = 0;     ///< frames evaluated
+  int estimated = 0;  ///< frames with a pose
+  std::array<std::optional<AxisStats>, 3> position_mm;     ///< error per axis, mm
+  std::array<std::optional<AxisStats>, 3> rotation_deg;    ///< Z-Y-X angle error per axis, deg
+  std::optional<AxisStats> position_norm_mm;               ///< |position error|, mm
+  std::optional<AxisStats> rotation_angle_deg;             ///< total rotation angle, deg
+  std::array<std::optional<AxisStats>, 3> sigma_position_mm;  ///< the pipeline's sigma per axis, mm
+  std::array<std::optional<AxisStats>, 3> sigma_rotation_deg; ///< its Z-Y-X angle sigma per axis, deg
+  std::optional<ConsistencySummary> consistency;           ///< NEES, coverage over the frames
+};
+
+SequenceSummary summarise(const std::vector<FrameResult>& frames);
+
+/// ISO 9283 figures of one nominal pose of a pose table (frames of all runs together).
+struct IsoPoseResult {
+  int pose_index = 0;
+  Iso9283Pose iso;
+};
+
+/// ISO 9283 per pose (poses with at least two estimates) and the Stewart-platform paper's run-to-run
+/// repeatability (when every pose has estimates in at least two runs).
+struct RepeatabilityResult {
+  std::vector<IsoPoseResult> poses;
+  std::optional<RunRepeatability> runs;
+  std::vector<int> run_pose_indices;  ///< the pose index of each entry of runs->range_by_pose
+};
+
+RepeatabilityResult repeatability(const std::vector<FrameResult>& frames);
+
+}  // namespace fidpose::tools

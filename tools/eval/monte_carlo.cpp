@@ -1,0 +1,103 @@
+#include "tools/eval/monte_carlo.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+#include <opencv2/core.hpp>
+
+#include "metrology/pose_errors.hpp"
+#include "scenario/scenario_renderer.hpp"
+#include "tools/common/host_detector.hpp"
+#include "tools/common/tool_error.hpp"
+#include "tools/detect/pose_stage.hpp"
+
+namespace fidpose::tools {
+
+DetectorParams detectorParamsForMap(const MarkerMap& map) {
+  DetectorParams params;
+  params.dictionary_count = 0;
+  params.detect_dots = false;
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    const MapMarker& m = map.marker(i);
+    if (m.kind == MarkerKind::kDots) {
+      params.detect_dots = true;
+      continue;
+    }
+    bool known = false;
+    for (int k = 0; k < params.dictionary_count; ++k) known = known || params.dictionaries[k] == m.dictionary;
+    if (known) continue;
+    if (params.dictionary_count == kMaxDictionariesPerPass) {
+      throw ToolError("the map uses more than " + std::to_string(kMaxDictionariesPerPass) + " dictionaries");
+    }
+    params.dictionaries[params.dictionary_count++] = m.dictionary;
+  }
+  return params;
+}
+
+MonteCarloFrame monteCarloFrame(const scenario::SceneSpec& spec, int target, const std::string& camera_path,
+                                const std::string& map_path, int frame, int realisations, int jobs) {
+  MonteCarloFrame out;
+  out.frame = frame;
+  out.realisations = realisations;
+  PoseSettings settings;
+  settings.camera_path = camera_path;
+  settings.map_path = map_path;
+  const auto start = std::chrono::steady_clock::now();
+
+  struct Result {
+    bool ok = false;
+    ErrorSample sample;
+  };
+  std::vector<Result> results(static_cast<std::size_t>(realisations));
+  std::atomic<int> next{1};
+  std::mutex error_mutex;
+  std::string first_error;
+  auto worker = [&]() {
+    try {
+      PoseStage stage(settings);
+      HostDetector detector(detectorParamsForMap(stage.map()));
+      scenario::ScenarioRenderer renderer;
+      Status s = renderer.init(spec);
+      if (s.ok()) s = renderer.renderFrame(frame);
+      if (!s.ok()) throw ToolError(std::string("frame ") + std::to_string(frame) + ": " + (s.detail ? s.detail : "render failed"));
+      const Pose T_C_T = renderer.truth().targets[static_cast<std::size_t>(target)].T_C_T;
+      cv::Mat image(spec.camera.camera.height, spec.camera.camera.width, CV_8UC1);
+      const CameraModel camera = stage.cameraFor(image.cols, image.rows);
+      detector.setCamera(camera);
+      for (int k = next++; k <= realisations; k = next++) {
+        const ImageViewMut view{image.data, image.cols, image.rows, static_cast<std::ptrdiff_t>(image.step[0])};
+        s = renderer.exposeFrame(k, view);
+        if (!s.ok()) throw ToolError(s.detail ? s.detail : "render failed");
+        const DetectionRun run = detector.detect(image);
+        const FramePoses poses = stage.estimate(camera, run.markers);
+        Result& r = results[static_cast<std::size_t>(k - 1)];
+        if (poses.has_target) {
+          r.ok = true;
+          r.sample.error = comparePoses(T_C_T, poses.target.refined.T_C_T).error;
+          r.sample.covariance = poses.target.refined.cov;
+        }
+      }
+    } catch (const std::exception& e) {
+      const std::lock_guard<std::mutex> lock(error_mutex);
+      if (first_error.empty()) first_error = e.what();
+      next = realisations + 1;
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < std::max(1, std::min(jobs, realisations)); ++j) threads.emplace_back(worker);
+  for (std::thread& t : threads) t.join();
+  if (!first_error.empty()) throw ToolError("Monte Carlo of frame " + std::to_string(frame) + ": " + first_error);
+  for (const Result& r : results) {
+    if (!r.ok) continue;
+    ++out.estimated;
+    out.samples.push_back(r.sample);
+  }
+  out.consistency = summarizeConsistency(out.samples);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace fidpose::tools

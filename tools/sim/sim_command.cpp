@@ -1,0 +1,179 @@
+#include "tools/sim/sim_command.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "scenario/scenario_renderer.hpp"
+#include "tools/common/args.hpp"
+#include "tools/common/tool_error.hpp"
+#include "tools/sim/scene_output.hpp"
+
+namespace fidpose::tools {
+namespace {
+
+constexpr const char* kUsage =
+    R"(usage: fidpose sim SCENE --out DIR [--frames N] [--jobs N] [--quiet]
+
+Renders every frame of a scene file (src/scenario/scene_format.md) and writes into DIR:
+  frame_000000.png ...  the frames (8-bit grey, area-sampled, deterministic by the scene's seed)
+  truth.jsonl           the truth: a header line, then per frame its utime, T_C_T of every target, its
+                        motion, and the exact corners of the markers drawn (tools/common/truth_file.hpp)
+  camera.yaml           the calibration the pipeline is given (the scene's calibration error applied)
+  <target>.map.yaml     each target's marker map (nominal marker poses, before placement error)
+  scene.yaml            a copy of the scene file (fidpose eval re-renders frames from it)
+
+  --out DIR    output folder (created; existing frames in it are overwritten)
+  --frames N   render only the first N frames
+  --jobs N     rendering threads (default: the number of cores)
+  --quiet      no progress bar (it is shown only on a terminal anyway)
+
+Then, for example:
+  fidpose detect DIR --camera DIR/camera.yaml --map DIR/<target>.map.yaml --json > DIR/poses.jsonl
+  fidpose eval --truth DIR/truth.jsonl --poses DIR/poses.jsonl --target <target> --out REPORT
+)";
+
+void writeFile(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  if (!out) throw ToolError(path.string() + ": cannot write");
+}
+
+class ProgressBar {
+ public:
+  explicit ProgressBar(int total, bool enabled) : total_(total), enabled_(enabled && isatty(2) != 0) {}
+  void show(int done) {
+    if (!enabled_) return;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const int width = 30;
+    const int filled = total_ > 0 ? width * done / total_ : width;
+    const double fps = s > 0 ? done / s : 0.0;
+    const double eta = fps > 0 ? (total_ - done) / fps : 0.0;
+    std::fprintf(stderr, "\r[%-*.*s] %d/%d frames  %.1f fps  %.0f s left ", width, filled,
+                 "##############################", done, total_, fps, eta);
+    std::fflush(stderr);
+  }
+  void finish() {
+    if (enabled_) std::fputs("\n", stderr);
+  }
+
+ private:
+  int total_;
+  bool enabled_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+int run(const std::vector<std::string>& args) {
+  const ParsedArgs parsed(args, {{"out", true}, {"frames", true}, {"jobs", true}, {"quiet", false}, {"help", false}});
+  if (parsed.has("help")) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (parsed.positional().size() != 1) throw UsageError("give exactly one scene file");
+  if (!parsed.value("out")) throw UsageError("--out DIR is required");
+  const std::string scene_path = parsed.positional()[0];
+  std::string scene_text;
+  const scenario::SceneSpec spec = loadScene(scene_path, &scene_text);
+  int frames = spec.frames;
+  if (auto n = parsed.positiveInt("frames")) frames = std::min(frames, *n);
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (auto n = parsed.positiveInt("jobs")) jobs = *n;
+  jobs = std::min(jobs, std::max(1, frames));
+
+  const std::filesystem::path out_dir = *parsed.value("out");
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw ToolError(out_dir.string() + ": cannot create the folder: " + ec.message());
+
+  TruthHeader header;
+  header.scene = "scene.yaml";
+  header.scene_name = spec.name;
+  header.seed = spec.seed;
+  header.frames = frames;
+  header.width = spec.camera.camera.width;
+  header.height = spec.camera.camera.height;
+  header.camera = "camera.yaml";
+  writeFile(out_dir / "scene.yaml", scene_text);
+  writeFile(out_dir / "camera.yaml", cameraFileText(spec.camera.pipeline_camera));
+  for (const scenario::TargetSpec& t : spec.targets) {
+    header.targets.push_back({t.name, t.name + ".map.yaml"});
+    writeFile(out_dir / (t.name + ".map.yaml"), targetMapText(t));
+  }
+
+  std::vector<std::string> lines(static_cast<std::size_t>(frames));
+  std::atomic<int> next{0};
+  std::atomic<int> done{0};
+  std::mutex error_mutex;
+  std::string first_error;
+  auto worker = [&]() {
+    scenario::ScenarioRenderer renderer;
+    Status s = renderer.init(spec);
+    cv::Mat image(spec.camera.camera.height, spec.camera.camera.width, CV_8UC1);
+    const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, 1};
+    for (int k = next++; k < frames && s.ok(); k = next++) {
+      s = renderer.renderFrame(k);
+      const ImageViewMut view{image.data, image.cols, image.rows, static_cast<std::ptrdiff_t>(image.step[0])};
+      if (s.ok()) s = renderer.exposeFrame(0, view);
+      if (!s.ok()) break;
+      const std::string name = frameFileName(k);
+      if (!cv::imwrite((out_dir / name).string(), image, png)) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (first_error.empty()) first_error = (out_dir / name).string() + ": cannot write the image";
+        next = frames;
+        return;
+      }
+      const TruthFrame truth = truthFrame(spec, renderer.truth(), renderer.markerTruth().data(),
+                                          static_cast<int>(renderer.markerTruth().size()), name);
+      lines[static_cast<std::size_t>(k)] = truthFrameLine(truth);
+      ++done;
+    }
+    if (!s.ok()) {
+      const std::lock_guard<std::mutex> lock(error_mutex);
+      if (first_error.empty()) first_error = std::string("rendering failed: ") + (s.detail ? s.detail : "error");
+      next = frames;
+    }
+  };
+  ProgressBar bar(frames, !parsed.has("quiet"));
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::thread> threads;
+  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
+  while (done < frames) {
+    {
+      const std::lock_guard<std::mutex> lock(error_mutex);
+      if (!first_error.empty()) break;
+    }
+    bar.show(done);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  for (std::thread& t : threads) t.join();
+  bar.show(done);
+  bar.finish();
+  if (!first_error.empty()) throw ToolError(first_error);
+
+  std::string truth = truthHeaderLine(header) + "\n";
+  for (const std::string& l : lines) truth += l + "\n";
+  writeFile(out_dir / "truth.jsonl", truth);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("fidpose sim: %d frames of %dx%d from '%s' in %.1f s (%.1f fps) -> %s\n", frames, header.width,
+              header.height, spec.name.c_str(), s, frames / std::max(s, 1e-9), out_dir.string().c_str());
+  return 0;
+}
+
+}  // namespace
+
+const Subcommand& simSubcommand() {
+  static const Subcommand command{"sim", "render a scene file's frames with exact ground truth", kUsage, run};
+  return command;
+}
+
+}  // namespace fidpose::tools
