@@ -13,12 +13,14 @@
 #include "tools/common/tool_error.hpp"
 #include "tools/demo/demo_command.hpp"
 #include "tools/detect/detect_command.hpp"
+#include "tools/eval/eval_command.hpp"
+#include "tools/sim/sim_command.hpp"
 
 namespace fidpose::tools {
 namespace {
 
 std::vector<const Subcommand*> subcommands() {
-  return {&detectSubcommand(), &benchSubcommand(), &demoSubcommand()};
+  return {&detectSubcommand(), &simSubcommand(), &evalSubcommand(), &benchSubcommand(), &demoSubcommand()};
 }
 
 void printUsage(std::FILE* out) {

@@ -1,0 +1,173 @@
+#include "tools/eval/eval_command.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include "tools/common/args.hpp"
+#include "tools/common/map_file.hpp"
+#include "tools/common/tool_error.hpp"
+#include "tools/eval/eval_frames.hpp"
+#include "tools/eval/eval_report.hpp"
+#include "tools/eval/monte_carlo.hpp"
+#include "tools/eval/pose_log.hpp"
+#include "tools/sim/scene_output.hpp"
+
+namespace fidpose::tools {
+namespace {
+
+constexpr const char* kUsage =
+    R"(usage: fidpose eval --truth TRUTH --poses POSES --out DIR [--target NAME]
+                   [--monte-carlo N] [--mc-frames K | --mc-frame I[,J...]] [--jobs N]
+
+Compares the pipeline's poses of a rendered sequence with its ground truth and writes a metrology report
+(DIR/report.md with plots in DIR/plots/*.svg, and CSV tables): errors per axis (position mm, Z-Y-X
+rotation deg, total angle), the pipeline's propagated uncertainty, NEES and 95 % coverage, ISO 9283 pose
+accuracy and repeatability where poses repeat, the run-to-run repeatability, the influencing parameters
+of each frame and their correlation table, and a Monte Carlo of chosen frames.
+
+  --truth TRUTH     truth.jsonl written by 'fidpose sim' (the scene, calibration and maps next to it)
+  --poses POSES     the pipeline's output: the JSON lines of
+                    'fidpose detect FRAMES --camera camera.yaml --map <target>.map.yaml --json'
+  --out DIR         the report's folder (created)
+  --target NAME     the target the poses are of (default: the scene's only target)
+  --monte-carlo N   noise realisations per Monte Carlo frame, each rendered and run through the
+                    detector and the pose (default 200; 0: no Monte Carlo)
+  --mc-frames K     how many frames, spread evenly over the sequence (default 3)
+  --mc-frame LIST   exactly these frames (comma-separated frame numbers)
+  --jobs N          threads of the Monte Carlo (default: the number of cores)
+)";
+
+std::vector<int> parseFrameList(const std::string& text, int frames) {
+  std::vector<int> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find(',', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string item = text.substr(start, end - start);
+    std::size_t used = 0;
+    int v = -1;
+    try {
+      v = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || item.empty() || v < 0 || v >= frames) {
+      throw UsageError("--mc-frame: '" + item + "' is not a frame number of the sequence (0.." +
+                       std::to_string(frames - 1) + ")");
+    }
+    out.push_back(v);
+    start = end + 1;
+  }
+  return out;
+}
+
+std::vector<int> spreadFrames(int count, int frames) {
+  std::vector<int> out;
+  if (count <= 0 || frames <= 0) return out;
+  if (count >= frames) count = frames;
+  for (int i = 0; i < count; ++i) {
+    const int f = count == 1 ? frames / 2 : static_cast<int>(static_cast<long long>(i) * (frames - 1) / (count - 1));
+    if (out.empty() || out.back() != f) out.push_back(f);
+  }
+  return out;
+}
+
+int run(const std::vector<std::string>& args) {
+  const ParsedArgs parsed(args, {{"truth", true},
+                                 {"poses", true},
+                                 {"out", true},
+                                 {"target", true},
+                                 {"monte-carlo", true},
+                                 {"mc-frames", true},
+                                 {"mc-frame", true},
+                                 {"jobs", true},
+                                 {"help", false}});
+  if (parsed.has("help")) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (!parsed.positional().empty()) throw UsageError("unexpected argument '" + parsed.positional()[0] + "'");
+  for (const char* required : {"truth", "poses", "out"}) {
+    if (!parsed.value(required)) throw UsageError(std::string("--") + required + " is required");
+  }
+  int realisations = 200;
+  if (auto v = parsed.value("monte-carlo")) {
+    try {
+      std::size_t used = 0;
+      realisations = std::stoi(*v, &used);
+      if (used != v->size() || realisations < 0) throw std::invalid_argument("n");
+    } catch (const std::exception&) {
+      throw UsageError("--monte-carlo: '" + *v + "' is not a count >= 0");
+    }
+  }
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (auto n = parsed.positiveInt("jobs")) jobs = *n;
+
+  const std::string truth_path = *parsed.value("truth");
+  const std::string poses_path = *parsed.value("poses");
+  const TruthFile truth = TruthFile::load(truth_path);
+  std::string target_name;
+  if (auto t = parsed.value("target")) {
+    target_name = *t;
+  } else if (truth.header.targets.size() == 1) {
+    target_name = truth.header.targets[0].name;
+  } else {
+    std::string names;
+    for (const TruthTargetFiles& t : truth.header.targets) names += (names.empty() ? "" : ", ") + t.name;
+    throw UsageError("the scene has several targets (" + names + "): choose one with --target");
+  }
+  const int target = truth.targetIndex(target_name);
+  if (target < 0) throw ToolError(truth_path + ": the scene has no target '" + target_name + "'");
+  const std::filesystem::path folder = truth.folder.empty() ? "." : truth.folder;
+  const std::string map_path = (folder / truth.header.targets[static_cast<std::size_t>(target)].map).string();
+  const std::string camera_path = (folder / truth.header.camera).string();
+  MarkerMap map;
+  loadMarkerMapFile(map_path, &map);
+
+  const std::vector<LoggedFrame> log = readDetectLog(poses_path);
+  EvalReportInput input;
+  input.scene_name = truth.header.scene_name;
+  input.target_name = target_name;
+  input.truth_path = truth_path;
+  input.log_path = poses_path;
+  input.frames = evaluateFrames(truth, target, map, log, poses_path);
+  input.summary = summarise(input.frames);
+  input.repeatability = repeatability(input.frames);
+
+  if (realisations > 0) {
+    const std::string scene_path = (folder / truth.header.scene).string();
+    const scenario::SceneSpec spec = loadScene(scene_path);
+    if (spec.name != truth.header.scene_name || spec.camera.camera.width != truth.header.width ||
+        spec.camera.camera.height != truth.header.height || spec.frames < truth.header.frames ||
+        spec.seed != truth.header.seed) {
+      throw ToolError(scene_path + ": the scene does not match the truth file (name, size, seed or frames differ)");
+    }
+    std::vector<int> mc_frames;
+    if (auto list = parsed.value("mc-frame")) {
+      mc_frames = parseFrameList(*list, truth.header.frames);
+    } else {
+      int count = 3;
+      if (auto k = parsed.positiveInt("mc-frames")) count = *k;
+      mc_frames = spreadFrames(count, truth.header.frames);
+    }
+    for (int f : mc_frames) {
+      std::fprintf(stderr, "fidpose eval: Monte Carlo of frame %d: %d realisations...\n", f, realisations);
+      input.monte_carlo.push_back(monteCarloFrame(spec, target, camera_path, map_path, f, realisations, jobs));
+    }
+  }
+  const std::string report = writeEvalReport(input, *parsed.value("out"));
+  std::fputs(evalSummaryText(input, report).c_str(), stdout);
+  return 0;
+}
+
+}  // namespace
+
+const Subcommand& evalSubcommand() {
+  static const Subcommand command{"eval", "metrology report of a pipeline's poses against a rendered truth", kUsage,
+                                  run};
+  return command;
+}
+
+}  // namespace fidpose::tools

@@ -1,0 +1,10 @@
+#pragma once
+
+#include "tools/common/subcommand.hpp"
+
+namespace fidpose::tools {
+
+/// `fidpose eval`: the metrology report of a pipeline's poses of a rendered sequence against its truth.
+const Subcommand& evalSubcommand();
+
+}  // namespace fidpose::tools
