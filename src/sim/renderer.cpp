@@ -6,7 +6,6 @@
 
 #include "sim/background_fill.hpp"
 #include "sim/dot_marker.hpp"
-#include "sim/rng.hpp"
 #include "sim/supersample.hpp"
 
 namespace fidpose::sim {
@@ -154,13 +153,24 @@ Status Renderer::init(const RendererLimits& limits) {
   if (limits.max_supersample < 1 || limits.max_supersample > kMaxSupersample) {
     return Status::failure(StatusCode::kInvalidArgument, "renderer max_supersample must be in 1..8");
   }
+  if (limits.max_exposure_subframes < 1) {
+    return Status::failure(StatusCode::kInvalidArgument,
+                           "renderer max_exposure_subframes must be at least 1");
+  }
   limits_ = limits;
   const auto k = static_cast<std::size_t>(limits.max_supersample);
   const auto pixels =
       static_cast<std::size_t>(limits.max_width) * static_cast<std::size_t>(limits.max_height);
   raster_.init(limits.max_width * limits.max_supersample, limits.max_height * limits.max_supersample);
   const std::pair<FixedVector<float>*, std::size_t> buffers[] = {
-      {&clean_, pixels}, {&blurred_, pixels}, {&tmp_, pixels * k}, {&fine_, k > 1 ? pixels * k * k : 0}};
+      {&clean_, pixels},
+      {&blurred_, pixels},
+      {&tmp_, pixels * k},
+      {&fine_, k > 1 ? pixels * k * k : 0},
+      {&accum_, limits.max_exposure_subframes > 1 ? pixels * k * k : 0},
+      {&noise_row_, static_cast<std::size_t>(limits.max_width)},
+      {&signal_row_, static_cast<std::size_t>(limits.max_width)},
+      {&col_rho2_, static_cast<std::size_t>(limits.max_width)}};
   for (const auto& [buf, size] : buffers) {
     buf->allocate(size);
     buf->resizeUninitialized(size);
@@ -319,7 +329,7 @@ void Renderer::drawPolygon(const Scene& scene, const PolygonItem& poly, const Pi
   ++stats_.polygons_drawn;
 }
 
-Status Renderer::renderClean(const Scene& scene, const PinholeRadtan& camera, const RenderParams& params) {
+Status Renderer::checkRender(const PinholeRadtan& camera, const RenderParams& params) const {
   if (!initialized_) return Status::failure(StatusCode::kInvalidArgument, "renderer not initialised");
   if (camera.width <= 0 || camera.height <= 0) {
     return Status::failure(StatusCode::kInvalidArgument, "camera image size must be positive");
@@ -336,20 +346,29 @@ Status Renderer::renderClean(const Scene& scene, const PinholeRadtan& camera, co
   if (params.supersample > limits_.max_supersample) {
     return Status::failure(StatusCode::kCapacityExceeded, "render supersample above the renderer limits");
   }
-  const int k = params.supersample;
+  return Status::success();
+}
+
+void Renderer::beginClean(const PinholeRadtan& camera, int k) {
   width_ = camera.width;
   height_ = camera.height;
   supersample_ = k;
+  camera_ = camera;
   ++clean_version_;
   stats_ = RenderStats{};
   truth_.clear();
+  target_ = k == 1 ? clean_.data() : fine_.data();
+  target_stride_ = k == 1 ? cleanStride() : fineStride();
+}
+
+void Renderer::drawScene(const Scene& scene, const PinholeRadtan& camera, const RenderParams& params,
+                         bool with_truth) {
+  const int k = supersample_;
   // Supersampled: everything is drawn with the camera of the k-times grid, edge pieces of the same length
   // in image pixels; the ground truth stays in the image's pixels.
   const PinholeRadtan draw_camera = k == 1 ? camera : supersampledCamera(camera, k);
   RenderParams draw_params = params;
   draw_params.max_segment_px = params.max_segment_px * k;
-  target_ = k == 1 ? clean_.data() : fine_.data();
-  target_stride_ = k == 1 ? cleanStride() : fineStride();
   raster_.setSize(draw_camera.width, draw_camera.height);
   fillBackground(scene.background, width_, height_, k, target_, target_stride_, lattice_.data());
   const double r2_max = validRadius2(camera);
@@ -358,62 +377,68 @@ Status Renderer::renderClean(const Scene& scene, const PinholeRadtan& camera, co
   }
   for (std::size_t i = 0; i < scene.markers.size(); ++i) {
     drawMarker(scene.markers[i], draw_camera, draw_params, r2_max);
-    if (!truth_.push(markerTruth(scene.markers[i], static_cast<int>(i), camera))) ++stats_.truth_dropped;
+    if (with_truth && !truth_.push(markerTruth(scene.markers[i], static_cast<int>(i), camera))) {
+      ++stats_.truth_dropped;
+    }
   }
   for (const PolygonItem& poly : scene.polygons) {
     if (poly.above_markers) drawPolygon(scene, poly, draw_camera, draw_params, r2_max);
   }
+}
+
+Status Renderer::renderClean(const Scene& scene, const PinholeRadtan& camera, const RenderParams& params) {
+  const Status s = checkRender(camera, params);
+  if (!s.ok()) return s;
+  beginClean(camera, params.supersample);
+  drawScene(scene, camera, params, true);
+  const int k = supersample_;
   if (k > 1) boxDownsample(fine_.data(), width_, height_, k, fineStride(), clean_.data(), cleanStride());
   return Status::success();
 }
 
-Status Renderer::applySensor(const SensorParams& sensor, std::uint64_t seed, ImageViewMut out) {
-  if (!initialized_ || width_ == 0)
-    return Status::failure(StatusCode::kInvalidArgument, "nothing rendered yet");
-  if (!out.valid() || out.width != width_ || out.height != height_) {
-    return Status::failure(StatusCode::kInvalidArgument, "output image size differs from the rendered frame");
+Status Renderer::renderCleanExposure(const Scene* sub_scenes, int count, const PinholeRadtan& camera,
+                                     const RenderParams& params, int truth_index) {
+  if (!initialized_) return Status::failure(StatusCode::kInvalidArgument, "renderer not initialised");
+  if (sub_scenes == nullptr) {
+    return Status::failure(StatusCode::kInvalidArgument, "exposure sub_scenes must not be null");
   }
-  if (!std::isfinite(sensor.black_level) || !std::isfinite(sensor.white_level) ||
-      !(sensor.blur_sigma_px >= 0.0) || !(sensor.noise_sigma >= 0.0) ||
-      !std::isfinite(sensor.blur_sigma_px) || !std::isfinite(sensor.noise_sigma)) {
-    return Status::failure(StatusCode::kInvalidArgument, "sensor parameters must be finite and non-negative");
+  if (count < 1) {
+    return Status::failure(StatusCode::kInvalidArgument, "exposure sub-exposure count must be at least 1");
   }
-  const int stride = cleanStride();
-  const float* src = clean_.data();
-  if (sensor.blur_sigma_px > 0.0) {
-    if (blurred_version_ != clean_version_ || blurred_sigma_ != sensor.blur_sigma_px) {
-      if (supersample_ == 1) {
-        double taps[2 * kMaxBlurRadius + 1];
-        const int r = gaussianKernel(sensor.blur_sigma_px, taps);
-        separableBlur(clean_.data(), width_, height_, stride, taps, r, tmp_.data(), blurred_.data());
+  if (count > limits_.max_exposure_subframes) {
+    return Status::failure(StatusCode::kCapacityExceeded,
+                           "exposure sub-exposure count above RendererLimits::max_exposure_subframes");
+  }
+  if (truth_index < 0 || truth_index >= count) {
+    return Status::failure(StatusCode::kInvalidArgument, "exposure truth_index outside 0..count-1");
+  }
+  if (count == 1) return renderClean(sub_scenes[0], camera, params);
+  const Status s = checkRender(camera, params);
+  if (!s.ok()) return s;
+  beginClean(camera, params.supersample);
+  const int k = supersample_;
+  const int wk = width_ * k;
+  const int hk = height_ * k;
+  // The counters add up over the sub-exposures; truth (and truth_dropped) comes from one of them only.
+  for (int i = 0; i < count; ++i) {
+    drawScene(sub_scenes[i], camera, params, i == truth_index);
+    for (int y = 0; y < hk; ++y) {
+      const float* src = target_ + static_cast<std::ptrdiff_t>(y) * target_stride_;
+      float* acc = accum_.data() + static_cast<std::ptrdiff_t>(y) * target_stride_;
+      if (i == 0) {
+        std::copy(src, src + wk, acc);
       } else {
-        double taps[kMaxSupersampledTaps];
-        int r = 0;
-        const int n = supersampledKernel(sensor.blur_sigma_px, supersample_, taps, &r);
-        supersampledBlur(fine_.data(), width_, height_, supersample_, fineStride(), taps, n, r, tmp_.data(),
-                         stride, blurred_.data(), stride);
+        for (int x = 0; x < wk; ++x) acc[x] += src[x];
       }
-      blurred_version_ = clean_version_;
-      ++blur_count_;
-      blurred_sigma_ = sensor.blur_sigma_px;
-    }
-    src = blurred_.data();
-  }
-  const auto offset = static_cast<float>(sensor.black_level + 0.5);  // + 0.5: round to nearest below
-  const auto gain = static_cast<float>(sensor.white_level - sensor.black_level);
-  Rng rng(seed);
-  const bool noisy = sensor.noise_sigma > 0.0;
-  const auto sigma = static_cast<float>(sensor.noise_sigma);
-  for (int y = 0; y < height_; ++y) {
-    const float* in = src + static_cast<std::ptrdiff_t>(y) * stride;
-    std::uint8_t* o = out.row(y);
-    for (int x = 0; x < width_; ++x) {
-      float g = offset + gain * in[x];
-      if (noisy) g += sigma * static_cast<float>(rng.gaussian());
-      g = std::clamp(g, 0.0f, 255.0f);
-      o[x] = static_cast<std::uint8_t>(g);  // truncation of g + 0.5: rounding to nearest
     }
   }
+  const float inv = 1.0f / static_cast<float>(count);
+  for (int y = 0; y < hk; ++y) {
+    const float* acc = accum_.data() + static_cast<std::ptrdiff_t>(y) * target_stride_;
+    float* dst = target_ + static_cast<std::ptrdiff_t>(y) * target_stride_;
+    for (int x = 0; x < wk; ++x) dst[x] = acc[x] * inv;
+  }
+  if (k > 1) boxDownsample(fine_.data(), width_, height_, k, fineStride(), clean_.data(), cleanStride());
   return Status::success();
 }
 

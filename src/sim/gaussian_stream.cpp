@@ -1,0 +1,126 @@
+#include "sim/gaussian_stream.hpp"
+
+#include <cmath>
+
+#include "sim/rng.hpp"
+
+namespace fidpose::sim {
+
+namespace {
+
+inline std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+
+/// The ziggurat of Rng::gaussian (rng.cpp), built by the same formulas so that its tables hold the same
+/// doubles: layer i (1..127) is the box [0, x[i]] x [f(x[i]), f(x[i+1])], layer 0 the base box plus the
+/// tail beyond R, each of area kLayerArea, for f(x) = exp(-x^2 / 2).
+struct ZigguratTables {
+  static constexpr int kLayers = 128;
+  static constexpr double kR = 3.442619855899;
+  static constexpr double kLayerArea = 9.91256303526217e-3;
+  double x[kLayers + 1];
+  double f[kLayers + 1];
+
+  ZigguratTables() {
+    x[0] = kLayerArea / std::exp(-0.5 * kR * kR);
+    x[1] = kR;
+    for (int i = 1; i < kLayers - 1; ++i) {
+      const double fi = std::exp(-0.5 * x[i] * x[i]);
+      x[i + 1] = std::sqrt(-2.0 * std::log(fi + kLayerArea / x[i]));
+    }
+    x[kLayers] = 0.0;
+    for (int i = 0; i <= kLayers; ++i) f[i] = std::exp(-0.5 * x[i] * x[i]);
+  }
+};
+
+const ZigguratTables& tables() {
+  static const ZigguratTables z;
+  return z;
+}
+
+/// Layer and signed uniform in (-1, 1) of one 64-bit draw, as Rng::gaussian splits it.
+inline int layerOf(std::uint64_t bits) { return static_cast<int>(bits & (ZigguratTables::kLayers - 1)); }
+inline double signedUniform(std::uint64_t bits) {
+  return static_cast<double>(static_cast<std::int64_t>(bits >> 11) - (std::int64_t{1} << 52)) * 0x1.0p-52;
+}
+
+}  // namespace
+
+GaussianStream::GaussianStream(std::uint64_t seed) {
+  std::uint64_t sm = seed;
+  for (std::uint64_t& s : s_) s = splitMix64(sm);
+}
+
+inline std::uint64_t GaussianStream::bits() {
+  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+  const std::uint64_t t = s_[1] << 17;
+  s_[2] ^= s_[0];
+  s_[3] ^= s_[1];
+  s_[1] ^= s_[2];
+  s_[0] ^= s_[3];
+  s_[2] ^= t;
+  s_[3] = rotl(s_[3], 45);
+  return result;
+}
+
+double GaussianStream::uniform() { return static_cast<double>(bits() >> 11) * 0x1.0p-53; }
+
+double GaussianStream::slowPath(std::uint64_t b) {
+  // Rng::gaussian's loop from the point where the first draw `b` missed its layer's box.
+  const ZigguratTables& z = tables();
+  for (;;) {
+    const int layer = layerOf(b);
+    const double u = signedUniform(b);
+    const double v = u * z.x[layer];
+    if (std::abs(v) < z.x[layer + 1]) return v;
+    if (layer == 0) {
+      double t;
+      double e;
+      do {
+        t = -std::log(1.0 - uniform()) / ZigguratTables::kR;
+        e = -std::log(1.0 - uniform());
+      } while (2.0 * e < t * t);
+      return u < 0.0 ? -(ZigguratTables::kR + t) : ZigguratTables::kR + t;
+    }
+    const double y = z.f[layer] + uniform() * (z.f[layer + 1] - z.f[layer]);
+    if (y < std::exp(-0.5 * v * v)) return v;
+    b = bits();
+  }
+}
+
+double GaussianStream::next() {
+  const ZigguratTables& z = tables();
+  const std::uint64_t b = bits();
+  const int layer = layerOf(b);
+  const double v = signedUniform(b) * z.x[layer];
+  if (std::abs(v) < z.x[layer + 1]) return v;
+  return slowPath(b);
+}
+
+void GaussianStream::fill(float* out, int n) {
+  const ZigguratTables& z = tables();
+  // The state lives in locals through the loop, so that it stays in registers (the members would go
+  // through memory on every draw because of the out-of-line slow path); written back around that path.
+  std::uint64_t s0 = s_[0], s1 = s_[1], s2 = s_[2], s3 = s_[3];
+  for (int i = 0; i < n; ++i) {
+    const std::uint64_t b = rotl(s1 * 5, 7) * 9;
+    const std::uint64_t t = s1 << 17;
+    s2 ^= s0;
+    s3 ^= s1;
+    s1 ^= s2;
+    s0 ^= s3;
+    s2 ^= t;
+    s3 = rotl(s3, 45);
+    const int layer = layerOf(b);
+    const double v = signedUniform(b) * z.x[layer];
+    if (__builtin_expect(std::abs(v) < z.x[layer + 1], 1)) {
+      out[i] = static_cast<float>(v);
+    } else {
+      s_[0] = s0, s_[1] = s1, s_[2] = s2, s_[3] = s3;
+      out[i] = static_cast<float>(slowPath(b));
+      s0 = s_[0], s1 = s_[1], s2 = s_[2], s3 = s_[3];
+    }
+  }
+  s_[0] = s0, s_[1] = s1, s_[2] = s2, s_[3] = s3;
+}
+
+}  // namespace fidpose::sim
