@@ -1,0 +1,124 @@
+#include "tools/eval/eval_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+#include "tools/common/tool_error.hpp"
+#include "tools/eval/report_tables.hpp"
+
+namespace fidpose::tools {
+
+namespace {
+
+void createFolder(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    throw ToolError(dir.string() + ": cannot create the report folder" + (ec ? ": " + ec.message() : ""));
+  }
+}
+
+void writeFile(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) throw ToolError(path.string() + ": cannot write");
+}
+
+// "a" when both ends print the same, else "a to b".
+std::string span(const std::string& lo, const std::string& hi) { return lo == hi ? lo : lo + " to " + hi; }
+
+// The first `count` entries of a row with r, as "1/alpha 0.54, beta -0.50".
+std::string topEntries(const CorrelationRow& row, std::size_t count) {
+  std::string out;
+  std::size_t n = 0;
+  for (const CorrelationEntry& e : row.entries) {
+    if (!e.r || n == count) break;
+    out += (n == 0 ? "" : ", ") + e.label() + " " + formatFixed(*e.r, 2);
+    ++n;
+  }
+  return n == 0 ? "n/a" : out;
+}
+
+}  // namespace
+
+std::string writeEvalReport(const EvalReportInput& in, const std::filesystem::path& dir) {
+  createFolder(dir);
+  createFolder(dir / "plots");
+  const std::vector<ReportPlot> plots = evalPlots(in);
+  for (const ReportPlot& p : plots) writeFile(dir / "plots" / p.file, p.svg);
+  writeFile(dir / "frames.csv", framesCsv(in.frames));
+  writeFile(dir / "monte_carlo.csv", monteCarloCsv(in.monte_carlo));
+  const std::optional<std::vector<CorrelationRow>> rows = influenceCorrelations(in.frames);
+  writeFile(dir / "correlations.csv", correlationsCsv(rows ? *rows : std::vector<CorrelationRow>{}));
+  writeFile(dir / "repeatability.csv", repeatabilityCsv(in.repeatability));
+  const std::filesystem::path report = dir / "report.md";
+  writeFile(report, evalReportMarkdown(in, plots));
+  return report.string();
+}
+
+std::string evalSummaryText(const EvalReportInput& in, const std::string& report_path) {
+  const SequenceSummary& s = in.summary;
+  std::ostringstream out;
+  out << "fidpose eval: scene '" << in.scene_name << "', target '" << in.target_name << "'\n";
+  out << "frames " << s.frames << ", with a pose " << s.estimated << "\n";
+  const auto rms = [](const std::optional<AxisStats>& a) {
+    return a ? formatSignificant(a->rms, 3) : std::string("n/a");
+  };
+  out << "RMS position error [mm]:  x " << rms(s.position_mm[0]) << "  y " << rms(s.position_mm[1]) << "  z "
+      << rms(s.position_mm[2]) << "\n";
+  out << "RMS rotation error [deg]: roll " << rms(s.rotation_deg[0]) << "  pitch " << rms(s.rotation_deg[1])
+      << "  yaw " << rms(s.rotation_deg[2]) << "  (total angle " << rms(s.rotation_angle_deg) << ")\n";
+  if (s.consistency && s.consistency->nees_count > 0 && std::isfinite(s.consistency->mean_nees)) {
+    out << "sequence: mean NEES " << formatFixed(s.consistency->mean_nees, 2)
+        << " (6 when honest), inside 95 % "
+        << "ellipsoid " << formatFixed(100.0 * s.consistency->fraction_inside_95, 1) << " %\n";
+  } else {
+    out << "sequence: no NEES (fewer than two estimates with a usable covariance)\n";
+  }
+  double cov_lo = INFINITY, cov_hi = -INFINITY, nees_lo = INFINITY, nees_hi = -INFINITY;
+  double ratio_lo = INFINITY, ratio_hi = -INFINITY;
+  int mc_frames = 0;
+  for (const MonteCarloFrame& m : in.monte_carlo) {
+    if (!m.consistency || m.consistency->nees_count == 0 || !std::isfinite(m.consistency->mean_nees))
+      continue;
+    const ConsistencySummary& c = *m.consistency;
+    ++mc_frames;
+    cov_lo = std::min(cov_lo, c.fraction_inside_95);
+    cov_hi = std::max(cov_hi, c.fraction_inside_95);
+    nees_lo = std::min(nees_lo, c.mean_nees);
+    nees_hi = std::max(nees_hi, c.mean_nees);
+    for (int a = 0; a < 6; ++a) {
+      if (!std::isfinite(c.std_over_mean_sigma[a]) || !(c.mean_sigma[a] > 0.0)) continue;
+      ratio_lo = std::min(ratio_lo, c.std_over_mean_sigma[a]);
+      ratio_hi = std::max(ratio_hi, c.std_over_mean_sigma[a]);
+    }
+  }
+  if (in.monte_carlo.empty()) {
+    out << "Monte Carlo: not run\n";
+  } else if (mc_frames == 0) {
+    out << "Monte Carlo: " << in.monte_carlo.size() << " frame(s), no usable statistics\n";
+  } else {
+    out << "Monte Carlo: " << mc_frames << " frame(s), inside 95 % ellipsoid "
+        << span(formatFixed(100.0 * cov_lo, 1), formatFixed(100.0 * cov_hi, 1)) << " %, mean NEES "
+        << span(formatFixed(nees_lo, 2), formatFixed(nees_hi, 2));
+    if (ratio_lo <= ratio_hi)
+      out << ", std/sigma " << span(formatFixed(ratio_lo, 2), formatFixed(ratio_hi, 2));
+    out << "\n";
+  }
+  const std::optional<std::vector<CorrelationRow>> rows = influenceCorrelations(in.frames);
+  if (rows) {
+    for (const CorrelationRow& row : *rows) {
+      if (row.quantity == "RE" || row.quantity == "PE") {
+        out << "strongest influences on " << row.quantity << ": " << topEntries(row, 3) << "\n";
+      }
+    }
+  }
+  out << "report: " << report_path << "\n";
+  return out.str();
+}
+
+}  // namespace fidpose::tools
