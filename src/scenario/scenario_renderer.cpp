@@ -11,7 +11,7 @@ Status ScenarioRenderer::init(const SceneSpec& spec) {
   limits.max_width = spec.camera.camera.width;
   limits.max_height = spec.camera.camera.height;
   limits.max_supersample = spec.camera.supersample;
-  limits.max_sub_exposures = spec.camera.motion_samples;
+  limits.max_exposure_subframes = spec.camera.motion_samples;
   std::size_t markers = 0;
   for (const TargetSpec& t : spec.targets) markers += t.markers.size();
   limits.max_markers = static_cast<int>(std::max<std::size_t>(markers, 1));

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iterator>
 
+#include "dots/dot_layout.hpp"
 #include "scenario/scene_reader.hpp"
 #include "scenario/scene_targets.hpp"
 
@@ -182,7 +183,7 @@ bool readMarkerList(SceneReader& r, const YamlNode& node, const std::string& pat
 bool readPoseList(SceneReader& r, const YamlNode& node, const std::string& path, std::vector<Pose>* poses) {
   if (node.kind != YamlNode::Kind::kSequence || node.items.empty()) return r.fail(node, path, "must be a list of poses");
   for (std::size_t i = 0; i < node.items.size(); ++i) {
-    Pose T;
+    Pose T = Pose::Identity();
     if (!r.pose(node.items[i], indexPath(path, i), &T)) return false;
     poses->push_back(T);
   }
@@ -198,6 +199,10 @@ bool readTrajectory(SceneReader& r, const YamlNode& node, const std::string& pat
   if (node.kind != YamlNode::Kind::kMapping) return r.fail(node, path, "must be a mapping");
   std::string kind;
   if (!r.text(node, path, "kind", &kind, true)) return false;
+  if (kind != "static" && kind != "poses" && kind != "stewart_table" && kind != "iso9283" && kind != "rotation_slide") {
+    return r.fail(*node.find("kind"), joinPath(path, "kind"),
+                  "must be static, poses, rotation_slide, stewart_table or iso9283 (got '" + kind + "')");
+  }
   std::vector<const char*> allowed = {"kind", "runs", "run_gap_s"};
   if (kind == "static") allowed.insert(allowed.end(), {"pose", "frames"});
   if (kind == "poses") allowed.insert(allowed.end(), {"poses", "frames_per_pose"});
@@ -245,8 +250,9 @@ bool readTrajectory(SceneReader& r, const YamlNode& node, const std::string& pat
       r.vector3(node, path, "orientation_rpy_deg", &rpy, false);
       if (r.failed()) return false;
       if (!(size.minCoeff() > 0.0)) return r.fail(*node.find("size_m"), joinPath(path, "size_m"), "must be positive");
-      auto rot = [](const Eigen::Vector3d& a) {
-        return sim::poseFromXyzMmAlphaBetaGammaDeg(0, 0, 0, a.x(), a.y(), a.z()).linear();
+      auto rot = [](const Eigen::Vector3d& a) -> Eigen::Matrix3d {
+        const Pose T = sim::poseFromXyzMmAlphaBetaGammaDeg(0, 0, 0, a.x(), a.y(), a.z());
+        return T.linear();
       };
       poses = sim::iso9283Poses(centre, size, rot(box_rpy), rot(rpy));
     }
@@ -297,6 +303,10 @@ bool readTargets(SceneReader& r, const YamlNode& targets, SceneSpec* spec) {
     if (r.failed()) return false;
     for (const TargetSpec& other : spec->targets) {
       if (other.name == t.name) return r.fail(*node.find("name"), joinPath(p, "name"), "target '" + t.name + "' named twice");
+    }
+    if (kind != "board" && kind != "box" && kind != "stewart_top" && kind != "markers") {
+      return r.fail(*node.find("kind"), joinPath(p, "kind"),
+                    "must be board, box, stewart_top or markers (got '" + kind + "')");
     }
     const char* const kCommon[] = {"name", "kind", "marker_reflectance", "placement_error", "trajectory"};
     std::vector<const char*> allowed(std::begin(kCommon), std::end(kCommon));

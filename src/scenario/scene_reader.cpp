@@ -1,5 +1,6 @@
 #include "scenario/scene_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -11,7 +12,12 @@ namespace {
 constexpr double kDegToRad = M_PI / 180.0;
 
 std::string shown(const YamlNode& node) {
-  if (node.kind == YamlNode::Kind::kScalar) return "'" + node.text.substr(0, 40) + "'";
+  if (node.kind == YamlNode::Kind::kScalar) {
+    std::string s(1, '\'');
+    s.append(node.text, 0, std::min<std::size_t>(node.text.size(), 40));
+    s.push_back('\'');
+    return s;
+  }
   if (node.kind == YamlNode::Kind::kMapping) return "a mapping";
   if (node.kind == YamlNode::Kind::kSequence) return "a sequence";
   return "nothing";

@@ -90,7 +90,7 @@ bool addGrid(const GridLayout& g, const Pose& T_T_P, double plate_half_w_m, doub
 }
 
 Pose boxFaceFrame(BoxFace face, const Eigen::Vector3d& size_m, double* half_w_m, double* half_h_m) {
-  Eigen::Vector3d n, up;
+  Eigen::Vector3d n = Eigen::Vector3d::UnitZ(), up = Eigen::Vector3d::UnitY();
   double depth = 0.0;
   switch (face) {
     case BoxFace::kPlusX: n = Eigen::Vector3d::UnitX(); up = Eigen::Vector3d::UnitZ(); depth = size_m.x(); break;

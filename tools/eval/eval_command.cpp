@@ -115,7 +115,7 @@ int run(const std::vector<std::string>& args) {
     target_name = truth.header.targets[0].name;
   } else {
     std::string names;
-    for (const TruthTargetFiles& t : truth.header.targets) names += (names.empty() ? "" : ", ") + t.name;
+    for (const TruthTargetFiles& tf : truth.header.targets) names += (names.empty() ? "" : ", ") + tf.name;
     throw UsageError("the scene has several targets (" + names + "): choose one with --target");
   }
   const int target = truth.targetIndex(target_name);

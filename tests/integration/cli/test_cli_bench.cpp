@@ -41,6 +41,7 @@ camera:
   frame_rate_hz: 10
   exposure_s: 0.004
   motion_samples: 3
+  supersample: 4
   sensor: {black_level: 20, white_level: 230, blur_sigma_px: 0.6, read_noise_dn: 1.5, gain_e_per_dn: 6}
 background: {kind: uniform, reflectance: 0.25}
 targets:

@@ -54,15 +54,16 @@ std::string edited(const std::string& from, const std::string& to) {
 }  // namespace
 
 TEST_CASE("the shipped example scenes read into their targets and trajectories", "[scenario]") {
-  SECTION("the satellite mock-up on the rotation stage") {
-    const SceneSpec s = parseOk(readScene("mockup_rotation.yaml"));
+  SECTION("the satellite mock-up on the rotation stage, with calibration and placement errors") {
+    const SceneSpec s = parseOk(readScene("mockup_errors.yaml"));
     REQUIRE(s.targets.size() == 1);
     const TargetSpec& t = s.targets[0];
     CHECK(t.kind == TargetKind::kBox);
     CHECK(t.markers.size() == 6 + 4 + 4);
     CHECK(t.plates.size() == 6);  // three faces with grids, three plain ones
     CHECK(s.frames == 60);
-    CHECK(s.camera.motion_samples == 5);
+    CHECK(s.camera.motion_samples == 3);
+    CHECK(s.camera.supersample == 4);
     CHECK(s.camera.sensor.gain_e_per_dn == 6.0);
     CHECK(s.camera.pipeline_camera.fx == Approx(1100 * 1.0005));
     CHECK(s.camera.pipeline_camera.cx == Approx(639.5 + 0.3));
@@ -105,6 +106,15 @@ TEST_CASE("the shipped example scenes read into their targets and trajectories",
     // P1 is the cube's centre.
     CHECK((t.trajectory[0].T_B_T.translation() - Eigen::Vector3d(0, 0, 1.2)).norm() < 1e-12);
   }
+  SECTION("the mock-up without errors: the pipeline's camera and map are the true ones") {
+    const SceneSpec s = parseOk(readScene("mockup_rotation.yaml"));
+    const TargetSpec& t = s.targets[0];
+    CHECK(s.camera.pipeline_camera.fx == s.camera.camera.fx);
+    CHECK(s.camera.pipeline_camera.cx == s.camera.camera.cx);
+    for (std::size_t i = 0; i < t.markers.size(); ++i) {
+      CHECK((t.T_T_M_actual[i].matrix() - t.markers[i].T_T_M().matrix()).norm() == 0.0);
+    }
+  }
   SECTION("the board and the single markers") {
     const SceneSpec b = parseOk(readScene("board_poses.yaml"));
     CHECK(b.targets[0].markers.size() == 12);
@@ -139,7 +149,8 @@ TEST_CASE("bad scene files are refused with the line and key at fault", "[scenar
       {edited("frames: 2}", "frames: 2, rate_deg_s: 3}"), "unknown key for a trajectory of kind static", 10},
       {edited("rpy_deg: [180, 0, 0]", "rpy_deg: [180, 0]"), "must hold 3 numbers (got 2)", 10},
       {edited("  fx: 500", "\tfx: 500"), "tab", 5},
-      {edited("targets:\n", "targets: []\n"), "at least one target", 0},
+      {std::string(kMinimal).substr(0, std::string(kMinimal).find("targets:")) + "targets: []\n", "at least one target",
+       6},
       {std::string(kMinimal) + "  - name: board\n    kind: board\n    grid: {rows: 1, cols: 1, side_m: 0.05}\n"
                                "    trajectory: {kind: static, pose: {}}\n",
        "target 'board' named twice", 0},
@@ -185,9 +196,9 @@ TEST_CASE("placement errors are drawn from the seed with the scene's sigmas", "[
     sum2_t += d.translation().squaredNorm();
     sum2_r += logSO3(d.linear()).squaredNorm();
   }
-  // 1200 samples per quantity: the sample sigma is within ~4 % (2 sd) of the truth.
-  CHECK(std::sqrt(sum2_t / (3 * 400)) == Approx(0.001).epsilon(0.05));
-  CHECK(std::sqrt(sum2_r / (3 * 400)) == Approx(0.5 * M_PI / 180).epsilon(0.05));
+  // 1200 samples per quantity: the sample sigma's relative sd is 1 / sqrt(2400) = 2 %; 8 % is 4 sd.
+  CHECK(std::sqrt(sum2_t / (3 * 400)) == Approx(0.001).epsilon(0.08));
+  CHECK(std::sqrt(sum2_r / (3 * 400)) == Approx(0.5 * M_PI / 180).epsilon(0.08));
   // Without a placement error the actual poses are the nominal ones.
   for (std::size_t i = 0; i < c.targets[0].markers.size(); ++i) {
     CHECK((c.targets[0].T_T_M_actual[i].matrix() - c.targets[0].markers[i].T_T_M().matrix()).norm() == 0.0);

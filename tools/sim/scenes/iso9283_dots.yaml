@@ -7,6 +7,7 @@ camera:
   resolution: [1280, 960]
   fx: 1200
   frame_rate_hz: 20
+  supersample: 4
   sensor: {black_level: 20, white_level: 230, blur_sigma_px: 0.7, read_noise_dn: 1.5, gain_e_per_dn: 8}
 background: {kind: uniform, reflectance: 0.4}
 targets:

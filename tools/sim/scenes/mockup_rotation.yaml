@@ -1,6 +1,8 @@
 # A satellite mock-up on the spacecraft paper's bench: a box with marker grids on three faces, turning
-# on a rotation stage carried toward the camera by a linear slide. Motion blur from a 20 ms exposure,
-# photon and read noise, a slightly wrong calibration and markers glued a little off their nominal place.
+# on a rotation stage carried toward the camera by a linear slide; motion blur from an 8 ms exposure,
+# photon and read noise, vignetting, lens distortion, edges rendered 4x supersampled (faithful to the PSF).
+# The pipeline is given the true calibration and map: its errors are its own (mockup_errors.yaml adds
+# a calibration error and marker placement errors).
 fidpose_scene: 1
 name: mockup-rotation
 seed: 11
@@ -9,8 +11,9 @@ camera:
   fx: 1100
   distortion: [-0.04, 0.01, 0, 0, 0]
   frame_rate_hz: 10
-  exposure_s: 0.02
-  motion_samples: 5
+  exposure_s: 0.008
+  motion_samples: 3
+  supersample: 4
   sensor:
     black_level: 20
     white_level: 230
@@ -18,8 +21,7 @@ camera:
     read_noise_dn: 1.5
     gain_e_per_dn: 6
     vignetting: {cos4: true}
-  calibration_error: {fx_rel: 0.0005, fy_rel: 0.0005, cx_px: 0.3, cy_px: -0.2}
-background: {kind: noise, reflectance: 0.2, amplitude: 0.1, cell_px: 64}
+background: {kind: uniform, reflectance: 0.2}
 targets:
   - name: mockup
     kind: box
@@ -29,7 +31,6 @@ targets:
       - {face: +z, grid: {rows: 2, cols: 3, side_m: 0.08, gap_m: 0.035, dictionary: DICT_6X6_250, first_id: 0}}
       - {face: +x, grid: {rows: 2, cols: 2, side_m: 0.08, gap_m: 0.035, dictionary: DICT_6X6_250, first_id: 10}}
       - {face: -x, grid: {rows: 2, cols: 2, side_m: 0.08, gap_m: 0.035, dictionary: DICT_6X6_250, first_id: 20}}
-    placement_error: {sigma_m: 0.0002, sigma_deg: 0.03}
     trajectory:
       kind: rotation_slide
       # T's y up and z toward the camera (C has y down, z forward): rpy (180, 0, 0), 1.6 m away.

@@ -7,6 +7,7 @@ camera:
   resolution: [2208, 1242]
   fx: 1060
   frame_rate_hz: 15
+  supersample: 4
   # Above the base looking down: C's z along -z of the base, 2 m up.
   pose: {t_m: [0, 0, 2.0], rpy_deg: [180, 0, 0]}
   sensor: {black_level: 15, white_level: 235, blur_sigma_px: 0.8, read_noise_dn: 1.0, gain_e_per_dn: 4}
