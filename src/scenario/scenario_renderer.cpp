@@ -20,18 +20,20 @@ Status ScenarioRenderer::init(const SceneSpec& spec) {
 
 Status ScenarioRenderer::renderFrame(int frame) {
   if (spec_ == nullptr) return Status::failure(StatusCode::kInvalidArgument, "renderFrame before init");
-  if (frame < 0 || frame >= spec_->frames) return Status::failure(StatusCode::kInvalidArgument, "frame out of range");
+  if (frame < 0 || frame >= spec_->frames)
+    return Status::failure(StatusCode::kInvalidArgument, "frame out of range");
   buildFrame(*spec_, frame, &scenes_, &truth_);
   sim::RenderParams params;
   params.supersample = spec_->camera.supersample;
-  const Status s = renderer_.renderCleanExposure(scenes_.data(), static_cast<int>(scenes_.size()), spec_->camera.camera,
-                                                 params, frameTimeSubExposure(*spec_));
+  const Status s = renderer_.renderCleanExposure(scenes_.data(), static_cast<int>(scenes_.size()),
+                                                 spec_->camera.camera, params, frameTimeSubExposure(*spec_));
   frame_ = s.ok() ? frame : -1;
   return s;
 }
 
 Status ScenarioRenderer::exposeFrame(int realisation, ImageViewMut out) {
-  if (frame_ < 0) return Status::failure(StatusCode::kInvalidArgument, "exposeFrame without a rendered frame");
+  if (frame_ < 0)
+    return Status::failure(StatusCode::kInvalidArgument, "exposeFrame without a rendered frame");
   return renderer_.applySensor(spec_->camera.sensor, frameNoiseSeed(spec_->seed, frame_, realisation), out);
 }
 

@@ -14,8 +14,8 @@ constexpr double kBig = 1e9;
 
 bool readSensor(SceneReader& r, const YamlNode& node, const std::string& path, sim::SensorParams* s) {
   if (!r.mapping(node, path,
-                 {"black_level", "white_level", "blur_sigma_px", "read_noise_dn", "gain_e_per_dn", "full_well_e",
-                  "vignetting"})) {
+                 {"black_level", "white_level", "blur_sigma_px", "read_noise_dn", "gain_e_per_dn",
+                  "full_well_e", "vignetting"})) {
     return false;
   }
   r.number(node, path, "black_level", &s->black_level, false, 0, 255);
@@ -41,7 +41,8 @@ bool readDistortion(SceneReader& r, const YamlNode& node, const std::string& pat
   double d[8] = {0, 0, 0, 0, 0, 0, 0, 0};
   int n = 0;
   if (!r.numbers(node, path, d, 8, 4, &n)) return false;
-  if (n != 4 && n != 5 && n != 8) return r.fail(node, path, "must hold 4, 5 or 8 coefficients (k1 k2 p1 p2 [k3 [k4 k5 k6]])");
+  if (n != 4 && n != 5 && n != 8)
+    return r.fail(node, path, "must hold 4, 5 or 8 coefficients (k1 k2 p1 p2 [k3 [k4 k5 k6]])");
   for (int i = 0; i < 8; ++i) dist[i] = d[i];
   return true;
 }
@@ -69,8 +70,8 @@ bool readCalibrationError(SceneReader& r, const YamlNode& node, const std::strin
 
 bool readCamera(SceneReader& r, const YamlNode& node, const std::string& path, CameraSpec* c) {
   if (!r.mapping(node, path,
-                 {"resolution", "fx", "fy", "cx", "cy", "distortion", "frame_rate_hz", "exposure_s", "motion_samples",
-                  "supersample", "pose", "sensor", "calibration_error"})) {
+                 {"resolution", "fx", "fy", "cx", "cy", "distortion", "frame_rate_hz", "exposure_s",
+                  "motion_samples", "supersample", "pose", "sensor", "calibration_error"})) {
     return false;
   }
   const YamlNode* res = r.entry(node, path, "resolution", true);
@@ -120,8 +121,9 @@ bool readCamera(SceneReader& r, const YamlNode& node, const std::string& path, C
 }
 
 bool readBackground(SceneReader& r, const YamlNode& node, const std::string& path, sim::Background* b) {
-  if (!r.mapping(node, path, {"kind", "reflectance", "amplitude", "slope_per_px", "angle_deg", "cell_px", "octaves",
-                              "second_reflectance"})) {
+  if (!r.mapping(node, path,
+                 {"kind", "reflectance", "amplitude", "slope_per_px", "angle_deg", "cell_px", "octaves",
+                  "second_reflectance"})) {
     return false;
   }
   std::string kind = "uniform";
@@ -175,7 +177,8 @@ SceneError parseSceneFile(std::string_view text, SceneSpec* out) {
   long long version = 0;
   if (!r.integer(root, "", "fidpose_scene", &version, true, 0, 1000)) return r.error();
   if (version != 1) {
-    r.fail(*root.find("fidpose_scene"), "fidpose_scene", "unsupported format version " + std::to_string(version));
+    r.fail(*root.find("fidpose_scene"), "fidpose_scene",
+           "unsupported format version " + std::to_string(version));
     return r.error();
   }
   r.mapping(root, "", {"fidpose_scene", "name", "seed", "camera", "background", "targets"});
@@ -184,7 +187,8 @@ SceneError parseSceneFile(std::string_view text, SceneSpec* out) {
   r.integer(root, "", "seed", &seed, false, 0, (1LL << 53));
   spec.seed = static_cast<std::uint64_t>(seed);
   if (const YamlNode* cam = r.entry(root, "", "camera", true)) readCamera(r, *cam, "camera", &spec.camera);
-  if (const YamlNode* bg = r.entry(root, "", "background", false)) readBackground(r, *bg, "background", &spec.background);
+  if (const YamlNode* bg = r.entry(root, "", "background", false))
+    readBackground(r, *bg, "background", &spec.background);
   if (const YamlNode* t = r.entry(root, "", "targets", true)) readTargets(r, *t, &spec);
   if (r.failed()) return r.error();
   // Placement errors: one stream per target, from the scene's seed and the target's position in the list.

@@ -26,7 +26,8 @@ bool readDictionary(SceneReader& r, const YamlNode& map, const std::string& path
 }
 
 bool readGrid(SceneReader& r, const YamlNode& node, const std::string& path, GridLayout* g) {
-  if (!r.mapping(node, path, {"rows", "cols", "side_m", "gap_m", "margin_m", "dictionary", "dots", "first_id"})) {
+  if (!r.mapping(node, path,
+                 {"rows", "cols", "side_m", "gap_m", "margin_m", "dictionary", "dots", "first_id"})) {
     return false;
   }
   r.integer(node, path, "rows", &g->rows, true, 1, 64);
@@ -48,8 +49,8 @@ bool readGrid(SceneReader& r, const YamlNode& node, const std::string& path, Gri
   return !r.failed();
 }
 
-bool addGridAt(SceneReader& r, const YamlNode& at, const std::string& path, const GridLayout& g, const Pose& T_T_P,
-               double half_w, double half_h, double reflectance, TargetSpec* t) {
+bool addGridAt(SceneReader& r, const YamlNode& at, const std::string& path, const GridLayout& g,
+               const Pose& T_T_P, double half_w, double half_h, double reflectance, TargetSpec* t) {
   std::string why;
   if (!addGrid(g, T_T_P, half_w, half_h, reflectance, t, &why)) return r.fail(at, path, why);
   return true;
@@ -58,7 +59,8 @@ bool addGridAt(SceneReader& r, const YamlNode& at, const std::string& path, cons
 bool readBox(SceneReader& r, const YamlNode& node, const std::string& path, TargetSpec* t) {
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
   if (!r.vector3(node, path, "size_m", &size, true)) return false;
-  if (!(size.minCoeff() > 0.0)) return r.fail(*node.find("size_m"), joinPath(path, "size_m"), "must be positive");
+  if (!(size.minCoeff() > 0.0))
+    return r.fail(*node.find("size_m"), joinPath(path, "size_m"), "must be positive");
   double reflectance = 0.6;
   r.number(node, path, "face_reflectance", &reflectance, false, 0, 1);
   const YamlNode* faces = r.entry(node, path, "faces", true);
@@ -75,8 +77,10 @@ bool readBox(SceneReader& r, const YamlNode& node, const std::string& path, Targ
     if (!r.text(f, p, "face", &name, true)) return false;
     BoxFace face;
     if (!boxFaceFromName(name, &face))
-      return r.fail(*f.find("face"), joinPath(p, "face"), "must be one of +x, -x, +y, -y, +z, -z (got '" + name + "')");
-    if (used[static_cast<int>(face)]) return r.fail(*f.find("face"), joinPath(p, "face"), "face " + name + " given twice");
+      return r.fail(*f.find("face"), joinPath(p, "face"),
+                    "must be one of +x, -x, +y, -y, +z, -z (got '" + name + "')");
+    if (used[static_cast<int>(face)])
+      return r.fail(*f.find("face"), joinPath(p, "face"), "face " + name + " given twice");
     used[static_cast<int>(face)] = true;
     GridLayout g;
     const YamlNode* grid = r.entry(f, p, "grid", true);
@@ -114,7 +118,8 @@ bool readStewartTop(SceneReader& r, const YamlNode& node, const std::string& pat
   }
   if (r.failed()) return false;
   std::string why;
-  if (!makeStewartTop(plate_radius, marker_radius, side, dict, ids, reflectance, t, &why)) return r.fail(node, path, why);
+  if (!makeStewartTop(plate_radius, marker_radius, side, dict, ids, reflectance, t, &why))
+    return r.fail(node, path, why);
   return true;
 }
 
@@ -122,7 +127,8 @@ bool readMarkerList(SceneReader& r, const YamlNode& node, const std::string& pat
   const YamlNode* list = r.entry(node, path, "list", true);
   if (list == nullptr) return false;
   const std::string lp = joinPath(path, "list");
-  if (list->kind != YamlNode::Kind::kSequence || list->items.empty()) return r.fail(*list, lp, "must be a list of markers");
+  if (list->kind != YamlNode::Kind::kSequence || list->items.empty())
+    return r.fail(*list, lp, "must be a list of markers");
   for (std::size_t i = 0; i < list->items.size(); ++i) {
     const YamlNode& m = list->items[i];
     const std::string p = indexPath(lp, i);
@@ -150,7 +156,8 @@ bool readMarkerList(SceneReader& r, const YamlNode& node, const std::string& pat
     if (!addGridAt(r, m, p, g, T_T_M, 0, 0, 1.0, &one)) return false;
     for (const MapMarker& other : t->markers) {
       const MapMarker& mm = one.markers.front();
-      if (other.kind == mm.kind && other.id == mm.id && (mm.kind == MarkerKind::kDots || other.dictionary == mm.dictionary))
+      if (other.kind == mm.kind && other.id == mm.id &&
+          (mm.kind == MarkerKind::kDots || other.dictionary == mm.dictionary))
         return r.fail(m, p, "marker appears twice on the target");
     }
     t->markers.push_back(one.markers.front());
@@ -181,7 +188,8 @@ bool readMarkerList(SceneReader& r, const YamlNode& node, const std::string& pat
 }
 
 bool readPoseList(SceneReader& r, const YamlNode& node, const std::string& path, std::vector<Pose>* poses) {
-  if (node.kind != YamlNode::Kind::kSequence || node.items.empty()) return r.fail(node, path, "must be a list of poses");
+  if (node.kind != YamlNode::Kind::kSequence || node.items.empty())
+    return r.fail(node, path, "must be a list of poses");
   for (std::size_t i = 0; i < node.items.size(); ++i) {
     Pose T = Pose::Identity();
     if (!r.pose(node.items[i], indexPath(path, i), &T)) return false;
@@ -195,11 +203,13 @@ bool statusOk(SceneReader& r, const YamlNode& node, const std::string& path, con
   return r.fail(node, path, s.detail != nullptr ? s.detail : "invalid trajectory");
 }
 
-bool readTrajectory(SceneReader& r, const YamlNode& node, const std::string& path, double rate_hz, TargetSpec* t) {
+bool readTrajectory(SceneReader& r, const YamlNode& node, const std::string& path, double rate_hz,
+                    TargetSpec* t) {
   if (node.kind != YamlNode::Kind::kMapping) return r.fail(node, path, "must be a mapping");
   std::string kind;
   if (!r.text(node, path, "kind", &kind, true)) return false;
-  if (kind != "static" && kind != "poses" && kind != "stewart_table" && kind != "iso9283" && kind != "rotation_slide") {
+  if (kind != "static" && kind != "poses" && kind != "stewart_table" && kind != "iso9283" &&
+      kind != "rotation_slide") {
     return r.fail(*node.find("kind"), joinPath(path, "kind"),
                   "must be static, poses, rotation_slide, stewart_table or iso9283 (got '" + kind + "')");
   }
@@ -208,7 +218,8 @@ bool readTrajectory(SceneReader& r, const YamlNode& node, const std::string& pat
   if (kind == "poses") allowed.insert(allowed.end(), {"poses", "frames_per_pose"});
   if (kind == "stewart_table") allowed.insert(allowed.end(), {"base", "frames_per_pose"});
   if (kind == "iso9283") {
-    allowed.insert(allowed.end(), {"centre_m", "size_m", "box_rpy_deg", "orientation_rpy_deg", "frames_per_pose"});
+    allowed.insert(allowed.end(),
+                   {"centre_m", "size_m", "box_rpy_deg", "orientation_rpy_deg", "frames_per_pose"});
   }
   if (kind == "rotation_slide") {
     allowed.insert(allowed.end(), {"start", "axis", "pivot_m", "rate_deg_s", "slide", "speed_m_s", "frames"});
@@ -216,7 +227,8 @@ bool readTrajectory(SceneReader& r, const YamlNode& node, const std::string& pat
   for (const YamlEntry& entry : node.entries) {
     const std::string& key = entry.key;
     const YamlNode& value = entry.value;
-    if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) == allowed.end())
+    if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) ==
+        allowed.end())
       return r.fail(value, joinPath(path, key.c_str()), "unknown key for a trajectory of kind " + kind);
   }
   std::vector<sim::TrajectorySample> once;
@@ -242,21 +254,23 @@ bool readTrajectory(SceneReader& r, const YamlNode& node, const std::string& pat
       }
       for (const Pose& T_base_P : sim::stewartPaperPoses()) poses.push_back(T_B_base * T_base_P);
     } else {
-      Eigen::Vector3d centre = Eigen::Vector3d::Zero(), size = Eigen::Vector3d::Zero(), box_rpy = Eigen::Vector3d::Zero(),
-                      rpy = Eigen::Vector3d::Zero();
+      Eigen::Vector3d centre = Eigen::Vector3d::Zero(), size = Eigen::Vector3d::Zero(),
+                      box_rpy = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();
       r.vector3(node, path, "centre_m", &centre, true);
       r.vector3(node, path, "size_m", &size, true);
       r.vector3(node, path, "box_rpy_deg", &box_rpy, false);
       r.vector3(node, path, "orientation_rpy_deg", &rpy, false);
       if (r.failed()) return false;
-      if (!(size.minCoeff() > 0.0)) return r.fail(*node.find("size_m"), joinPath(path, "size_m"), "must be positive");
+      if (!(size.minCoeff() > 0.0))
+        return r.fail(*node.find("size_m"), joinPath(path, "size_m"), "must be positive");
       auto rot = [](const Eigen::Vector3d& a) -> Eigen::Matrix3d {
         const Pose T = sim::poseFromXyzMmAlphaBetaGammaDeg(0, 0, 0, a.x(), a.y(), a.z());
         return T.linear();
       };
       poses = sim::iso9283Poses(centre, size, rot(box_rpy), rot(rpy));
     }
-    if (!statusOk(r, node, path, sim::poseTableTrajectory(poses, frames_per_pose, rate_hz, &once))) return false;
+    if (!statusOk(r, node, path, sim::poseTableTrajectory(poses, frames_per_pose, rate_hz, &once)))
+      return false;
   } else if (kind == "rotation_slide") {
     sim::RotationSlideParams p;
     p.frame_rate_hz = rate_hz;
@@ -302,7 +316,8 @@ bool readTargets(SceneReader& r, const YamlNode& targets, SceneSpec* spec) {
     r.text(node, p, "kind", &kind, true);
     if (r.failed()) return false;
     for (const TargetSpec& other : spec->targets) {
-      if (other.name == t.name) return r.fail(*node.find("name"), joinPath(p, "name"), "target '" + t.name + "' named twice");
+      if (other.name == t.name)
+        return r.fail(*node.find("name"), joinPath(p, "name"), "target '" + t.name + "' named twice");
     }
     if (kind != "board" && kind != "box" && kind != "stewart_top" && kind != "markers") {
       return r.fail(*node.find("kind"), joinPath(p, "kind"),
@@ -313,14 +328,15 @@ bool readTargets(SceneReader& r, const YamlNode& targets, SceneSpec* spec) {
     if (kind == "board") allowed.insert(allowed.end(), {"grid", "plate_reflectance"});
     if (kind == "box") allowed.insert(allowed.end(), {"size_m", "face_reflectance", "faces"});
     if (kind == "stewart_top") {
-      allowed.insert(allowed.end(),
-                     {"plate_radius_m", "marker_radius_m", "side_m", "dictionary", "ids", "plate_reflectance"});
+      allowed.insert(allowed.end(), {"plate_radius_m", "marker_radius_m", "side_m", "dictionary", "ids",
+                                     "plate_reflectance"});
     }
     if (kind == "markers") allowed.insert(allowed.end(), {"list", "plates"});
     for (const YamlEntry& entry : node.entries) {
-    const std::string& key = entry.key;
-    const YamlNode& value = entry.value;
-      if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) == allowed.end())
+      const std::string& key = entry.key;
+      const YamlNode& value = entry.value;
+      if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) ==
+          allowed.end())
         return r.fail(value, joinPath(p, key.c_str()), "unknown key for a target of kind " + kind);
     }
     if (kind == "board") {
@@ -350,7 +366,8 @@ bool readTargets(SceneReader& r, const YamlNode& targets, SceneSpec* spec) {
       if (!r.mapping(*m, mp, {"black", "white"})) return false;
       r.number(*m, mp, "black", &t.marker_black, false, 0, 1);
       r.number(*m, mp, "white", &t.marker_white, false, 0, 1);
-      if (!r.failed() && !(t.marker_white > t.marker_black)) return r.fail(*m, mp, "white must be above black");
+      if (!r.failed() && !(t.marker_white > t.marker_black))
+        return r.fail(*m, mp, "white must be above black");
     }
     if (const YamlNode* e = r.entry(node, p, "placement_error", false)) {
       const std::string ep = joinPath(p, "placement_error");
@@ -361,7 +378,9 @@ bool readTargets(SceneReader& r, const YamlNode& targets, SceneSpec* spec) {
       t.placement_sigma_rad = sigma_deg * kDegToRad;
     }
     const YamlNode* traj = r.entry(node, p, "trajectory", true);
-    if (traj == nullptr || !readTrajectory(r, *traj, joinPath(p, "trajectory"), spec->camera.frame_rate_hz, &t)) return false;
+    if (traj == nullptr ||
+        !readTrajectory(r, *traj, joinPath(p, "trajectory"), spec->camera.frame_rate_hz, &t))
+      return false;
     spec->frames = std::max(spec->frames, static_cast<int>(t.trajectory.size()));
     spec->targets.push_back(std::move(t));
   }

@@ -13,8 +13,8 @@ namespace fidpose::scenario {
 
 /// The truth of one target at a frame's time (the middle of its exposure).
 struct TargetTruth {
-  int target = -1;                 ///< index in SceneSpec::targets
-  Pose T_C_T = Pose::Identity();   ///< the target in the camera frame
+  int target = -1;                ///< index in SceneSpec::targets
+  Pose T_C_T = Pose::Identity();  ///< the target in the camera frame
   /// Motion in C: the target origin's velocity (m/s), angular velocity (rad/s) and the centre it turns
   /// about (sim::TrajectorySample::rotation_centre_B, in C).
   Eigen::Vector3d v_C = Eigen::Vector3d::Zero();

@@ -83,8 +83,9 @@ bool SceneReader::number(const YamlNode& map, const std::string& path, const cha
     return fail(*n, joinPath(path, key), "must be a finite number, not " + shown(*n));
   }
   if (v < lo || v > hi) {
-    return fail(*n, joinPath(path, key),
-                "must be within [" + numberText(lo) + ", " + numberText(hi) + "] (got " + numberText(v) + ")");
+    return fail(
+        *n, joinPath(path, key),
+        "must be within [" + numberText(lo) + ", " + numberText(hi) + "] (got " + numberText(v) + ")");
   }
   *value = v;
   return true;
@@ -100,7 +101,8 @@ bool SceneReader::integer(const YamlNode& map, const std::string& path, const ch
   }
   if (v < lo || v > hi) {
     return fail(*n, joinPath(path, key),
-                "must be within " + std::to_string(lo) + ".." + std::to_string(hi) + " (got " + std::to_string(v) + ")");
+                "must be within " + std::to_string(lo) + ".." + std::to_string(hi) + " (got " +
+                    std::to_string(v) + ")");
   }
   *value = v;
   return true;
@@ -139,7 +141,8 @@ bool SceneReader::numbers(const YamlNode& node, const std::string& path, double*
   if (failed()) return false;
   const int lo = n_min > 0 ? n_min : n;
   const std::string want = lo == n ? std::to_string(n) : std::to_string(lo) + " to " + std::to_string(n);
-  if (node.kind != YamlNode::Kind::kSequence) return fail(node, path, "must be a list of " + want + " numbers");
+  if (node.kind != YamlNode::Kind::kSequence)
+    return fail(node, path, "must be a list of " + want + " numbers");
   const int size = static_cast<int>(node.items.size());
   if (size < lo || size > n) {
     return fail(node, path, "must hold " + want + " numbers (got " + std::to_string(size) + ")");
@@ -147,7 +150,8 @@ bool SceneReader::numbers(const YamlNode& node, const std::string& path, double*
   for (int i = 0; i < size; ++i) {
     const YamlNode& item = node.items[static_cast<std::size_t>(i)];
     if (item.kind != YamlNode::Kind::kScalar || item.quoted || !scalarToDouble(item, &out[i])) {
-      return fail(item, indexPath(path, static_cast<std::size_t>(i)), "must be a finite number, not " + shown(item));
+      return fail(item, indexPath(path, static_cast<std::size_t>(i)),
+                  "must be a finite number, not " + shown(item));
     }
   }
   if (count != nullptr) *count = size;
@@ -171,7 +175,8 @@ bool SceneReader::pose(const YamlNode& node, const std::string& path, Pose* T) {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   const YamlNode* rpy = node.find("rpy_deg");
   const YamlNode* q = node.find("q_wxyz");
-  if (rpy != nullptr && q != nullptr) return fail(*q, joinPath(path, "q_wxyz"), "give rpy_deg or q_wxyz, not both");
+  if (rpy != nullptr && q != nullptr)
+    return fail(*q, joinPath(path, "q_wxyz"), "give rpy_deg or q_wxyz, not both");
   if (rpy != nullptr) {
     double a[3];
     if (!numbers(*rpy, joinPath(path, "rpy_deg"), a, 3)) return false;
@@ -185,7 +190,8 @@ bool SceneReader::pose(const YamlNode& node, const std::string& path, Pose* T) {
     if (!numbers(*q, joinPath(path, "q_wxyz"), w, 4)) return false;
     const Eigen::Vector4d qv(w[0], w[1], w[2], w[3]);
     if (std::abs(qv.norm() - 1.0) > 1e-6) {
-      return fail(*q, joinPath(path, "q_wxyz"), "must be a unit quaternion (norm " + numberText(qv.norm()) + ")");
+      return fail(*q, joinPath(path, "q_wxyz"),
+                  "must be a unit quaternion (norm " + numberText(qv.norm()) + ")");
     }
     R = rotationFromQuaternionWxyz(qv.normalized());
   }

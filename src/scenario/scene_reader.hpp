@@ -29,8 +29,8 @@ class SceneReader {
   bool number(const YamlNode& map, const std::string& path, const char* key, double* value, bool required,
               double lo, double hi);
   /// An integer within [lo, hi]; defaults as number().
-  bool integer(const YamlNode& map, const std::string& path, const char* key, long long* value,
-               bool required, long long lo, long long hi);
+  bool integer(const YamlNode& map, const std::string& path, const char* key, long long* value, bool required,
+               long long lo, long long hi);
   bool integer(const YamlNode& map, const std::string& path, const char* key, int* value, bool required,
                int lo, int hi);
   /// true / false.
@@ -42,7 +42,8 @@ class SceneReader {
   bool numbers(const YamlNode& node, const std::string& path, double* out, int n, int n_min = 0,
                int* count = nullptr);
   /// A 3-vector entry.
-  bool vector3(const YamlNode& map, const std::string& path, const char* key, Eigen::Vector3d* v, bool required);
+  bool vector3(const YamlNode& map, const std::string& path, const char* key, Eigen::Vector3d* v,
+               bool required);
   /// A pose mapping {t_m: [x, y, z], rpy_deg: [roll, pitch, yaw]} (R = Rz(yaw) Ry(pitch) Rx(roll)) or with
   /// q_wxyz instead of rpy_deg; both parts optional (identity / origin).
   bool pose(const YamlNode& node, const std::string& path, Pose* T);

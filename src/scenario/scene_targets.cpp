@@ -66,9 +66,9 @@ bool addGrid(const GridLayout& g, const Pose& T_T_P, double plate_half_w_m, doub
   double half_h = grid_half_h + g.margin_m;
   if (plate_half_w_m > 0.0 || plate_half_h_m > 0.0) {
     if (grid_half_w > plate_half_w_m + 1e-12 || grid_half_h > plate_half_h_m + 1e-12) {
-      *error = "the marker grid (" + std::to_string(2 * grid_half_w) + " x " + std::to_string(2 * grid_half_h) +
-               " m) does not fit its face (" + std::to_string(2 * plate_half_w_m) + " x " +
-               std::to_string(2 * plate_half_h_m) + " m)";
+      *error = "the marker grid (" + std::to_string(2 * grid_half_w) + " x " +
+               std::to_string(2 * grid_half_h) + " m) does not fit its face (" +
+               std::to_string(2 * plate_half_w_m) + " x " + std::to_string(2 * plate_half_h_m) + " m)";
       return false;
     }
     half_w = plate_half_w_m;
@@ -78,7 +78,8 @@ bool addGrid(const GridLayout& g, const Pose& T_T_P, double plate_half_w_m, doub
     for (int c = 0; c < g.cols; ++c) {
       const int id = g.first_id + r * g.cols + c;
       Pose T_P_M = Pose::Identity();
-      T_P_M.translation() = Eigen::Vector3d((c - 0.5 * (g.cols - 1)) * pitch, (0.5 * (g.rows - 1) - r) * pitch, 0);
+      T_P_M.translation() =
+          Eigen::Vector3d((c - 0.5 * (g.cols - 1)) * pitch, (0.5 * (g.rows - 1) - r) * pitch, 0);
       const MapMarker m = g.style == sim::MarkerStyle::kDots
                               ? MapMarker::dotted(id, g.side_m, Pose::Identity())
                               : MapMarker::coded(g.dictionary, id, g.side_m, Pose::Identity());
@@ -93,12 +94,36 @@ Pose boxFaceFrame(BoxFace face, const Eigen::Vector3d& size_m, double* half_w_m,
   Eigen::Vector3d n = Eigen::Vector3d::UnitZ(), up = Eigen::Vector3d::UnitY();
   double depth = 0.0;
   switch (face) {
-    case BoxFace::kPlusX: n = Eigen::Vector3d::UnitX(); up = Eigen::Vector3d::UnitZ(); depth = size_m.x(); break;
-    case BoxFace::kMinusX: n = -Eigen::Vector3d::UnitX(); up = Eigen::Vector3d::UnitZ(); depth = size_m.x(); break;
-    case BoxFace::kPlusY: n = Eigen::Vector3d::UnitY(); up = Eigen::Vector3d::UnitZ(); depth = size_m.y(); break;
-    case BoxFace::kMinusY: n = -Eigen::Vector3d::UnitY(); up = Eigen::Vector3d::UnitZ(); depth = size_m.y(); break;
-    case BoxFace::kPlusZ: n = Eigen::Vector3d::UnitZ(); up = Eigen::Vector3d::UnitY(); depth = size_m.z(); break;
-    case BoxFace::kMinusZ: n = -Eigen::Vector3d::UnitZ(); up = Eigen::Vector3d::UnitY(); depth = size_m.z(); break;
+    case BoxFace::kPlusX:
+      n = Eigen::Vector3d::UnitX();
+      up = Eigen::Vector3d::UnitZ();
+      depth = size_m.x();
+      break;
+    case BoxFace::kMinusX:
+      n = -Eigen::Vector3d::UnitX();
+      up = Eigen::Vector3d::UnitZ();
+      depth = size_m.x();
+      break;
+    case BoxFace::kPlusY:
+      n = Eigen::Vector3d::UnitY();
+      up = Eigen::Vector3d::UnitZ();
+      depth = size_m.y();
+      break;
+    case BoxFace::kMinusY:
+      n = -Eigen::Vector3d::UnitY();
+      up = Eigen::Vector3d::UnitZ();
+      depth = size_m.y();
+      break;
+    case BoxFace::kPlusZ:
+      n = Eigen::Vector3d::UnitZ();
+      up = Eigen::Vector3d::UnitY();
+      depth = size_m.z();
+      break;
+    case BoxFace::kMinusZ:
+      n = -Eigen::Vector3d::UnitZ();
+      up = Eigen::Vector3d::UnitY();
+      depth = size_m.z();
+      break;
   }
   const Eigen::Vector3d x = up.cross(n);
   Eigen::Matrix3d R;
@@ -113,8 +138,8 @@ bool boxFaceFromName(const std::string& name, BoxFace* face) {
   static const struct {
     const char* name;
     BoxFace face;
-  } kFaces[] = {{"+x", BoxFace::kPlusX}, {"-x", BoxFace::kMinusX}, {"+y", BoxFace::kPlusY},
-                {"-y", BoxFace::kMinusY}, {"+z", BoxFace::kPlusZ}, {"-z", BoxFace::kMinusZ}};
+  } kFaces[] = {{"+x", BoxFace::kPlusX},  {"-x", BoxFace::kMinusX}, {"+y", BoxFace::kPlusY},
+                {"-y", BoxFace::kMinusY}, {"+z", BoxFace::kPlusZ},  {"-z", BoxFace::kMinusZ}};
   for (const auto& f : kFaces) {
     if (name == f.name) {
       *face = f.face;
@@ -134,14 +159,18 @@ bool makeStewartTop(double plate_radius_m, double marker_radius_m, double side_m
   // The marker's farthest corner must stay on the hexagon (its inscribed circle, to be simple).
   const double inscribed = plate_radius_m * std::sqrt(3.0) / 2.0;
   if (marker_radius_m + side_m / std::sqrt(2.0) > inscribed) {
-    *error = "the markers do not fit on the plate (marker_radius_m + side_m / sqrt(2) must be at most the "
-             "hexagon's inscribed radius " + std::to_string(inscribed) + " m)";
+    *error =
+        "the markers do not fit on the plate (marker_radius_m + side_m / sqrt(2) must be at most the "
+        "hexagon's inscribed radius " +
+        std::to_string(inscribed) + " m)";
     return false;
   }
   for (int k = 0; k < 3; ++k) {
     const double a = (90.0 + 120.0 * k) * M_PI / 180.0;
-    const Pose T_T_M = makePose(Eigen::Matrix3d::Identity(), marker_radius_m * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0));
-    if (!addMarker(MapMarker::coded(dict, ids[k], side_m, Pose::Identity()), T_T_M, target, error)) return false;
+    const Pose T_T_M = makePose(Eigen::Matrix3d::Identity(),
+                                marker_radius_m * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0));
+    if (!addMarker(MapMarker::coded(dict, ids[k], side_m, Pose::Identity()), T_T_M, target, error))
+      return false;
   }
   Plate plate;
   plate.reflectance = plate_reflectance;
@@ -170,7 +199,8 @@ void applyPlacementError(std::uint64_t seed, TargetSpec* target) {
 
 sim::TrajectorySample targetSample(const TargetSpec& target, int frame) {
   if (target.trajectory.empty()) return {};
-  if (frame < static_cast<int>(target.trajectory.size())) return target.trajectory[static_cast<std::size_t>(frame)];
+  if (frame < static_cast<int>(target.trajectory.size()))
+    return target.trajectory[static_cast<std::size_t>(frame)];
   sim::TrajectorySample s = target.trajectory.back();
   s.v_B.setZero();
   s.w_B.setZero();

@@ -13,8 +13,8 @@
 namespace fidpose::tools {
 namespace {
 
-constexpr int kPoseDecimals = 12;    // 1e-12 m and 1e-12 of a unit quaternion: far below any error studied
-constexpr int kCornerDecimals = 6;   // micro-pixels
+constexpr int kPoseDecimals = 12;   // 1e-12 m and 1e-12 of a unit quaternion: far below any error studied
+constexpr int kCornerDecimals = 6;  // micro-pixels
 
 void vector3(JsonWriter& w, const char* key, const Eigen::Vector3d& v) {
   w.key(key).beginArray();
@@ -61,11 +61,18 @@ TruthTarget readTarget(const JsonValue& t) {
 
 std::string truthHeaderLine(const TruthHeader& h) {
   JsonWriter w;
-  w.beginObject().key("fidpose_truth").number(1).key("scene").string(h.scene).key("scene_name").string(h.scene_name);
+  w.beginObject()
+      .key("fidpose_truth")
+      .number(1)
+      .key("scene")
+      .string(h.scene)
+      .key("scene_name")
+      .string(h.scene_name);
   w.key("seed").number(static_cast<long long>(h.seed)).key("frames").number(h.frames);
   w.key("width").number(h.width).key("height").number(h.height).key("camera").string(h.camera);
   w.key("targets").beginArray();
-  for (const TruthTargetFiles& t : h.targets) w.beginObject().key("name").string(t.name).key("map").string(t.map).endObject();
+  for (const TruthTargetFiles& t : h.targets)
+    w.beginObject().key("name").string(t.name).key("map").string(t.map).endObject();
   w.endArray().endObject();
   return w.str();
 }
@@ -88,7 +95,8 @@ std::string truthFrameLine(const TruthFrame& f) {
     for (const TruthMarker& m : t.markers) {
       w.beginObject().key("id").number(m.id).key("dictionary").string(m.dictionary);
       w.key("visible").boolean(m.visible).key("side_px").number(m.side_px, 3).key("corners").beginArray();
-      for (const Point2& c : m.corners) w.beginArray().number(c.x, kCornerDecimals).number(c.y, kCornerDecimals).endArray();
+      for (const Point2& c : m.corners)
+        w.beginArray().number(c.x, kCornerDecimals).number(c.y, kCornerDecimals).endArray();
       w.endArray().endObject();
     }
     w.endArray().endObject();
@@ -121,7 +129,8 @@ TruthFile TruthFile::load(const std::string& path) {
         h.width = v["width"].asInt();
         h.height = v["height"].asInt();
         h.camera = v["camera"].asString();
-        for (const JsonValue& t : v["targets"].asArray()) h.targets.push_back({t["name"].asString(), t["map"].asString()});
+        for (const JsonValue& t : v["targets"].asArray())
+          h.targets.push_back({t["name"].asString(), t["map"].asString()});
         continue;
       }
       TruthFrame f;
@@ -139,8 +148,8 @@ TruthFile TruthFile::load(const std::string& path) {
   }
   if (line_no == 0) throw ToolError(path + ": the truth file is empty");
   if (static_cast<int>(file.frames.size()) != file.header.frames) {
-    throw ToolError(path + ": the header announces " + std::to_string(file.header.frames) + " frames, the file holds " +
-                    std::to_string(file.frames.size()) + " (truncated?)");
+    throw ToolError(path + ": the header announces " + std::to_string(file.header.frames) +
+                    " frames, the file holds " + std::to_string(file.frames.size()) + " (truncated?)");
   }
   return file;
 }

@@ -68,7 +68,8 @@ std::vector<int> spreadFrames(int count, int frames) {
   if (count <= 0 || frames <= 0) return out;
   if (count >= frames) count = frames;
   for (int i = 0; i < count; ++i) {
-    const int f = count == 1 ? frames / 2 : static_cast<int>(static_cast<long long>(i) * (frames - 1) / (count - 1));
+    const int f =
+        count == 1 ? frames / 2 : static_cast<int>(static_cast<long long>(i) * (frames - 1) / (count - 1));
     if (out.empty() || out.back() != f) out.push_back(f);
   }
   return out;
@@ -142,7 +143,8 @@ int run(const std::vector<std::string>& args) {
     if (spec.name != truth.header.scene_name || spec.camera.camera.width != truth.header.width ||
         spec.camera.camera.height != truth.header.height || spec.frames < truth.header.frames ||
         spec.seed != truth.header.seed) {
-      throw ToolError(scene_path + ": the scene does not match the truth file (name, size, seed or frames differ)");
+      throw ToolError(scene_path +
+                      ": the scene does not match the truth file (name, size, seed or frames differ)");
     }
     std::vector<int> mc_frames;
     if (auto list = parsed.value("mc-frame")) {
@@ -154,7 +156,8 @@ int run(const std::vector<std::string>& args) {
     }
     for (int f : mc_frames) {
       std::fprintf(stderr, "fidpose eval: Monte Carlo of frame %d: %d realisations...\n", f, realisations);
-      input.monte_carlo.push_back(monteCarloFrame(spec, target, camera_path, map_path, f, realisations, jobs));
+      input.monte_carlo.push_back(
+          monteCarloFrame(spec, target, camera_path, map_path, f, realisations, jobs));
     }
   }
   const std::string report = writeEvalReport(input, *parsed.value("out"));
@@ -165,8 +168,8 @@ int run(const std::vector<std::string>& args) {
 }  // namespace
 
 const Subcommand& evalSubcommand() {
-  static const Subcommand command{"eval", "metrology report of a pipeline's poses against a rendered truth", kUsage,
-                                  run};
+  static const Subcommand command{"eval", "metrology report of a pipeline's poses against a rendered truth",
+                                  kUsage, run};
   return command;
 }
 

@@ -30,7 +30,8 @@ int findMapMarker(const MarkerMap& map, const LoggedMarker& m) {
 // The markers the pose used: of the map markers detected, the `inliers` whose detected corners lie
 // closest to their exact projections (the pipeline reports how many it used, not which; a marker it
 // rejected is one whose corners are far off).
-std::vector<int> inlierMarkers(const LoggedFrame& f, const TruthTarget& truth, const MarkerMap& map, int inliers) {
+std::vector<int> inlierMarkers(const LoggedFrame& f, const TruthTarget& truth, const MarkerMap& map,
+                               int inliers) {
   std::vector<std::pair<double, int>> scored;
   for (const LoggedMarker& m : f.markers) {
     if (!m.in_map) continue;
@@ -41,14 +42,16 @@ std::vector<int> inlierMarkers(const LoggedFrame& f, const TruthTarget& truth, c
     if (tm != nullptr) {
       worst = 0.0;
       for (int k = 0; k < 4; ++k) {
-        worst = std::max(worst, std::hypot(m.corners[k].x - tm->corners[k].x, m.corners[k].y - tm->corners[k].y));
+        worst =
+            std::max(worst, std::hypot(m.corners[k].x - tm->corners[k].x, m.corners[k].y - tm->corners[k].y));
       }
     }
     scored.emplace_back(worst, index);
   }
   std::sort(scored.begin(), scored.end());
   std::vector<int> out;
-  for (std::size_t i = 0; i < scored.size() && static_cast<int>(i) < inliers; ++i) out.push_back(scored[i].second);
+  for (std::size_t i = 0; i < scored.size() && static_cast<int>(i) < inliers; ++i)
+    out.push_back(scored[i].second);
   return out;
 }
 
@@ -85,8 +88,8 @@ std::vector<FrameResult> evaluateFrames(const TruthFile& truth, int target, cons
                       "' is not a frame of the truth file (a different sequence?)");
     }
     if (const auto s = seen.find(name); s != seen.end()) {
-      throw ToolError(log_path + ": line " + std::to_string(f.line) + ": image '" + name + "' appears twice (also line " +
-                      std::to_string(s->second) + ")");
+      throw ToolError(log_path + ": line " + std::to_string(f.line) + ": image '" + name +
+                      "' appears twice (also line " + std::to_string(s->second) + ")");
     }
     seen[name] = f.line;
     const TruthFrame& tf = truth.frames[it->second];
@@ -116,7 +119,8 @@ std::vector<FrameResult> evaluateFrames(const TruthFile& truth, int target, cons
     }
     results.push_back(std::move(r));
   }
-  std::sort(results.begin(), results.end(), [](const FrameResult& a, const FrameResult& b) { return a.frame < b.frame; });
+  std::sort(results.begin(), results.end(),
+            [](const FrameResult& a, const FrameResult& b) { return a.frame < b.frame; });
   return results;
 }
 
@@ -160,7 +164,8 @@ RepeatabilityResult repeatability(const std::vector<FrameResult>& frames) {
   for (const auto& [pose, list] : by_pose) {
     std::vector<Pose> attained;
     for (const FrameResult* f : list) attained.push_back(f->T_est);
-    if (auto iso = iso9283PoseCharacteristics(list.front()->T_true, attained)) out.poses.push_back({pose, *iso});
+    if (auto iso = iso9283PoseCharacteristics(list.front()->T_true, attained))
+      out.poses.push_back({pose, *iso});
     std::map<int, std::pair<Vector6d, int>> sums;
     for (const FrameResult* f : list) {
       Vector6d e;

@@ -50,15 +50,15 @@ std::vector<FrameResult> evaluateFrames(const TruthFile& truth, int target, cons
 
 /// Summaries over the frames with an estimate.
 struct SequenceSummary {
-  int frames = 0;     ///< frames evaluated
-  int estimated = 0;  ///< frames with a pose
-  std::array<std::optional<AxisStats>, 3> position_mm;     ///< error per axis, mm
-  std::array<std::optional<AxisStats>, 3> rotation_deg;    ///< Z-Y-X angle error per axis, deg
-  std::optional<AxisStats> position_norm_mm;               ///< |position error|, mm
-  std::optional<AxisStats> rotation_angle_deg;             ///< total rotation angle, deg
-  std::array<std::optional<AxisStats>, 3> sigma_position_mm;  ///< the pipeline's sigma per axis, mm
-  std::array<std::optional<AxisStats>, 3> sigma_rotation_deg; ///< its Z-Y-X angle sigma per axis, deg
-  std::optional<ConsistencySummary> consistency;           ///< NEES, coverage over the frames
+  int frames = 0;                                              ///< frames evaluated
+  int estimated = 0;                                           ///< frames with a pose
+  std::array<std::optional<AxisStats>, 3> position_mm;         ///< error per axis, mm
+  std::array<std::optional<AxisStats>, 3> rotation_deg;        ///< Z-Y-X angle error per axis, deg
+  std::optional<AxisStats> position_norm_mm;                   ///< |position error|, mm
+  std::optional<AxisStats> rotation_angle_deg;                 ///< total rotation angle, deg
+  std::array<std::optional<AxisStats>, 3> sigma_position_mm;   ///< the pipeline's sigma per axis, mm
+  std::array<std::optional<AxisStats>, 3> sigma_rotation_deg;  ///< its Z-Y-X angle sigma per axis, deg
+  std::optional<ConsistencySummary> consistency;               ///< NEES, coverage over the frames
 };
 
 SequenceSummary summarise(const std::vector<FrameResult>& frames);

@@ -62,13 +62,16 @@ MonteCarloFrame monteCarloFrame(const scenario::SceneSpec& spec, int target, con
       scenario::ScenarioRenderer renderer;
       Status s = renderer.init(spec);
       if (s.ok()) s = renderer.renderFrame(frame);
-      if (!s.ok()) throw ToolError(std::string("frame ") + std::to_string(frame) + ": " + (s.detail ? s.detail : "render failed"));
+      if (!s.ok())
+        throw ToolError(std::string("frame ") + std::to_string(frame) + ": " +
+                        (s.detail ? s.detail : "render failed"));
       const Pose T_C_T = renderer.truth().targets[static_cast<std::size_t>(target)].T_C_T;
       cv::Mat image(spec.camera.camera.height, spec.camera.camera.width, CV_8UC1);
       const CameraModel camera = stage.cameraFor(image.cols, image.rows);
       detector.setCamera(camera);
       for (int k = next++; k <= realisations; k = next++) {
-        const ImageViewMut view{image.data, image.cols, image.rows, static_cast<std::ptrdiff_t>(image.step[0])};
+        const ImageViewMut view{image.data, image.cols, image.rows,
+                                static_cast<std::ptrdiff_t>(image.step[0])};
         s = renderer.exposeFrame(k, view);
         if (!s.ok()) throw ToolError(s.detail ? s.detail : "render failed");
         const DetectionRun run = detector.detect(image);
@@ -89,7 +92,8 @@ MonteCarloFrame monteCarloFrame(const scenario::SceneSpec& spec, int target, con
   std::vector<std::thread> threads;
   for (int j = 0; j < std::max(1, std::min(jobs, realisations)); ++j) threads.emplace_back(worker);
   for (std::thread& t : threads) t.join();
-  if (!first_error.empty()) throw ToolError("Monte Carlo of frame " + std::to_string(frame) + ": " + first_error);
+  if (!first_error.empty())
+    throw ToolError("Monte Carlo of frame " + std::to_string(frame) + ": " + first_error);
   for (const Result& r : results) {
     if (!r.ok) continue;
     ++out.estimated;

@@ -19,7 +19,8 @@ LoggedPose readPose(const JsonValue& t) {
   if (!tr.isArray() || tr.size() != 3) throw ToolError("target.t must hold 3 numbers");
   if (!cov.isArray() || cov.size() != 36) throw ToolError("target.cov must hold 36 numbers");
   const Eigen::Vector4d qv(q[0].asNumber(), q[1].asNumber(), q[2].asNumber(), q[3].asNumber());
-  if (!qv.allFinite() || std::abs(qv.norm() - 1.0) > 1e-6) throw ToolError("target.q_wxyz is not a unit quaternion");
+  if (!qv.allFinite() || std::abs(qv.norm() - 1.0) > 1e-6)
+    throw ToolError("target.q_wxyz is not a unit quaternion");
   const Eigen::Vector3d t_C(tr[0].asNumber(), tr[1].asNumber(), tr[2].asNumber());
   if (!t_C.allFinite()) throw ToolError("target.t is not finite");
   p.T_C_T = makePose(rotationFromQuaternionWxyz(qv.normalized()), t_C);
@@ -46,9 +47,11 @@ std::vector<LoggedFrame> readDetectLog(const std::string& path) {
     if (line.empty()) continue;
     try {
       const JsonValue v = JsonValue::parse(line);
-      if (!v.isObject() || !v.has("image")) throw ToolError("not a line of 'fidpose detect --json' (no \"image\")");
+      if (!v.isObject() || !v.has("image"))
+        throw ToolError("not a line of 'fidpose detect --json' (no \"image\")");
       if (!v.has("target")) {
-        throw ToolError("the line has no \"target\": run 'fidpose detect' with --camera and --map of the target");
+        throw ToolError(
+            "the line has no \"target\": run 'fidpose detect' with --camera and --map of the target");
       }
       LoggedFrame f;
       f.image = v["image"].asString();

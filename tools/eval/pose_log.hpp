@@ -25,8 +25,8 @@ struct LoggedMarker {
 struct LoggedPose {
   Pose T_C_T = Pose::Identity();
   Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();  ///< DESIGN.md convention
-  int inliers = 0;  ///< markers used
-  int matched = 0;  ///< markers of the map detected
+  int inliers = 0;                                                        ///< markers used
+  int matched = 0;                                                        ///< markers of the map detected
   double rms_px = 0.0;
 };
 

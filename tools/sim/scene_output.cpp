@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "platform/files/text_file.hpp"
 #include "map/map_yaml.hpp"
+#include "platform/files/text_file.hpp"
 #include "scenario/scene_file.hpp"
 #include "tools/common/tool_error.hpp"
 
@@ -30,20 +30,22 @@ std::string cameraFileText(const PinholeRadtan& c) {
                 "   data: [ %.17g, 0., %.17g, 0., %.17g, %.17g, 0., 0., 1. ]\n"
                 "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 8\n   dt: d\n"
                 "   data: [ %.17g, %.17g, %.17g, %.17g, %.17g, %.17g, %.17g, %.17g ]\n",
-                c.width, c.height, c.fx, c.cx, c.fy, c.cy, c.dist[0], c.dist[1], c.dist[2], c.dist[3], c.dist[4],
-                c.dist[5], c.dist[6], c.dist[7]);
+                c.width, c.height, c.fx, c.cx, c.fy, c.cy, c.dist[0], c.dist[1], c.dist[2], c.dist[3],
+                c.dist[4], c.dist[5], c.dist[6], c.dist[7]);
   return buf;
 }
 
 std::string targetMapText(const scenario::TargetSpec& target) {
   MarkerMap map;
-  if (!map.init(std::max<std::size_t>(1, target.markers.size())).ok()) throw ToolError("map: cannot allocate");
+  if (!map.init(std::max<std::size_t>(1, target.markers.size())).ok())
+    throw ToolError("map: cannot allocate");
   const std::string name = target.name.substr(0, MarkerMap::kMaxNameLength);
   if (!map.setName(name).ok()) throw ToolError("target '" + target.name + "': name not usable as a map name");
   map.setFrame("T of target '" + name.substr(0, 40) + "' in the scene file");
   for (const MapMarker& m : target.markers) {
     const Status s = map.add(m);
-    if (!s.ok()) throw ToolError("target '" + target.name + "': " + (s.detail != nullptr ? s.detail : "bad marker"));
+    if (!s.ok())
+      throw ToolError("target '" + target.name + "': " + (s.detail != nullptr ? s.detail : "bad marker"));
   }
   return formatMarkerMap(map);
 }
@@ -73,7 +75,8 @@ TruthFrame truthFrame(const scenario::SceneSpec& spec, const scenario::FrameTrut
     tm.visible = m.visible;
     tm.side_px = m.side_px;
     for (int k = 0; k < 4; ++k) tm.corners[static_cast<std::size_t>(k)] = m.corners[k];
-    f.targets[static_cast<std::size_t>(truth.owners[static_cast<std::size_t>(i)].target)].markers.push_back(tm);
+    f.targets[static_cast<std::size_t>(truth.owners[static_cast<std::size_t>(i)].target)].markers.push_back(
+        tm);
   }
   return f;
 }

@@ -74,7 +74,8 @@ class ProgressBar {
 };
 
 int run(const std::vector<std::string>& args) {
-  const ParsedArgs parsed(args, {{"out", true}, {"frames", true}, {"jobs", true}, {"quiet", false}, {"help", false}});
+  const ParsedArgs parsed(
+      args, {{"out", true}, {"frames", true}, {"jobs", true}, {"quiet", false}, {"help", false}});
   if (parsed.has("help")) {
     std::fputs(kUsage, stdout);
     return 0;
@@ -139,7 +140,8 @@ int run(const std::vector<std::string>& args) {
     }
     if (!s.ok()) {
       const std::lock_guard<std::mutex> lock(error_mutex);
-      if (first_error.empty()) first_error = std::string("rendering failed: ") + (s.detail ? s.detail : "error");
+      if (first_error.empty())
+        first_error = std::string("rendering failed: ") + (s.detail ? s.detail : "error");
       next = frames;
     }
   };

@@ -81,7 +81,8 @@ TEST_CASE("the shipped example scenes read into their targets and trajectories",
     }
     CHECK(worst < 6 * 0.0002 * std::sqrt(3.0));
     // The rotation stage turns 10 deg/s for 60 frames at 10 Hz.
-    const double turned = logSO3(t.trajectory.back().T_B_T.linear() * t.trajectory.front().T_B_T.linear().transpose()).norm();
+    const double turned =
+        logSO3(t.trajectory.back().T_B_T.linear() * t.trajectory.front().T_B_T.linear().transpose()).norm();
     CHECK(turned == Approx(59 * 0.1 * 10 * M_PI / 180));
   }
   SECTION("the Stewart platform's 13 poses in three runs") {
@@ -149,16 +150,19 @@ TEST_CASE("bad scene files are refused with the line and key at fault", "[scenar
       {edited("frames: 2}", "frames: 2, rate_deg_s: 3}"), "unknown key for a trajectory of kind static", 10},
       {edited("rpy_deg: [180, 0, 0]", "rpy_deg: [180, 0]"), "must hold 3 numbers (got 2)", 10},
       {edited("  fx: 500", "\tfx: 500"), "tab", 5},
-      {std::string(kMinimal).substr(0, std::string(kMinimal).find("targets:")) + "targets: []\n", "at least one target",
-       6},
-      {std::string(kMinimal) + "  - name: board\n    kind: board\n    grid: {rows: 1, cols: 1, side_m: 0.05}\n"
-                               "    trajectory: {kind: static, pose: {}}\n",
+      {std::string(kMinimal).substr(0, std::string(kMinimal).find("targets:")) + "targets: []\n",
+       "at least one target", 6},
+      {std::string(kMinimal) +
+           "  - name: board\n    kind: board\n    grid: {rows: 1, cols: 1, side_m: 0.05}\n"
+           "    trajectory: {kind: static, pose: {}}\n",
        "target 'board' named twice", 0},
       {edited("kind: board\n    grid: {rows: 2, cols: 2, side_m: 0.05}",
-              "kind: box\n    size_m: [0.1, 0.1, 0.1]\n    faces: [{face: +z, grid: {rows: 2, cols: 2, side_m: 0.05}}]"),
+              "kind: box\n    size_m: [0.1, 0.1, 0.1]\n    faces: [{face: +z, grid: {rows: 2, cols: 2, "
+              "side_m: 0.05}}]"),
        "does not fit its face", 0},
       {edited("kind: board\n    grid: {rows: 2, cols: 2, side_m: 0.05}",
-              "kind: box\n    size_m: [0.3, 0.3, 0.3]\n    faces: [{face: +w, grid: {rows: 1, cols: 1, side_m: 0.05}}]"),
+              "kind: box\n    size_m: [0.3, 0.3, 0.3]\n    faces: [{face: +w, grid: {rows: 1, cols: 1, "
+              "side_m: 0.05}}]"),
        "must be one of +x, -x", 0},
       {edited("kind: board\n    grid: {rows: 2, cols: 2, side_m: 0.05}",
               "kind: board\n    grid: {rows: 2, cols: 5, side_m: 0.05, dots: true}"),
@@ -181,8 +185,10 @@ TEST_CASE("bad scene files are refused with the line and key at fault", "[scenar
 }
 
 TEST_CASE("placement errors are drawn from the seed with the scene's sigmas", "[scenario]") {
-  const std::string text = edited("grid: {rows: 2, cols: 2, side_m: 0.05}", "grid: {rows: 20, cols: 20, side_m: 0.01, gap_m: 0.002, dictionary: DICT_6X6_1000}\n"
-                                  "    placement_error: {sigma_m: 0.001, sigma_deg: 0.5}");
+  const std::string text =
+      edited("grid: {rows: 2, cols: 2, side_m: 0.05}",
+             "grid: {rows: 20, cols: 20, side_m: 0.01, gap_m: 0.002, dictionary: DICT_6X6_1000}\n"
+             "    placement_error: {sigma_m: 0.001, sigma_deg: 0.5}");
   const SceneSpec a = parseOk(text);
   const SceneSpec b = parseOk(text);
   const SceneSpec c = parseOk(edited("name: minimal", "name: minimal\nseed: 99") + "");

@@ -90,12 +90,13 @@ TEST_CASE("a frame draws the faces toward the camera and its truth is in the cam
       const Pose expected = T_C_T * t.T_T_M_actual[static_cast<std::size_t>(o.marker)];
       CHECK((mid.markers[k].T_C_M.matrix() - expected.matrix()).norm() < 1e-12);
       // The first sub-exposure is a third of the exposure earlier: turned back by 90 deg/s * 0.04 s / 3.
-      const Eigen::Matrix3d dR = scenes[0].markers[k].T_C_M.linear() * mid.markers[k].T_C_M.linear().transpose();
+      const Eigen::Matrix3d dR =
+          scenes[0].markers[k].T_C_M.linear() * mid.markers[k].T_C_M.linear().transpose();
       CHECK(logSO3(dR).norm() == Approx(0.5 * M_PI * 0.04 / 3).epsilon(1e-9));
     }
     // The velocities in C: the rotation about the camera's y (the bench axis rotated by T_C_B).
-    CHECK((truth.targets[0].w_C - spec.camera.T_B_C.linear().transpose() * Eigen::Vector3d(0, 0.5 * M_PI, 0)).norm() <
-          1e-12);
+    CHECK((truth.targets[0].w_C - spec.camera.T_B_C.linear().transpose() * Eigen::Vector3d(0, 0.5 * M_PI, 0))
+              .norm() < 1e-12);
   }
 }
 

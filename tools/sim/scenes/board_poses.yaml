@@ -1,4 +1,6 @@
-# A planar 3 x 4 board held at a list of poses, each for a few frames.
+# A planar 3 x 4 board held at a list of poses, each for a few frames. Rendered at supersample 1, the
+# fast preview setting (1000 frames in about 25 s): its edges are not faithful enough for metrology, see
+# "Faithful edges" in src/scenario/scene_format.md.
 fidpose_scene: 1
 name: board-poses
 seed: 3

@@ -4,6 +4,7 @@ name: single-markers
 camera:
   resolution: [1024, 768]
   fx: 900
+  supersample: 4
   sensor: {blur_sigma_px: 0.6, read_noise_dn: 2}
 targets:
   - name: plate
