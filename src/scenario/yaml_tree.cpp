@@ -1,122 +1,28 @@
 #include "scenario/yaml_tree.hpp"
 
-#include <charconv>
-#include <cmath>
 #include <cstdarg>
 #include <cstdio>
-#include <system_error>
 #include <unordered_map>
 #include <utility>
 
+#include "scenario/yaml_tree_detail.hpp"
+
 namespace fidpose::scenario {
+namespace yaml_detail {
 namespace {
 
-using Kind = YamlNode::Kind;
-constexpr std::size_t kNpos = std::string_view::npos;
-constexpr int kQuoteBytes = 60;  // longest key or text quoted in an error message
-constexpr const char* kKeyRule = "keys are words of letters, digits, '_', '.', '-', or quoted";
-
-bool isSpace(char c) { return c == ' ' || c == '\t'; }
-bool isDigit(char c) { return c >= '0' && c <= '9'; }
-bool isKeyStart(char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; }
-bool isKeyChar(char c) { return isKeyStart(c) || isDigit(c) || c == '.' || c == '-'; }
-bool isFlowIndicator(char c) { return c == ',' || c == '[' || c == ']' || c == '{' || c == '}'; }
-int clip(std::size_t n) { return n > kQuoteBytes ? kQuoteBytes : static_cast<int>(n); }
-
-// Separation after an indicator: a space, a tab or the end of the line.
-bool sepAt(std::string_view s, std::size_t i) { return i >= s.size() || isSpace(s[i]); }
-// A comment starts with '#' at the line start or after a space or tab.
-bool commentAt(std::string_view s, std::size_t i) {
-  return i < s.size() && s[i] == '#' && (i == 0 || isSpace(s[i - 1]));
-}
 bool restBlank(std::string_view s, std::size_t i) {
   while (i < s.size() && isSpace(s[i])) ++i;
   return i >= s.size() || commentAt(s, i);
 }
 bool blankOrComment(std::string_view s) { return restBlank(s, 0); }
-bool dashAt(std::string_view s, std::size_t i) { return i < s.size() && s[i] == '-' && sepAt(s, i + 1); }
 bool isDocMarker(std::string_view s) {
   return (s.substr(0, 3) == "---" || s.substr(0, 3) == "...") && sepAt(s, 3);
 }
 
-// Index just past the closing quote of the quoted scalar starting at s[i], or kNpos (not on this line).
-std::size_t quotedEnd(std::string_view s, std::size_t i) {
-  const char q = s[i];
-  for (std::size_t j = i + 1; j < s.size(); ++j) {
-    if (q == '"' && s[j] == '\\') {
-      ++j;
-    } else if (s[j] == q) {
-      if (q == '\'' && j + 1 < s.size() && s[j + 1] == '\'') {
-        ++j;
-      } else {
-        return j + 1;
-      }
-    }
-  }
-  return kNpos;
-}
-
-void appendUtf8(unsigned cp, std::string* out) {
-  if (cp < 0x80) {
-    out->push_back(static_cast<char>(cp));
-  } else if (cp < 0x800) {
-    out->push_back(static_cast<char>(0xC0 | (cp >> 6)));
-    out->push_back(static_cast<char>(0x80 | (cp & 0x3F)));
-  } else {
-    out->push_back(static_cast<char>(0xE0 | (cp >> 12)));
-    out->push_back(static_cast<char>(0x80 | ((cp >> 6) & 0x3F)));
-    out->push_back(static_cast<char>(0x80 | (cp & 0x3F)));
-  }
-}
-
-void place(YamlNode* node, std::size_t li, std::size_t col) {
-  node->line = static_cast<int>(li) + 1;
-  node->column = static_cast<int>(col) + 1;
-}
 bool isBlockCollection(const YamlNode& node) { return (node.isMapping() || node.isSequence()) && !node.flow; }
 
-struct Pos {
-  std::size_t line = 0;  // 0-based index into lines_
-  std::size_t col = 0;   // 0-based byte index into the line
-};
-
-class Parser {
- public:
-  YamlError run(std::string_view text, YamlNode* root);
-
- private:
-  bool splitLines(std::string_view text);
-  bool readHeader();
-  bool readTrailer();
-  int nextIndent();
-  bool parseBlock(std::size_t li, std::size_t col, int depth, YamlNode* out);
-  bool parseMapping(std::size_t li, std::size_t col, int depth, YamlNode* out);
-  bool parseSequence(std::size_t li, std::size_t col, int depth, bool under_key, YamlNode* out);
-  bool parseValueOnLine(std::size_t li, std::size_t col, int depth, bool at_line_start, YamlNode* out);
-  bool parseBelow(std::size_t li, std::size_t col, int indent, int depth, bool sequence_at_indent,
-                  YamlNode* out);
-  bool nextInBlock(const YamlNode& block, int indent, bool nested, const std::string& what, int* m);
-  bool readKey(std::size_t li, std::size_t col, bool flow, YamlEntry* entry, std::size_t* after);
-  bool readQuoted(std::size_t li, std::size_t col, std::string* out, std::size_t* end);
-  bool endOfLine(std::size_t li, std::size_t col);
-  bool refusedStart(std::size_t li, std::size_t col);
-  bool parseFlow(int depth, YamlNode* out);
-  bool parseFlowNode(int depth, bool in_sequence, YamlNode* out);
-  bool skipFlowSpace(Pos open);
-  bool checkDepth(std::size_t li, std::size_t col, int depth);
-  bool addKey(std::unordered_map<std::string, int>* seen, const YamlEntry& entry);
-  [[nodiscard]] char cur() const {
-    const std::string_view s = lines_[at_.line];
-    return at_.col < s.size() ? s[at_.col] : '\0';
-  }
-  bool fail(std::size_t li, std::size_t col, const char* format, ...) __attribute__((format(printf, 4, 5)));
-  [[nodiscard]] bool failed() const { return !error_.ok(); }
-
-  std::vector<std::string_view> lines_;
-  std::size_t next_ = 0;  // block context: the next line not yet read
-  Pos at_;                // flow context: the cursor
-  YamlError error_;
-};
+}  // namespace
 
 bool Parser::fail(std::size_t li, std::size_t col, const char* format, ...) {
   if (failed()) return false;
@@ -357,163 +263,6 @@ bool Parser::parseSequence(std::size_t li, std::size_t col, int depth, bool unde
   }
 }
 
-// Refuses what may not start a value (anchors, aliases, tags, block scalars, ...); false after an error.
-bool Parser::refusedStart(std::size_t li, std::size_t col) {
-  const std::string_view s = lines_[li];
-  switch (s[col]) {
-    case '&': return fail(li, col, "anchors ('&') are not supported");
-    case '*': return fail(li, col, "aliases ('*') are not supported");
-    case '!': return fail(li, col, "tags ('!') are not supported");
-    case '|':
-    case '>': return fail(li, col, "block scalars ('|' and '>') are not supported (use a quoted string)");
-    case '@':
-    case '`':
-    case '%': return fail(li, col, "'%c' may not start a plain value (quote the value)", s[col]);
-    case '?':
-      if (sepAt(s, col + 1)) return fail(li, col, "complex keys ('?') are not supported");
-      return fail(li, col, "'?' may not start a plain value (quote the value)");
-    case '#':
-      return fail(li, col, "'#' starts a comment only after a space (quote a value starting with '#')");
-    case ']':
-    case '}':
-    case ',': return fail(li, col, "unexpected '%c'", s[col]);
-    default: return true;
-  }
-}
-
-// A scalar or flow collection starting at (li, col) in block context; the rest of its (last) line must be
-// blank or a comment. next_ is then the line after it.
-bool Parser::parseValueOnLine(std::size_t li, std::size_t col, int depth, bool at_line_start, YamlNode* out) {
-  const std::string_view s = lines_[li];
-  const char c = s[col];
-  if (c == '[' || c == '{') {
-    at_ = {li, col};
-    return parseFlow(depth, out) && endOfLine(at_.line, at_.col);
-  }
-  if (!refusedStart(li, col)) return false;
-  if (dashAt(s, col)) {
-    return fail(li, col, "a block sequence may not start on the line of its key (put '- ' on the next line)");
-  }
-  out->kind = Kind::kScalar;
-  place(out, li, col);
-  if (c == '"' || c == '\'') {
-    std::size_t end = 0;
-    out->quoted = true;
-    return readQuoted(li, col, &out->text, &end) && endOfLine(li, end);
-  }
-  std::size_t end = col;
-  while (end < s.size() && !commentAt(s, end)) ++end;
-  while (end > col && isSpace(s[end - 1])) --end;
-  for (std::size_t i = col; i < end; ++i) {
-    if (s[i] != ':' || !sepAt(s, i + 1)) continue;
-    if (at_line_start) {
-      return fail(li, i, "'%.*s' is not a key (%s) and a plain value may not hold ': '", clip(i - col),
-                  s.data() + col, kKeyRule);
-    }
-    return fail(li, i, "a plain value may not hold ': ' (quote the value)");
-  }
-  out->text.assign(s.substr(col, end - col));
-  next_ = li + 1;
-  return true;
-}
-
-bool Parser::endOfLine(std::size_t li, std::size_t col) {
-  const std::string_view s = lines_[li];
-  while (col < s.size() && isSpace(s[col])) ++col;
-  if (col < s.size() && !commentAt(s, col)) {
-    return fail(li, col, "unexpected text after the value: '%.*s'", clip(s.size() - col), s.data() + col);
-  }
-  next_ = li + 1;
-  return true;
-}
-
-// A key at (li, col) and its ':'; *after is the index just past the ':', which must be followed by a space
-// or the line end; in flow context also by ',' or '}', and after a quoted key by anything (as in JSON).
-bool Parser::readKey(std::size_t li, std::size_t col, bool flow, YamlEntry* entry, std::size_t* after) {
-  const std::string_view s = lines_[li];
-  entry->line = static_cast<int>(li) + 1;
-  entry->column = static_cast<int>(col) + 1;
-  std::size_t e = col;
-  if (s[col] == '"' || s[col] == '\'') {
-    if (!readQuoted(li, col, &entry->key, &e)) return false;
-    entry->key_quoted = true;
-  } else if (isKeyStart(s[col])) {
-    while (e < s.size() && isKeyChar(s[e])) ++e;
-    entry->key.assign(s.substr(col, e - col));
-  } else {
-    if (s[col] == '[' || s[col] == '{') return fail(li, col, "flow collections as keys are not supported");
-    if (!refusedStart(li, col)) return false;
-    return fail(li, col, "expected a key (%s), found '%.*s'", kKeyRule, clip(s.size() - col), s.data() + col);
-  }
-  if (e >= s.size() || s[e] != ':') {
-    return fail(li, e, "expected ':' after key '%.*s' (%s)", clip(entry->key.size()), entry->key.data(),
-                kKeyRule);
-  }
-  const char n = e + 1 < s.size() ? s[e + 1] : ' ';
-  if (!isSpace(n) && !(flow && (entry->key_quoted || n == ',' || n == '}'))) {
-    return fail(li, e + 1, "':' after a key must be followed by a space or the line end");
-  }
-  *after = e + 1;
-  return true;
-}
-
-// Decodes the quoted scalar starting at (li, col); *end is just past its closing quote.
-bool Parser::readQuoted(std::size_t li, std::size_t col, std::string* out, std::size_t* end) {
-  const std::string_view s = lines_[li];
-  const char q = s[col];
-  out->clear();
-  for (std::size_t i = col + 1; i < s.size(); ++i) {
-    const char c = s[i];
-    if (c == q) {
-      if (q == '\'' && i + 1 < s.size() && s[i + 1] == '\'') {
-        out->push_back('\'');
-        ++i;
-        continue;
-      }
-      *end = i + 1;
-      return true;
-    }
-    if (c != '\\' || q == '\'') {
-      out->push_back(c);
-      continue;
-    }
-    const char x = i + 1 < s.size() ? s[i + 1] : '\0';
-    ++i;
-    switch (x) {
-      case '"':
-      case '\\':
-      case '/': out->push_back(x); break;
-      case 'n': out->push_back('\n'); break;
-      case 't': out->push_back('\t'); break;
-      case 'u': {
-        unsigned cp = 0;
-        for (std::size_t k = 1; k <= 4; ++k) {
-          const char h = i + k < s.size() ? s[i + k] : '\0';
-          const int d = isDigit(h)               ? h - '0'
-                        : (h >= 'a' && h <= 'f') ? h - 'a' + 10
-                        : (h >= 'A' && h <= 'F') ? h - 'A' + 10
-                                                 : -1;
-          if (d < 0) return fail(li, i - 1, "'\\u' needs 4 hexadecimal digits");
-          cp = cp * 16 + static_cast<unsigned>(d);
-        }
-        if (cp >= 0xD800 && cp <= 0xDFFF) {
-          return fail(li, i - 1, "'\\u%.4s' is a UTF-16 surrogate (write the character itself, in UTF-8)",
-                      s.data() + i + 1);
-        }
-        if (cp == 0) return fail(li, i - 1, "'\\u0000' (NUL) is not allowed");
-        appendUtf8(cp, out);
-        i += 4;
-        break;
-      }
-      case '\0': return fail(li, i - 1, "a '\\' at the line end (quoted strings end on their line)");
-      default:
-        return fail(li, i - 1, "unsupported escape '\\%c' (supported: \\\" \\\\ \\/ \\n \\t \\uXXXX)", x);
-    }
-  }
-  return fail(li, col, "unterminated string: no closing %c on this line (quoted strings end on their line)",
-              q);
-}
-
 // Steps over spaces, tabs, comments and line ends inside a flow collection opened at `open`.
 bool Parser::skipFlowSpace(Pos open) {
   for (;;) {
@@ -583,41 +332,7 @@ bool Parser::parseFlow(int depth, YamlNode* out) {
   return true;
 }
 
-bool Parser::parseFlowNode(int depth, bool in_sequence, YamlNode* out) {
-  const std::string_view s = lines_[at_.line];
-  const std::size_t col = at_.col;
-  const char c = s[col];
-  if (c == '[' || c == '{') return parseFlow(depth, out);
-  if (!refusedStart(at_.line, col)) return false;
-  if (c == '-' && (col + 1 >= s.size() || isSpace(s[col + 1]) || isFlowIndicator(s[col + 1]))) {
-    return fail(at_.line, col, "block sequence entries ('- ') are not allowed inside '[...]' or '{...}'");
-  }
-  out->kind = Kind::kScalar;
-  place(out, at_.line, col);
-  if (c == '"' || c == '\'') {
-    out->quoted = true;
-    return readQuoted(at_.line, col, &out->text, &at_.col);
-  }
-  if (c == ':')
-    return fail(at_.line, col, "a plain value inside '[...]' or '{...}' may not start with ':' (quote it)");
-  std::size_t end = col;
-  while (end < s.size() && !isFlowIndicator(s[end]) && !commentAt(s, end) &&
-         !(s[end] == ':' && (end + 1 >= s.size() || isSpace(s[end + 1]) || isFlowIndicator(s[end + 1])))) {
-    ++end;
-  }
-  if (end < s.size() && s[end] == ':') {
-    if (in_sequence) {
-      return fail(at_.line, end, "'key: value' inside '[...]' is not supported (write {key: value})");
-    }
-    return fail(at_.line, end, "a plain value may not hold ': ' (quote the value)");
-  }
-  at_.col = end;
-  while (end > col && isSpace(s[end - 1])) --end;
-  out->text.assign(s.substr(col, end - col));
-  return true;
-}
-
-}  // namespace
+}  // namespace yaml_detail
 
 const YamlNode* YamlNode::find(std::string_view key) const {
   for (const YamlEntry& entry : entries) {
@@ -640,13 +355,14 @@ YamlError parseYaml(std::string_view text, YamlNode* root) {
     return error;
   }
   YamlNode tree;
-  Parser parser;
+  yaml_detail::Parser parser;
   YamlError error = parser.run(text, &tree);
   if (error.ok() && root != nullptr) *root = std::move(tree);
   return error;
 }
 
 const char* yamlKindName(YamlNode::Kind kind) {
+  using Kind = YamlNode::Kind;
   switch (kind) {
     case Kind::kNull: return "null";
     case Kind::kScalar: return "scalar";
@@ -654,66 +370,6 @@ const char* yamlKindName(YamlNode::Kind kind) {
     case Kind::kMapping: return "mapping";
   }
   return "?";
-}
-
-namespace {
-
-// Checks the number grammar: [+-] digits [. digits] [e [+-] digits], at least one digit before or after the
-// point, no leading zeros; `integer` allows neither point nor exponent.
-bool numberSyntax(std::string_view s, bool integer) {
-  std::size_t i = 0;
-  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
-  const std::size_t int_start = i;
-  while (i < s.size() && isDigit(s[i])) ++i;
-  const std::size_t int_digits = i - int_start;
-  if (int_digits > 1 && s[int_start] == '0') return false;
-  if (integer) return int_digits > 0 && i == s.size();
-  std::size_t frac_digits = 0;
-  if (i < s.size() && s[i] == '.') {
-    for (++i; i < s.size() && isDigit(s[i]); ++i) ++frac_digits;
-  }
-  if (int_digits + frac_digits == 0) return false;
-  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
-    ++i;
-    if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
-    const std::size_t exp_start = i;
-    while (i < s.size() && isDigit(s[i])) ++i;
-    if (i == exp_start) return false;
-  }
-  return i == s.size();
-}
-
-}  // namespace
-
-bool scalarToDouble(const YamlNode& node, double* value) {
-  if (node.kind != Kind::kScalar || node.quoted || !numberSyntax(node.text, false)) return false;
-  const std::string_view s = node.text;
-  const std::size_t skip = s[0] == '+' ? 1 : 0;
-  double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(s.data() + skip, s.data() + s.size(), v);
-  if (ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(v)) return false;
-  *value = v;
-  return true;
-}
-
-bool scalarToInt(const YamlNode& node, std::int64_t* value) {
-  if (node.kind != Kind::kScalar || node.quoted || !numberSyntax(node.text, true)) return false;
-  const std::string_view s = node.text;
-  const std::size_t skip = s[0] == '+' ? 1 : 0;
-  std::int64_t v = 0;
-  const auto [ptr, ec] = std::from_chars(s.data() + skip, s.data() + s.size(), v);
-  if (ec != std::errc() || ptr != s.data() + s.size()) return false;
-  *value = v;
-  return true;
-}
-
-bool scalarToBool(const YamlNode& node, bool* value) {
-  if (node.kind != Kind::kScalar || node.quoted) return false;
-  if (node.text == "true" || node.text == "false") {
-    *value = node.text == "true";
-    return true;
-  }
-  return false;
 }
 
 }  // namespace fidpose::scenario
