@@ -23,7 +23,10 @@ endfunction()
 fidpose_tool_library(NAME fidpose_tools_common DIR common
   LIBS fidpose::core fidpose::platform_clock fidpose::platform_files ${OpenCV_LIBS})
 fidpose_tool_library(NAME fidpose_tool_detect DIR detect LIBS fidpose_tools_common)
-fidpose_tool_library(NAME fidpose_tool_bench DIR bench LIBS fidpose_tools_common apriltag::apriltag opencv_calib3d)
+fidpose_tool_library(NAME fidpose_tool_bench DIR bench
+  LIBS fidpose_tools_common fidpose_tool_eval apriltag::apriltag opencv_calib3d)
+# `fidpose bench --monte-carlo`'s default scene: the bench scenes of the source tree.
+target_compile_definitions(fidpose_tool_bench PRIVATE FIDPOSE_BENCH_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/sim/scenes")
 fidpose_tool_library(NAME fidpose_tool_demo DIR demo LIBS fidpose_tools_common)
 # The demo's default data folder: the shared test data next to the source tree.
 target_compile_definitions(fidpose_tool_demo PRIVATE FIDPOSE_DEMO_TESTDATA_DIR="${FIDPOSE_TESTDATA_DIR}")

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include <opencv2/core/utility.hpp>
@@ -11,6 +13,7 @@
 #include "sim/rng.hpp"
 #include "tools/bench/bench_detector.hpp"
 #include "tools/bench/bench_report.hpp"
+#include "tools/bench/mc_bench.hpp"
 #include "tools/bench/pose_bench.hpp"
 #include "tools/common/args.hpp"
 #include "tools/common/synthetic_frames.hpp"
@@ -21,6 +24,7 @@ namespace fidpose::tools {
 namespace {
 
 constexpr const char* kUsage = R"(usage: fidpose bench [--json] [--frames N] [--quick] [--pose] [--problems N]
+       fidpose bench --monte-carlo [--scene FILE] [--frame K] [--realisations N] [--target NAME] [--json]
 
 Renders the same frames for every detector (DICT_APRILTAG_36h11 markers, noise sigma 2 grey levels,
 blur sigma 0.6 px, fixed seeds) at 640x480, 1280x960 and 2208x1242 with 1, 12 and 40 markers, and runs,
@@ -42,8 +46,20 @@ no worse than the best OpenCV method, a covariance where OpenCV has none).
   --quick      3 frames per case (unless --frames is given)
   --pose       only the pose section (a few seconds)
   --problems N pose problems per case (default 3000)
+  --monte-carlo  only the Monte Carlo section: frame K of a bench scene rendered once, then N sensor-noise
+               realisations, and on the same images, single-threaded: fidpose (detector + target pose
+               with covariance, as `fidpose detect --camera --map`), cv::aruco::detectMarkers (NONE,
+               SUBPIX) + cv::solvePnP (ITERATIVE, SQPNP) on the map's corners, and AprilTag 3 + solvePnP
+               when the markers are tag36h11: median ms, RMS pose error per axis, NEES and 95 %
+               coverage; then the target: N realisations through `fidpose eval`'s Monte Carlo
+               (render + detect + pose, all cores) in <= 5 s
+  --scene FILE the scene (default tools/sim/scenes/mockup_rotation.yaml of the source tree)
+  --frame K    the frame (default the middle one)
+  --realisations N  noise realisations (default 200)
+  --target NAME     the target (default the first)
   --json       JSON lines on stdout (one {"row": ...} per row, then {"targets": [...]}; then
-               {"p3p_ns_per_solve"}, one {"pose_row": ...} per pose row, {"pose_targets": [...]});
+               {"p3p_ns_per_solve"}, one {"pose_row": ...} per pose row, {"pose_targets": [...]};
+               with --monte-carlo {"mc_frame": ...}, one {"mc_row": ...} per row, {"mc_targets": [...]});
                the tables go to stderr
   -h, --help   this text
 
@@ -172,10 +188,19 @@ std::string offsetNotes(const std::vector<BenchRow>& rows) {
 }
 
 void runDetectorSection(int frames, bool json, std::FILE* table_out);
+int runMonteCarloSection(const ParsedArgs& args, bool json, std::FILE* table_out);
 
 int runBench(const std::vector<std::string>& argv) {
-  const ParsedArgs args(
-      argv, {{"json", false}, {"frames", true}, {"quick", false}, {"pose", false}, {"problems", true}});
+  const ParsedArgs args(argv, {{"json", false},
+                               {"frames", true},
+                               {"quick", false},
+                               {"pose", false},
+                               {"problems", true},
+                               {"monte-carlo", false},
+                               {"scene", true},
+                               {"frame", true},
+                               {"realisations", true},
+                               {"target", true}});
   if (args.has("help")) {
     std::fputs(kUsage, stdout);
     return 0;
@@ -188,6 +213,7 @@ int runBench(const std::vector<std::string>& argv) {
   const int problems = args.positiveInt("problems").value_or(kDefaultPoseProblems);
 
   cv::setNumThreads(1);  // OpenCV's parallel_for_ would otherwise use every core
+  if (args.has("monte-carlo")) return runMonteCarloSection(args, json, table_out);
   if (!args.has("pose")) runDetectorSection(frames, json, table_out);
   std::fprintf(stderr, "bench: pose, %d problems per case...\n", problems);
   const PoseBenchResult pose = runPoseBench(problems, kPoseSeed);
@@ -216,6 +242,29 @@ void runDetectorSection(int frames, bool json, std::FILE* table_out) {
   std::fputs("\n", table_out);
   std::fputs(targetsText(targets).c_str(), table_out);
   if (json) std::fputs(benchJson(rows, targets).c_str(), stdout);
+}
+
+/// The Monte Carlo section (mc_bench.hpp) alone.
+int runMonteCarloSection(const ParsedArgs& args, bool json, std::FILE* table_out) {
+  McBenchOptions options;
+  options.scene_path =
+      args.value("scene").value_or(std::string(FIDPOSE_BENCH_SCENES_DIR) + "/mockup_rotation.yaml");
+  if (auto v = args.value("frame")) {
+    try {
+      std::size_t used = 0;
+      options.frame = std::stoi(*v, &used);
+      if (used != v->size() || options.frame < 0) throw std::invalid_argument("frame");
+    } catch (const std::exception&) {
+      throw UsageError("--frame: '" + *v + "' is not a frame index >= 0");
+    }
+  }
+  options.realisations = args.positiveInt("realisations").value_or(options.realisations);
+  options.target = args.value("target").value_or("");
+  options.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const McBenchResult result = runMcBench(options);
+  std::fputs(mcBenchText(result).c_str(), table_out);
+  if (json) std::fputs(mcBenchJson(result).c_str(), stdout);
+  return 0;
 }
 
 }  // namespace
