@@ -3,39 +3,16 @@
 #include <cmath>
 
 #include "sim/rng.hpp"
+#include "sim/ziggurat.hpp"
 
 namespace fidpose::sim {
 
 namespace {
 
-inline std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+using detail::rotl;
+using ZigguratTables = detail::Ziggurat;
 
-/// The ziggurat of Rng::gaussian (rng.cpp), built by the same formulas so that its tables hold the same
-/// doubles: layer i (1..127) is the box [0, x[i]] x [f(x[i]), f(x[i+1])], layer 0 the base box plus the
-/// tail beyond R, each of area kLayerArea, for f(x) = exp(-x^2 / 2).
-struct ZigguratTables {
-  static constexpr int kLayers = 128;
-  static constexpr double kR = 3.442619855899;
-  static constexpr double kLayerArea = 9.91256303526217e-3;
-  double x[kLayers + 1];
-  double f[kLayers + 1];
-
-  ZigguratTables() {
-    x[0] = kLayerArea / std::exp(-0.5 * kR * kR);
-    x[1] = kR;
-    for (int i = 1; i < kLayers - 1; ++i) {
-      const double fi = std::exp(-0.5 * x[i] * x[i]);
-      x[i + 1] = std::sqrt(-2.0 * std::log(fi + kLayerArea / x[i]));
-    }
-    x[kLayers] = 0.0;
-    for (int i = 0; i <= kLayers; ++i) f[i] = std::exp(-0.5 * x[i] * x[i]);
-  }
-};
-
-const ZigguratTables& tables() {
-  static const ZigguratTables z;
-  return z;
-}
+const ZigguratTables& tables() { return detail::ziggurat(); }
 
 /// Layer and signed uniform in (-1, 1) of one 64-bit draw, as Rng::gaussian splits it.
 inline int layerOf(std::uint64_t bits) { return static_cast<int>(bits & (ZigguratTables::kLayers - 1)); }

@@ -2,40 +2,33 @@
 
 #include <cmath>
 
+#include "sim/ziggurat.hpp"
+
 namespace fidpose::sim {
 
-namespace {
+namespace detail {
 
-inline std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-
-/// Tables of a 128-layer ziggurat for the half-normal density f(x) = exp(-x^2 / 2) (Marsaglia and Tsang
-/// 2000, J. Stat. Software 5(8)): layer i (1..127) is the box [0, x[i]] x [f(x[i]), f(x[i+1])], layer 0
-/// the base box [0, R] x [0, f(R)] plus the tail beyond R; every layer has area kLayerArea.
-struct Ziggurat {
-  static constexpr int kLayers = 128;
-  static constexpr double kR = 3.442619855899;
-  static constexpr double kLayerArea = 9.91256303526217e-3;
-  double x[kLayers + 1];
-  double f[kLayers + 1];
-
-  Ziggurat() {
-    x[0] = kLayerArea / std::exp(-0.5 * kR * kR);
-    x[1] = kR;
-    for (int i = 1; i < kLayers - 1; ++i) {
-      const double fi = std::exp(-0.5 * x[i] * x[i]);
-      x[i + 1] = std::sqrt(-2.0 * std::log(fi + kLayerArea / x[i]));
-    }
-    x[kLayers] = 0.0;
-    for (int i = 0; i <= kLayers; ++i) f[i] = std::exp(-0.5 * x[i] * x[i]);
+Ziggurat::Ziggurat() {
+  x[0] = kLayerArea / std::exp(-0.5 * kR * kR);
+  x[1] = kR;
+  for (int i = 1; i < kLayers - 1; ++i) {
+    const double fi = std::exp(-0.5 * x[i] * x[i]);
+    x[i + 1] = std::sqrt(-2.0 * std::log(fi + kLayerArea / x[i]));
   }
-};
+  x[kLayers] = 0.0;
+  for (int i = 0; i <= kLayers; ++i) f[i] = std::exp(-0.5 * x[i] * x[i]);
+}
 
 const Ziggurat& ziggurat() {
   static const Ziggurat z;
   return z;
 }
 
-}  // namespace
+}  // namespace detail
+
+using detail::rotl;
+using detail::Ziggurat;
+using detail::ziggurat;
 
 std::uint64_t splitMix64(std::uint64_t& state) {
   state += 0x9E3779B97F4A7C15ull;
@@ -87,8 +80,8 @@ double Rng::gaussian() {
     const std::uint64_t bits = next();
     const int layer = static_cast<int>(bits & (Ziggurat::kLayers - 1));
     // Signed uniform in (-1, 1) from the top 53 bits.
-    const double u = static_cast<double>(static_cast<std::int64_t>(bits >> 11) - (std::int64_t{1} << 52)) *
-                     0x1.0p-52;
+    const double u =
+        static_cast<double>(static_cast<std::int64_t>(bits >> 11) - (std::int64_t{1} << 52)) * 0x1.0p-52;
     const double v = u * z.x[layer];
     if (std::abs(v) < z.x[layer + 1]) return v;
     if (layer == 0) {

@@ -6,6 +6,7 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "dict/dictionary.hpp"
 #include "tools/common/truth_match.hpp"
 
 namespace fidpose::tools {
@@ -32,8 +33,10 @@ std::unique_ptr<BenchDetector> makeFidposeBenchDetector();
 
 /// How OpenCV's aruco detector refines corners (cv::aruco::CornerRefineMethod).
 enum class ArucoRefinement { kNone, kSubpix, kAprilTag };
-/// OpenCV 4.6's cv::aruco::detectMarkers with default DetectorParameters except the refinement.
-std::unique_ptr<BenchDetector> makeOpenCvBenchDetector(ArucoRefinement refinement);
+/// OpenCV 4.6's cv::aruco::detectMarkers with default DetectorParameters except the refinement, for the
+/// markers of `dictionary` (OpenCV's enum value is the DictionaryId's).
+std::unique_ptr<BenchDetector> makeOpenCvBenchDetector(
+    ArucoRefinement refinement, DictionaryId dictionary = DictionaryId::DICT_APRILTAG_36h11);
 
 /// AprilTag 3 (libapriltag) with tag36h11, nthreads 1, refine_edges 1 and the given quad_decimate.
 /// Corners are converted to OpenCV's order and pixel convention (see apriltag_runner.cpp).

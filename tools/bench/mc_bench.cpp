@@ -10,7 +10,6 @@
 #include <memory>
 #include <optional>
 
-#include <opencv2/aruco.hpp>
 #include <opencv2/calib3d.hpp>
 
 #include "metrology/consistency.hpp"
@@ -42,41 +41,6 @@ double median(std::vector<double> values) {
   }
   return m;
 }
-
-/// OpenCV's cv::aruco::detectMarkers with the scene's dictionary, default parameters except the refinement.
-class SceneArucoDetector final : public BenchDetector {
- public:
-  SceneArucoDetector(DictionaryId dictionary, bool subpix)
-      : subpix_(subpix),
-        dictionary_(cv::aruco::getPredefinedDictionary(static_cast<int>(dictionary))),
-        params_(cv::aruco::DetectorParameters::create()) {
-    params_->cornerRefinementMethod =
-        subpix ? cv::aruco::CORNER_REFINE_SUBPIX : cv::aruco::CORNER_REFINE_NONE;
-  }
-
-  [[nodiscard]] std::string name() const override { return subpix_ ? "opencv-subpix" : "opencv-none"; }
-
-  TimedDetections detect(const cv::Mat& grey) override {
-    std::vector<std::vector<cv::Point2f>> corners;
-    std::vector<int> ids;
-    const std::int64_t t0 = platform::monotonicNs();
-    cv::aruco::detectMarkers(grey, dictionary_, corners, ids, params_);
-    TimedDetections out;
-    out.time_ms = elapsedMs(t0, platform::monotonicNs());
-    for (std::size_t i = 0; i < ids.size(); ++i) {
-      LabelledQuad quad;
-      quad.id = ids[i];
-      for (std::size_t k = 0; k < 4; ++k) quad.corners[k] = {corners[i][k].x, corners[i][k].y};
-      out.markers.push_back(quad);
-    }
-    return out;
-  }
-
- private:
-  bool subpix_;
-  cv::Ptr<cv::aruco::Dictionary> dictionary_;
-  cv::Ptr<cv::aruco::DetectorParameters> params_;
-};
 
 /// The estimates of one method over the realisations.
 struct Accumulator {
@@ -231,8 +195,8 @@ McBenchResult runMcBench(const McBenchOptions& options) {
     result.dictionary = fidpose::dictionary(*dictionary).name;
     const std::vector<std::pair<std::string, int>> solvers = {{"iterative", cv::SOLVEPNP_ITERATIVE},
                                                               {"sqpnp", cv::SOLVEPNP_SQPNP}};
-    baselines.push_back({std::make_unique<SceneArucoDetector>(*dictionary, false), solvers, 0});
-    baselines.push_back({std::make_unique<SceneArucoDetector>(*dictionary, true), solvers, 0});
+    baselines.push_back({makeOpenCvBenchDetector(ArucoRefinement::kNone, *dictionary), solvers, 0});
+    baselines.push_back({makeOpenCvBenchDetector(ArucoRefinement::kSubpix, *dictionary), solvers, 0});
     if (*dictionary == DictionaryId::DICT_APRILTAG_36h11) {
       baselines.push_back({makeAprilTagBenchDetector(1.0F), solvers, 0});
       baselines.push_back({makeAprilTagBenchDetector(2.0F), solvers, 0});

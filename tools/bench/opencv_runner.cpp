@@ -10,9 +10,9 @@ namespace {
 
 class OpenCvRunner final : public BenchDetector {
  public:
-  explicit OpenCvRunner(ArucoRefinement refinement)
+  OpenCvRunner(ArucoRefinement refinement, DictionaryId dictionary)
       : refinement_(refinement),
-        dictionary_(cv::aruco::getPredefinedDictionary(cv::aruco::DICT_APRILTAG_36h11)),
+        dictionary_(cv::aruco::getPredefinedDictionary(static_cast<int>(dictionary))),
         params_(cv::aruco::DetectorParameters::create()) {
     switch (refinement) {
       case ArucoRefinement::kNone: params_->cornerRefinementMethod = cv::aruco::CORNER_REFINE_NONE; break;
@@ -57,8 +57,8 @@ class OpenCvRunner final : public BenchDetector {
 
 }  // namespace
 
-std::unique_ptr<BenchDetector> makeOpenCvBenchDetector(ArucoRefinement refinement) {
-  return std::make_unique<OpenCvRunner>(refinement);
+std::unique_ptr<BenchDetector> makeOpenCvBenchDetector(ArucoRefinement refinement, DictionaryId dictionary) {
+  return std::make_unique<OpenCvRunner>(refinement, dictionary);
 }
 
 }  // namespace fidpose::tools
