@@ -14,11 +14,8 @@ using ZigguratTables = detail::Ziggurat;
 
 const ZigguratTables& tables() { return detail::ziggurat(); }
 
-/// Layer and signed uniform in (-1, 1) of one 64-bit draw, as Rng::gaussian splits it.
-inline int layerOf(std::uint64_t bits) { return static_cast<int>(bits & (ZigguratTables::kLayers - 1)); }
-inline double signedUniform(std::uint64_t bits) {
-  return static_cast<double>(static_cast<std::int64_t>(bits >> 11) - (std::int64_t{1} << 52)) * 0x1.0p-52;
-}
+using detail::zigguratLayer;
+using detail::zigguratSignedUniform;
 
 }  // namespace
 
@@ -43,32 +40,15 @@ double GaussianStream::uniform() { return static_cast<double>(bits() >> 11) * 0x
 
 double GaussianStream::slowPath(std::uint64_t b) {
   // Rng::gaussian's loop from the point where the first draw `b` missed its layer's box.
-  const ZigguratTables& z = tables();
-  for (;;) {
-    const int layer = layerOf(b);
-    const double u = signedUniform(b);
-    const double v = u * z.x[layer];
-    if (std::abs(v) < z.x[layer + 1]) return v;
-    if (layer == 0) {
-      double t;
-      double e;
-      do {
-        t = -std::log(1.0 - uniform()) / ZigguratTables::kR;
-        e = -std::log(1.0 - uniform());
-      } while (2.0 * e < t * t);
-      return u < 0.0 ? -(ZigguratTables::kR + t) : ZigguratTables::kR + t;
-    }
-    const double y = z.f[layer] + uniform() * (z.f[layer + 1] - z.f[layer]);
-    if (y < std::exp(-0.5 * v * v)) return v;
-    b = bits();
-  }
+  return detail::zigguratSample(
+      b, [this] { return bits(); }, [this] { return uniform(); });
 }
 
 double GaussianStream::next() {
   const ZigguratTables& z = tables();
   const std::uint64_t b = bits();
-  const int layer = layerOf(b);
-  const double v = signedUniform(b) * z.x[layer];
+  const int layer = zigguratLayer(b);
+  const double v = zigguratSignedUniform(b) * z.x[layer];
   if (std::abs(v) < z.x[layer + 1]) return v;
   return slowPath(b);
 }
@@ -87,8 +67,8 @@ void GaussianStream::fill(float* out, int n) {
     s0 ^= s3;
     s2 ^= t;
     s3 = rotl(s3, 45);
-    const int layer = layerOf(b);
-    const double v = signedUniform(b) * z.x[layer];
+    const int layer = zigguratLayer(b);
+    const double v = zigguratSignedUniform(b) * z.x[layer];
     if (__builtin_expect(std::abs(v) < z.x[layer + 1], 1)) {
       out[i] = static_cast<float>(v);
     } else {

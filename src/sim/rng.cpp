@@ -27,8 +27,6 @@ const Ziggurat& ziggurat() {
 }  // namespace detail
 
 using detail::rotl;
-using detail::Ziggurat;
-using detail::ziggurat;
 
 std::uint64_t splitMix64(std::uint64_t& state) {
   state += 0x9E3779B97F4A7C15ull;
@@ -75,28 +73,8 @@ std::uint32_t Rng::below(std::uint32_t n) {
 }
 
 double Rng::gaussian() {
-  const Ziggurat& z = ziggurat();
-  for (;;) {
-    const std::uint64_t bits = next();
-    const int layer = static_cast<int>(bits & (Ziggurat::kLayers - 1));
-    // Signed uniform in (-1, 1) from the top 53 bits.
-    const double u =
-        static_cast<double>(static_cast<std::int64_t>(bits >> 11) - (std::int64_t{1} << 52)) * 0x1.0p-52;
-    const double v = u * z.x[layer];
-    if (std::abs(v) < z.x[layer + 1]) return v;
-    if (layer == 0) {
-      // Tail beyond R (Marsaglia 1964): exponential proposals accepted against the normal density.
-      double t;
-      double e;
-      do {
-        t = -std::log(1.0 - uniform()) / Ziggurat::kR;
-        e = -std::log(1.0 - uniform());
-      } while (2.0 * e < t * t);
-      return u < 0.0 ? -(Ziggurat::kR + t) : Ziggurat::kR + t;
-    }
-    const double y = z.f[layer] + uniform() * (z.f[layer + 1] - z.f[layer]);
-    if (y < std::exp(-0.5 * v * v)) return v;
-  }
+  return detail::zigguratSample(
+      next(), [this] { return next(); }, [this] { return uniform(); });
 }
 
 }  // namespace fidpose::sim
