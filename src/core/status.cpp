@@ -11,6 +11,10 @@ const char* statusMessage(StatusCode code) {
     case StatusCode::kDegenerate: return "degenerate geometry";
     case StatusCode::kNotConverged: return "not converged";
     case StatusCode::kParseError: return "parse error";
+    case StatusCode::kTimeout: return "timed out";
+    case StatusCode::kIoError: return "i/o error";
+    case StatusCode::kUnavailable: return "unavailable";
+    case StatusCode::kRefused: return "refused";
   }
   return "unknown status";
 }

@@ -13,6 +13,10 @@ enum class StatusCode : std::uint8_t {
   kDegenerate,        ///< geometry too degenerate for a solution (collinear points, zero area, ...)
   kNotConverged,      ///< an iterative method stopped at its iteration cap
   kParseError,        ///< a text or binary input is malformed
+  kTimeout,           ///< nothing arrived within the wait allowed
+  kIoError,           ///< a device or file operation failed (the detail names it)
+  kUnavailable,       ///< a device or service is gone or not (yet) usable
+  kRefused,           ///< a well-formed request that the rules refuse (signature, replay, limits)
 };
 
 /// A success or a failure with a reason. `detail` points to a string literal (static storage) or is null.

@@ -6,6 +6,7 @@
 #include "camera/camera_model.hpp"
 #include "core/clock.hpp"
 #include "core/fixed_vector.hpp"
+#include "core/geometry2d.hpp"
 #include "core/status.hpp"
 #include "detect/detection.hpp"
 #include "dict/dictionary.hpp"
@@ -119,6 +120,10 @@ class Detector {
   /// Detects markers in `image`. Fails (and reports nothing) when the image is invalid or larger than
   /// the limits, or, with a camera set, not of the camera's size. Never allocates.
   Status detect(const ImageView& image);
+  /// Detects markers only inside `roi` of `image` (clipped to the image; the tracker's region of
+  /// interest). Corners and covariances are in the whole image's pixels, exactly as detect() would give
+  /// them for markers wholly inside the region; markers cut by its edge are not reported. Never allocates.
+  Status detect(const ImageView& image, const PixelRect& roi);
 
   /// Results of the last detect().
   [[nodiscard]] const FixedVector<MarkerDetection>& markers() const;

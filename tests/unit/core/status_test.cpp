@@ -11,9 +11,10 @@ namespace fidpose {
 namespace {
 
 constexpr StatusCode kAllCodes[] = {
-    StatusCode::kOk,         StatusCode::kInvalidArgument, StatusCode::kCapacityExceeded,
-    StatusCode::kNotFound,   StatusCode::kDegenerate,      StatusCode::kNotConverged,
-    StatusCode::kParseError,
+    StatusCode::kOk,          StatusCode::kInvalidArgument, StatusCode::kCapacityExceeded,
+    StatusCode::kNotFound,    StatusCode::kDegenerate,      StatusCode::kNotConverged,
+    StatusCode::kParseError,  StatusCode::kTimeout,         StatusCode::kIoError,
+    StatusCode::kUnavailable, StatusCode::kRefused,
 };
 
 }  // namespace

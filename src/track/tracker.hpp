@@ -1,0 +1,96 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "camera/camera_model.hpp"
+#include "core/geometry2d.hpp"
+#include "core/status.hpp"
+#include "detect/detection.hpp"
+#include "estimate/pose_refine.hpp"
+#include "estimate/target_pose.hpp"
+#include "geometry/pose.hpp"
+#include "map/marker_map.hpp"
+
+namespace fidpose {
+
+/// Where the tracker stands.
+enum class TrackStatus : std::uint8_t {
+  kLost = 0,      ///< no pose: the next frame is searched whole
+  kOk = 1,        ///< this frame's markers gave the pose
+  kCoasting = 2,  ///< no (usable) markers this frame: the pose is the motion model's prediction
+};
+
+/// Sizes and tuning of the tracker; everything is allocated by init() from these.
+struct TrackerConfig {
+  int window_frames = 8;  ///< K: frames in the sliding-window bundle adjustment (1 = frame by frame), <= 64
+  int max_markers = 64;   ///< markers per frame kept in the window (more are dropped, counted)
+  /// Process noise of the constant-velocity model: white acceleration spectral densities
+  /// (m^2/s^3 and rad^2/s^3).
+  double accel_psd = 1e-3;
+  double angular_accel_psd = 1e-3;
+  int max_coast_frames = 5;     ///< after this many frames without markers, LOST
+  double max_coast_s = 0.5;     ///< or after this long without markers, LOST
+  double roi_margin_px = 24.0;  ///< added around the predicted markers' box (plus 3 sigma of the prediction)
+  int max_iterations = 10;      ///< Gauss-Newton iterations of the window per frame
+};
+
+/// What the tracker reports for one frame. Pose and covariance in DESIGN.md's convention
+/// ([x y z rx ry rz], position error in C, metres, and rotation vector of R_true R_est^T in C, radians).
+struct TrackOutput {
+  TrackStatus status = TrackStatus::kLost;
+  std::int64_t t_us = 0;
+  Pose T_C_T = Pose::Identity();
+  PoseCovariance cov = PoseCovariance::Zero();
+  Eigen::Matrix<double, 6, 1> velocity_C = Eigen::Matrix<double, 6, 1>::Zero();  ///< m/s, rad/s
+  int markers_used = 0;
+  int points_used = 0;
+  double reproj_rms_px = 0.0;
+  bool searched_full_frame = true;  ///< the detections came from a full-frame search
+  int window_frames_used = 0;       ///< frames in the window that solved this pose
+  TargetPose single_frame;          ///< this frame's own estimate (status kOk only)
+  bool single_frame_valid = false;
+};
+
+class TrackerImpl;
+
+/// The spacecraft paper's step D in incremental form: a constant-velocity motion model predicts the pose
+/// at the next frame (region-of-interest search, initial guess), and a sliding-window bundle adjustment
+/// over the last K frames with the map fixed estimates the current pose. Allocation-free after init().
+///
+///     Tracker tracker;
+///     tracker.init(config, camera, map);
+///     PixelRect roi;
+///     bool use_roi = tracker.predictRoi(t_us, &roi);   // false: search the whole frame
+///     ... detect ...
+///     TrackOutput out;
+///     tracker.update(t_us, detections, n, !use_roi, &out);
+class Tracker {
+ public:
+  Tracker();
+  ~Tracker();
+  Tracker(const Tracker&) = delete;
+  Tracker& operator=(const Tracker&) = delete;
+
+  /// Checks the config and allocates everything. `camera` and `map` are borrowed and must outlive the
+  /// tracker (or be replaced with setMap()).
+  Status init(const TrackerConfig& config, const CameraModel& camera, const MarkerMap& map);
+  /// Where to search the frame at `t_us`: the box of the map's markers predicted in view, widened by the
+  /// margin and the prediction's uncertainty, clipped to the image. False when the whole frame must be
+  /// searched (LOST, or the prediction is too uncertain or covers most of the image).
+  bool predictRoi(std::int64_t t_us, PixelRect* roi) const;
+  /// Takes a frame's detections and produces the frame's pose. Never allocates.
+  Status update(std::int64_t t_us, const MarkerDetection* detections, int count, bool full_frame,
+                TrackOutput* out);
+  /// Replaces the map (at a frame boundary); the window is emptied and the state becomes LOST.
+  Status setMap(const MarkerMap& map);
+  /// Forgets the motion and the window: LOST.
+  void reset();
+  [[nodiscard]] TrackStatus status() const;
+  [[nodiscard]] std::uint64_t markersDropped() const;
+
+ private:
+  std::unique_ptr<TrackerImpl> impl_;
+};
+
+}  // namespace fidpose
