@@ -67,12 +67,15 @@ fidpose_core_module(NAME scenario SOURCES ${SCENARIO_SRC} DEPS fidpose::sim fidp
 fidpose_module_sources(METROLOGY_SRC metrology)
 fidpose_core_module(NAME metrology SOURCES ${METROLOGY_SRC} DEPS fidpose::geometry)
 
+fidpose_module_sources(TRACK_SRC track)
+fidpose_core_module(NAME track SOURCES ${TRACK_SRC} DEPS fidpose::estimate fidpose::map fidpose::geometry)
+
 add_library(fidpose_core INTERFACE)
 add_library(fidpose::core ALIAS fidpose_core)
 set_target_properties(fidpose_core PROPERTIES EXPORT_NAME core)
 target_link_libraries(fidpose_core INTERFACE fidpose::base fidpose::dict fidpose::dots fidpose::camera fidpose::sim fidpose::detect
   fidpose::geometry fidpose::pose)
-target_link_libraries(fidpose_core INTERFACE fidpose::map fidpose::estimate fidpose::scenario fidpose::metrology)
+target_link_libraries(fidpose_core INTERFACE fidpose::map fidpose::estimate fidpose::scenario fidpose::metrology fidpose::track)
 install(TARGETS fidpose_core EXPORT fidposeTargets)
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fidpose
   FILES_MATCHING PATTERN "*.hpp")
