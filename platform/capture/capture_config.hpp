@@ -4,12 +4,10 @@
 #include <memory>
 #include <string>
 
+#include "camera/camera_model.hpp"
 #include "core/status.hpp"
+#include "map/marker_map.hpp"
 #include "platform/capture/frame_source.hpp"
-
-namespace lcm {
-class LCM;
-}
 
 namespace fidpose::platform {
 
@@ -55,5 +53,23 @@ struct LcmImageSourceConfig {
   int max_height = 1242;
   int buffers = 4;
 };
+
+/// What a sim source tells the node about its scene: the camera the pipeline is given (calibration error
+/// included, as the scene file says) and the nominal map of the scene's first target.
+struct SimSceneInfo {
+  CameraModel camera;
+  MarkerMap* map = nullptr;  ///< filled when not null (init()ed by the caller with enough capacity)
+  double fps = 0.0;
+  int frames = 0;  ///< frames of one pass of the trajectory
+};
+
+/// Opens a V4L2 device and negotiates format, size and rate (fidpose::platform_v4l2).
+Status openV4l2Source(const V4l2Config& config, std::unique_ptr<FrameSource>* source);
+/// Opens a libcamera camera and configures its stream (fidpose::platform_libcamera).
+Status openLibcameraSource(const LibcameraConfig& config, std::unique_ptr<FrameSource>* source);
+/// Reads the scene and sizes the renderer (fidpose::platform_sim_capture).
+Status openSimSource(const SimSourceConfig& config, std::unique_ptr<FrameSource>* source, SimSceneInfo* info);
+/// Subscribes to the image channel (fidpose::platform_lcm_capture).
+Status openLcmImageSource(const LcmImageSourceConfig& config, std::unique_ptr<FrameSource>* source);
 
 }  // namespace fidpose::platform
