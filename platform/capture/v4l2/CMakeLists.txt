@@ -7,6 +7,7 @@ add_library(fidpose_platform_v4l2
   v4l2_negotiation.cpp
   v4l2_controls.cpp
   v4l2_source.cpp
+  v4l2_source_setup.cpp
   v4l2_open.cpp)
 add_library(fidpose::platform_v4l2 ALIAS fidpose_platform_v4l2)
 set_target_properties(fidpose_platform_v4l2 PROPERTIES EXPORT_NAME platform_v4l2)

@@ -192,3 +192,21 @@ TEST_CASE("a device that comes back unable to give the format fails with the rea
   CHECK(fake.mappings() == 0);
   CHECK(source->start().code == StatusCode::kUnavailable);
 }
+
+TEST_CASE("a device unplugged while stopped is reopened after start", "[platform_capture_v4l2]") {
+  FakeV4l2Device fake(test::fakeSpecFor(V4L2_PIX_FMT_GREY));
+  auto source = startedSource(fake, "GREY", 0);
+  CHECK(streamsFrame(*source, 0, 0));
+  source->stop();
+  fake.unplug();
+  CHECK(source->start().code == StatusCode::kUnavailable);
+  CHECK(source->state() == CaptureState::kReopening);
+  CHECK(fake.openDescriptors() == 0);
+  CHECK(fake.mappings() == 0);
+  fake.replugAfterFailedOpens(1);
+  CapturedFrame frame;
+  CHECK(source->acquire(100, &frame).code == StatusCode::kUnavailable);  // one failed attempt
+  REQUIRE(source->acquire(100, &frame).ok());
+  CHECK(source->stats().reopens == 1);
+  CHECK(test::patternMismatches(frame, 0) == 0);
+}

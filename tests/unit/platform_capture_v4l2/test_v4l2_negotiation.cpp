@@ -97,8 +97,9 @@ TEST_CASE("the first readable format the device lists is taken when none is conf
   CHECK(source->negotiated().format->fourcc == V4L2_PIX_FMT_YUYV);
 
   FakeV4l2Device fake_grey(spec);
-  REQUIRE(openV4l2Source(test::fakeConfig("GREY"), &fake_grey, &source).ok());
-  CHECK(source->negotiated().format->fourcc == V4L2_PIX_FMT_GREY);
+  std::unique_ptr<V4l2Source> grey;  // after its device: destroyed before it
+  REQUIRE(openV4l2Source(test::fakeConfig("GREY"), &fake_grey, &grey).ok());
+  CHECK(grey->negotiated().format->fourcc == V4L2_PIX_FMT_GREY);
 }
 
 TEST_CASE("frame rate is the driver's answer", "[platform_capture_v4l2]") {

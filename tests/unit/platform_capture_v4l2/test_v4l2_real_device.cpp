@@ -52,3 +52,23 @@ TEST_CASE("a real capture device streams frames", "[platform_capture_v4l2][hardw
   CHECK(frames == 5);
   source->stop();
 }
+
+TEST_CASE("the real kernel interface reports a missing node and a node that is no V4L2 device",
+          "[platform_capture_v4l2]") {
+  std::unique_ptr<FrameSource> source;
+  V4l2Config config;
+  config.device = "/dev/fidpose-no-such-video-node";
+  Status status = openV4l2Source(config, &source);
+  CHECK(status.code == StatusCode::kUnavailable);
+  CHECK(std::string(status.detail) == "the device node does not exist");
+  CHECK(source == nullptr);
+  if (!std::filesystem::exists("/dev/null")) {
+    WARN("no /dev/null: the non-V4L2 node check skipped");
+    return;
+  }
+  config.device = "/dev/null";  // opens, but VIDIOC_QUERYCAP fails with ENOTTY
+  status = openV4l2Source(config, &source);
+  CHECK(status.code == StatusCode::kInvalidArgument);
+  CHECK(std::string(status.detail).find("not a V4L2 device") != std::string::npos);
+  CHECK(source == nullptr);
+}
