@@ -19,7 +19,7 @@ enum class V4l2PixelFormat : std::uint8_t {
 
 /// What the source needs to know of one pixel format.
 struct V4l2FormatInfo {
-  V4l2PixelFormat format;
+  V4l2PixelFormat format;      ///< which one
   std::uint32_t fourcc;        ///< V4L2_PIX_FMT_*
   const char* name;            ///< as V4l2Config::pixel_format spells it ("GREY", "Y16", ...)
   int bytes_per_pixel;         ///< bytes of one pixel in the (first) plane's rows

@@ -53,8 +53,11 @@ struct FakeV4l2Spec {
 /// also across an unplug.
 class FakeV4l2Device final : public platform::V4l2Syscalls {
  public:
+  /// A plugged-in device as `spec` describes it, its format set to the first format and size.
   explicit FakeV4l2Device(FakeV4l2Spec spec);
   ~FakeV4l2Device() override;
+
+  // The seam (see V4l2Syscalls), with the kernel's semantics described above.
 
   int open(const char* path, int flags) override;
   int close(int fd) override;
@@ -86,7 +89,7 @@ class FakeV4l2Device final : public platform::V4l2Syscalls {
   /// The next S_FMT gives this size whatever is asked (a different camera plugged in).
   void forceSize(int width, int height) { forced_size_ = {width, height}; }
 
-  // Inspection.
+  // Inspection: descriptors open, mappings alive, open calls made, the queue's state and the format set.
   [[nodiscard]] int openDescriptors() const { return static_cast<int>(fds_.size()); }
   [[nodiscard]] int mappings() const { return static_cast<int>(mappings_.size()); }
   [[nodiscard]] int openAttempts() const { return open_attempts_; }
