@@ -51,7 +51,7 @@ int ContourTracer::follow(std::uint8_t* bin, std::ptrdiff_t stride, int x, int y
   }
   if (first_dir < 0) {  // an isolated pixel
     *start = kBorderRightOpen;
-    out[0] = {x - 1, y - 1};
+    out[0] = {x + offset_x_, y + offset_y_};
     points_.resizeUninitialized(1);
     return 1;
   }
@@ -80,7 +80,7 @@ int ContourTracer::follow(std::uint8_t* bin, std::ptrdiff_t stride, int x, int y
       *p3 = kBorder;
     }
     // Past the capacity the border is still followed to its end, so that all its pixels are labelled.
-    if (count < capacity) out[count] = {x3 - 1, y3 - 1};
+    if (count < capacity) out[count] = {x3 + offset_x_, y3 + offset_y_};
     ++count;
     std::uint8_t* const p4 = p3 + off[found];
     // Step 3.5: back at the start, about to repeat the first move.
@@ -95,8 +95,11 @@ int ContourTracer::follow(std::uint8_t* bin, std::ptrdiff_t stride, int x, int y
 }
 
 ContourStats ContourTracer::trace(std::uint8_t* bin, std::ptrdiff_t stride, int width, int height,
-                                  int min_region_px, ContourSink sink, void* context) {
+                                  int min_region_px, ContourSink sink, void* context, int offset_x,
+                                  int offset_y) {
   ContourStats stats;
+  offset_x_ = offset_x - 1;
+  offset_y_ = offset_y - 1;
   constexpr std::uint64_t kLowBits = 0x0101010101010101ULL;
   bool stop = false;
   // Starts a border at pixel x of row y when Suzuki's conditions hold there.

@@ -35,9 +35,10 @@ class ContourTracer {
   bool init(int max_points);
 
   /// Traces every border of the `width` x `height` image at `binary` (with its frame: row y of the image
-  /// is at binary + (y + 1) * stride + 1).
+  /// is at binary + (y + 1) * stride + 1). The points handed to the sink are moved by (`offset_x`,
+  /// `offset_y`): the origin of a binarised region in the whole image.
   ContourStats trace(std::uint8_t* binary, std::ptrdiff_t stride, int width, int height, int min_region_px,
-                     ContourSink sink, void* context);
+                     ContourSink sink, void* context, int offset_x = 0, int offset_y = 0);
 
  private:
   /// Follows one border from (x, y) (frame coordinates); returns the number of points, or -1 when the
@@ -45,6 +46,8 @@ class ContourTracer {
   int follow(std::uint8_t* binary, std::ptrdiff_t stride, int x, int y, int from_dir);
 
   FixedVector<ContourPoint> points_;
+  int offset_x_ = 0;  ///< of the pass in progress, frame included
+  int offset_y_ = 0;
 };
 
 }  // namespace fidpose

@@ -19,7 +19,7 @@ namespace fidpose {
 class DetectorImpl {
  public:
   Status init(const DetectorLimits& limits, const DetectorParams& params, MonotonicClockNs clock);
-  Status detect(const ImageView& image);
+  Status detect(const ImageView& image, const PixelRect* roi);
   Status setCamera(const CameraModel& camera);
   void clearCamera();
 
@@ -35,6 +35,10 @@ class DetectorImpl {
   DetectorTimings timings_;
   QuadFilter quad_filter_;
   ImageView image_;
+  // The region of the pass in progress and which of its edges cut the image (contours that reach a cut
+  // edge belong to regions the cut may have changed: they are dropped).
+  PixelRect region_;
+  bool cut_left_ = false, cut_top_ = false, cut_right_ = false, cut_bottom_ = false;
   bool initialized_ = false;
   // The camera of setCamera: its image size, and its undistortion table when it has distortion.
   bool has_camera_ = false;
@@ -45,6 +49,7 @@ class DetectorImpl {
  private:
   std::int64_t now() const { return clock_ ? clock_() : 0; }
   static bool onContour(void* self, const ContourPoint* points, int count);
+  bool reachesCutEdge(const ContourPoint* points, int count) const;
   bool decodeQuad(const Quad& quad, MarkerDetection* out);
   bool decodeCoded(const Point2 corners[4], MarkerDetection* out, int* grid_used,
                    GridCode* code_used = nullptr);
@@ -216,11 +221,23 @@ void DetectorImpl::clearCamera() {
   camera_height_ = 0;
 }
 
+bool DetectorImpl::reachesCutEdge(const ContourPoint* points, int count) const {
+  if (!(cut_left_ || cut_top_ || cut_right_ || cut_bottom_)) return false;
+  const int x_lo = cut_left_ ? region_.x0 : -1;
+  const int y_lo = cut_top_ ? region_.y0 : -1;
+  const int x_hi = cut_right_ ? region_.x0 + region_.width - 1 : 1 << 30;
+  const int y_hi = cut_bottom_ ? region_.y0 + region_.height - 1 : 1 << 30;
+  for (int i = 0; i < count; ++i) {
+    if (points[i].x == x_lo || points[i].y == y_lo || points[i].x == x_hi || points[i].y == y_hi) return true;
+  }
+  return false;
+}
+
 bool DetectorImpl::onContour(void* self, const ContourPoint* points, int count) {
   auto* d = static_cast<DetectorImpl*>(self);
   Quad q;
   const std::int64_t t0 = d->now();
-  const bool is_quad = fitQuad(points, count, d->quad_filter_, &q);
+  const bool is_quad = fitQuad(points, count, d->quad_filter_, &q) && !d->reachesCutEdge(points, count);
   d->timings_.quads_ns += d->now() - t0;
   if (!is_quad) return true;
   ++d->stats_.quads;
@@ -315,7 +332,7 @@ bool DetectorImpl::decodeQuad(const Quad& quad, MarkerDetection* out) {
   return true;
 }
 
-Status DetectorImpl::detect(const ImageView& image) {
+Status DetectorImpl::detect(const ImageView& image, const PixelRect* roi) {
   markers_.clear();
   quads_.clear();
   stats_ = DetectorStats{};
@@ -333,9 +350,26 @@ Status DetectorImpl::detect(const ImageView& image) {
   if (has_camera_ && (image.width != camera_width_ || image.height != camera_height_)) {
     return Status::failure(StatusCode::kInvalidArgument, "detect: image size differs from the camera's");
   }
+  region_ = {0, 0, image.width, image.height};
+  if (roi != nullptr) {
+    // Clipped in 64 bits: a rectangle far outside the image must not overflow.
+    const auto clip = [](std::int64_t v, int hi) {
+      return static_cast<int>(std::clamp<std::int64_t>(v, 0, hi));
+    };
+    const int x0 = clip(roi->x0, image.width);
+    const int y0 = clip(roi->y0, image.height);
+    const int x1 = clip(static_cast<std::int64_t>(roi->x0) + std::max(roi->width, 0), image.width);
+    const int y1 = clip(static_cast<std::int64_t>(roi->y0) + std::max(roi->height, 0), image.height);
+    region_ = {x0, y0, x1 - x0, y1 - y0};
+    if (region_.empty()) return Status::success();  // nothing of the image to search
+  }
+  cut_left_ = region_.x0 > 0;
+  cut_top_ = region_.y0 > 0;
+  cut_right_ = region_.x0 + region_.width < image.width;
+  cut_bottom_ = region_.y0 + region_.height < image.height;
   image_ = image;
   const std::int64_t t0 = now();
-  threshold_.apply(image);
+  threshold_.apply(image, region_);
   const std::int64_t t1 = now();
   timings_.threshold_ns = t1 - t0;
 
@@ -347,8 +381,9 @@ Status DetectorImpl::detect(const ImageView& image) {
   quad_filter_.image_width = image.width;
   quad_filter_.image_height = image.height;
   // Tracing removes small regions and fits quads as it goes; the quad fits' time is taken out of it.
-  const ContourStats cs = tracer_.trace(threshold_.binary(), threshold_.outStride(), image.width,
-                                        image.height, params_.min_region_px, &DetectorImpl::onContour, this);
+  const ContourStats cs =
+      tracer_.trace(threshold_.binary(), threshold_.outStride(), region_.width, region_.height,
+                    params_.min_region_px, &DetectorImpl::onContour, this, region_.x0, region_.y0);
   const std::int64_t t2 = now();
   timings_.contours_ns = t2 - t1 - timings_.quads_ns;
   stats_.contours = cs.outer + cs.holes;
@@ -377,7 +412,8 @@ Status Detector::init(const DetectorLimits& limits, const DetectorParams& params
 }
 Status Detector::setCamera(const CameraModel& camera) { return impl_->setCamera(camera); }
 void Detector::clearCamera() { impl_->clearCamera(); }
-Status Detector::detect(const ImageView& image) { return impl_->detect(image); }
+Status Detector::detect(const ImageView& image) { return impl_->detect(image, nullptr); }
+Status Detector::detect(const ImageView& image, const PixelRect& roi) { return impl_->detect(image, &roi); }
 const FixedVector<MarkerDetection>& Detector::markers() const { return impl_->markers_; }
 const DetectorStats& Detector::stats() const { return impl_->stats_; }
 const DetectorTimings& Detector::timings() const { return impl_->timings_; }

@@ -120,9 +120,14 @@ class Detector {
   /// Detects markers in `image`. Fails (and reports nothing) when the image is invalid or larger than
   /// the limits, or, with a camera set, not of the camera's size. Never allocates.
   Status detect(const ImageView& image);
-  /// Detects markers only inside `roi` of `image` (clipped to the image; the tracker's region of
-  /// interest). Corners and covariances are in the whole image's pixels, exactly as detect() would give
-  /// them for markers wholly inside the region; markers cut by its edge are not reported. Never allocates.
+  /// Detects markers only inside `roi` of `image` (the tracker's region of interest): only the region is
+  /// binarised, traced and searched for quads. The region is clipped to the image; nothing left of it
+  /// succeeds with no markers. The binary image inside the region is the whole image's, pixel for pixel,
+  /// and decoding and refinement read the whole image, so a marker whose dark outline lies inside the
+  /// region is reported exactly as detect() reports it (bit for bit, corners and covariances in the whole
+  /// image's pixels, with or without a camera). A dark region that reaches the region's outermost row or
+  /// column (where that is not the image's edge) may have been cut and is never reported. Fails as
+  /// detect() does; stats and timings as detect(). Never allocates.
   Status detect(const ImageView& image, const PixelRect& roi);
 
   /// Results of the last detect().

@@ -228,37 +228,59 @@ void AdaptiveThreshold::buildThresholds() {
   }
 }
 
-void AdaptiveThreshold::apply(const ImageView& image) {
-  tiles_x_ = ceilDiv(image.width, tile_);
-  tiles_y_ = ceilDiv(image.height, tile_);
-  tileMinMax(image);
+void AdaptiveThreshold::apply(const ImageView& image) { apply(image, {0, 0, image.width, image.height}); }
+
+void AdaptiveThreshold::apply(const ImageView& image, const PixelRect& region) {
+  // The statistics window: the region grown to whole blocks of the coarsest scale, plus one block each
+  // side (clamped to the image). Tiles, blocks and their 3x3 neighbourhoods then match the whole image's
+  // for every tile of the region; the window's own edges, where the dilation clamps differently, are
+  // more than one block away from them.
+  const int block = tile_ * kScaleFactor * kScaleFactor;
+  const int rx1 = region.x0 + region.width;
+  const int ry1 = region.y0 + region.height;
+  const int wx0 = std::max(region.x0 / block - 1, 0) * block;
+  const int wy0 = std::max(region.y0 / block - 1, 0) * block;
+  const int wx1 = std::min(((rx1 - 1) / block + 2) * block, image.width);
+  const int wy1 = std::min(((ry1 - 1) / block + 2) * block, image.height);
+  const ImageView window{image.data + wy0 * image.stride + wx0, wx1 - wx0, wy1 - wy0, image.stride};
+  tiles_x_ = ceilDiv(window.width, tile_);
+  tiles_y_ = ceilDiv(window.height, tile_);
+  tileMinMax(window);
   buildThresholds();
 
-  const int w = image.width;
-  const int h = image.height;
+  const int w = region.width;
+  const int h = region.height;
   std::uint8_t* out = binary_.data();
   // Zero frame: first and last rows, first and last column of each row.
   std::memset(out, 0, static_cast<std::size_t>(w + 2));
   std::memset(out + (h + 1) * out_stride_, 0, static_cast<std::size_t>(w + 2));
+  // Region columns in window coordinates; the thresholds are spread from the start of the first tile.
+  const int cx0 = region.x0 - wx0;
+  const int tx0 = cx0 / tile_;
+  const int lead = cx0 - tx0 * tile_;
+  const int spread = lead + w;
   std::uint8_t* thr_row = row_threshold_.data();
-  for (int ty = 0; ty < tiles_y_; ++ty) {
+  const int ty_first = (region.y0 - wy0) / tile_;
+  const int ty_last = (ry1 - 1 - wy0) / tile_;
+  for (int ty = ty_first; ty <= ty_last; ++ty) {
     // Spread the tile thresholds over a row of pixels (one store per pixel, no call per tile).
-    const std::uint8_t* __restrict t = threshold_.data() + ty * tiles_x_;
+    const std::uint8_t* __restrict t = threshold_.data() + ty * tiles_x_ + tx0;
     int x = 0;
     if (tile_ == 4) {
-      for (int tx = 0; (tx + 1) * 4 <= w; ++tx, x += 4) {
+      for (int tx = 0; (tx + 1) * 4 <= spread; ++tx, x += 4) {
         const std::uint32_t v = t[tx] * 0x01010101u;
         std::memcpy(thr_row + x, &v, 4);
       }
     }
-    for (; x < w; ++x) thr_row[x] = t[x / tile_];
-    const int y1 = std::min((ty + 1) * tile_, h);
-    for (int y = ty * tile_; y < y1; ++y) {
-      const std::uint8_t* src = image.row(y);
-      std::uint8_t* dst = out + (y + 1) * out_stride_;
+    for (; x < spread; ++x) thr_row[x] = t[x / tile_];
+    const int y0 = std::max(wy0 + ty * tile_, region.y0);
+    const int y1 = std::min(wy0 + (ty + 1) * tile_, ry1);
+    for (int y = y0; y < y1; ++y) {
+      const std::uint8_t* src = image.row(y) + region.x0;
+      std::uint8_t* dst = out + (y - region.y0 + 1) * out_stride_;
       dst[0] = 0;
       dst[w + 1] = 0;
-      compareRow(src, thr_row, dst + 1, w);
+      compareRow(src, thr_row + lead, dst + 1, w);
     }
   }
 }

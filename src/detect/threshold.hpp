@@ -3,6 +3,7 @@
 #include <cstdint>
 
 #include "core/fixed_vector.hpp"
+#include "core/geometry2d.hpp"
 #include "image/image_view.hpp"
 
 namespace fidpose {
@@ -18,7 +19,10 @@ namespace fidpose {
 /// the noise of flat areas into speckle.
 ///
 /// The output is a binary image with a one-pixel zero frame: `out[(y + 1) * outStride() + (x + 1)]` is 1
-/// for a dark pixel (x, y), 0 otherwise.
+/// for a dark pixel (x, y), 0 otherwise. Binarising a region of the image gives the same value, pixel for
+/// pixel, as binarising the whole image: the tile grid stays anchored at the image's origin, and the tile
+/// statistics are taken over the region grown to whole blocks of the coarsest scale plus one block (the
+/// reach of the coarsest 3x3 neighbourhood).
 class AdaptiveThreshold {
  public:
   /// Allocates for images up to `max_width` x `max_height`. `tile_px` in 2..32, `min_contrast` in 1..255.
@@ -26,6 +30,10 @@ class AdaptiveThreshold {
 
   /// Binarises `image` (which must fit the init size) into the internal buffer.
   void apply(const ImageView& image);
+  /// Binarises only `region` of `image` (non-empty, inside the image): pixel (x, y) of the region is at
+  /// `binary()[(y - region.y0 + 1) * outStride() + (x - region.x0 + 1)]`, with a zero frame around the
+  /// region, and has the value apply(image) gives it.
+  void apply(const ImageView& image, const PixelRect& region);
 
   [[nodiscard]] std::uint8_t* binary() { return binary_.data(); }
   [[nodiscard]] const std::uint8_t* binary() const { return binary_.data(); }

@@ -5,3 +5,4 @@ fidpose_add_test(NAME test_detect_synthetic NATIVE SOURCES test_synthetic.cpp LI
 fidpose_add_test(NAME test_detect_images HOST SOURCES test_images.cpp LIBS fidpose::detect ${OpenCV_LIBS})
 fidpose_add_test(NAME test_detect_distortion NATIVE SOURCES test_distortion.cpp
   LIBS fidpose::detect fidpose::estimate fidpose::sim)
+fidpose_add_test(NAME test_detect_roi SOURCES test_roi.cpp LIBS fidpose::detect fidpose::sim fidpose_alloc_counter)
