@@ -21,10 +21,10 @@ void dilate3x3(const std::uint8_t* __restrict in_min, const std::uint8_t* __rest
                std::uint8_t* __restrict out_min, std::uint8_t* __restrict out_max,
                std::uint8_t* __restrict tmp_min, std::uint8_t* __restrict tmp_max, int nx, int ny) {
   for (int ty = 0; ty < ny; ++ty) {
-    const std::uint8_t* a = in_min + ty * nx;
-    const std::uint8_t* b = in_max + ty * nx;
-    std::uint8_t* ta = tmp_min + ty * nx;
-    std::uint8_t* tb = tmp_max + ty * nx;
+    const std::uint8_t* __restrict a = in_min + ty * nx;
+    const std::uint8_t* __restrict b = in_max + ty * nx;
+    std::uint8_t* __restrict ta = tmp_min + ty * nx;
+    std::uint8_t* __restrict tb = tmp_max + ty * nx;
     if (nx == 1) {
       ta[0] = a[0];
       tb[0] = b[0];
@@ -213,8 +213,10 @@ void AdaptiveThreshold::buildThresholds() {
     std::uint8_t* __restrict level = tile_level_.data();
     // (Byte stores may alias any member: loop bounds are kept in locals so the loops vectorise.)
     const int ntx = tiles_x_;
-    for (int tx = 0; tx < ntx; ++tx) {
-      level[tx] = static_cast<std::uint8_t>(std::clamp<int>(crow[tx / kScaleFactor], 0, 255));
+    if (ty % kScaleFactor == 0) {  // the same for the kScaleFactor tile rows of one coarse row
+      for (int tx = 0; tx < ntx; ++tx) {
+        level[tx] = static_cast<std::uint8_t>(std::clamp<int>(crow[tx / kScaleFactor], 0, 255));
+      }
     }
     std::uint8_t* __restrict out = threshold_.data() + ty * ntx;
     const std::uint8_t cmin = static_cast<std::uint8_t>(c);
