@@ -12,14 +12,30 @@ bool readCellGrid(const ImageView& image, const Point2 quad[4], int grid, double
   if (grid < 3 || grid > kMaxGrid || !hmap.fit(quad)) return false;
   const double step = 1.0 / grid;
   constexpr double kOffsets[3] = {-0.25, 0.0, 0.25};
+  // The homography's products with each sample's u and v, formed once per column and row of samples
+  // rather than per sample; the sums and the division are SquareHomography::map's, in its order.
+  double au[3 * kMaxGrid], du[3 * kMaxGrid], gu[3 * kMaxGrid];
+  double bv[3 * kMaxGrid], ev[3 * kMaxGrid], hv[3 * kMaxGrid];
+  for (int i = 0; i < grid; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const double t = (i + 0.5 + kOffsets[k]) * step;
+      au[3 * i + k] = hmap.a * t;
+      du[3 * i + k] = hmap.d * t;
+      gu[3 * i + k] = hmap.g * t;
+      bv[3 * i + k] = hmap.b * t;
+      ev[3 * i + k] = hmap.e * t;
+      hv[3 * i + k] = hmap.h * t;
+    }
+  }
   for (int r = 0; r < grid; ++r) {
     for (int c = 0; c < grid; ++c) {
       double sum = 0.0;
       double lo = 1e9, hi = -1e9;
-      for (double oy : kOffsets) {
-        for (double ox : kOffsets) {
-          const Point2 p = hmap.map((c + 0.5 + ox) * step, (r + 0.5 + oy) * step);
-          const double v = sampleBilinear(image, p.x, p.y);
+      for (int ky = 3 * r; ky < 3 * r + 3; ++ky) {
+        for (int kx = 3 * c; kx < 3 * c + 3; ++kx) {
+          const double w = 1.0 / (gu[kx] + hv[ky] + 1.0);
+          const double v =
+              sampleBilinear(image, (au[kx] + bv[ky] + hmap.c) * w, (du[kx] + ev[ky] + hmap.f) * w);
           sum += v;
           lo = std::min(lo, v);
           hi = std::max(hi, v);
