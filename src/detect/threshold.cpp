@@ -21,10 +21,10 @@ void dilate3x3(const std::uint8_t* __restrict in_min, const std::uint8_t* __rest
                std::uint8_t* __restrict out_min, std::uint8_t* __restrict out_max,
                std::uint8_t* __restrict tmp_min, std::uint8_t* __restrict tmp_max, int nx, int ny) {
   for (int ty = 0; ty < ny; ++ty) {
-    const std::uint8_t* a = in_min + ty * nx;
-    const std::uint8_t* b = in_max + ty * nx;
-    std::uint8_t* ta = tmp_min + ty * nx;
-    std::uint8_t* tb = tmp_max + ty * nx;
+    const std::uint8_t* __restrict a = in_min + ty * nx;
+    const std::uint8_t* __restrict b = in_max + ty * nx;
+    std::uint8_t* __restrict ta = tmp_min + ty * nx;
+    std::uint8_t* __restrict tb = tmp_max + ty * nx;
     if (nx == 1) {
       ta[0] = a[0];
       tb[0] = b[0];
@@ -213,8 +213,10 @@ void AdaptiveThreshold::buildThresholds() {
     std::uint8_t* __restrict level = tile_level_.data();
     // (Byte stores may alias any member: loop bounds are kept in locals so the loops vectorise.)
     const int ntx = tiles_x_;
-    for (int tx = 0; tx < ntx; ++tx) {
-      level[tx] = static_cast<std::uint8_t>(std::clamp<int>(crow[tx / kScaleFactor], 0, 255));
+    if (ty % kScaleFactor == 0) {  // the same for the kScaleFactor tile rows of one coarse row
+      for (int tx = 0; tx < ntx; ++tx) {
+        level[tx] = static_cast<std::uint8_t>(std::clamp<int>(crow[tx / kScaleFactor], 0, 255));
+      }
     }
     std::uint8_t* __restrict out = threshold_.data() + ty * ntx;
     const std::uint8_t cmin = static_cast<std::uint8_t>(c);
@@ -228,37 +230,59 @@ void AdaptiveThreshold::buildThresholds() {
   }
 }
 
-void AdaptiveThreshold::apply(const ImageView& image) {
-  tiles_x_ = ceilDiv(image.width, tile_);
-  tiles_y_ = ceilDiv(image.height, tile_);
-  tileMinMax(image);
+void AdaptiveThreshold::apply(const ImageView& image) { apply(image, {0, 0, image.width, image.height}); }
+
+void AdaptiveThreshold::apply(const ImageView& image, const PixelRect& region) {
+  // The statistics window: the region grown to whole blocks of the coarsest scale, plus one block each
+  // side (clamped to the image). Tiles, blocks and their 3x3 neighbourhoods then match the whole image's
+  // for every tile of the region; the window's own edges, where the dilation clamps differently, are
+  // more than one block away from them.
+  const int block = tile_ * kScaleFactor * kScaleFactor;
+  const int rx1 = region.x0 + region.width;
+  const int ry1 = region.y0 + region.height;
+  const int wx0 = std::max(region.x0 / block - 1, 0) * block;
+  const int wy0 = std::max(region.y0 / block - 1, 0) * block;
+  const int wx1 = std::min(((rx1 - 1) / block + 2) * block, image.width);
+  const int wy1 = std::min(((ry1 - 1) / block + 2) * block, image.height);
+  const ImageView window{image.data + wy0 * image.stride + wx0, wx1 - wx0, wy1 - wy0, image.stride};
+  tiles_x_ = ceilDiv(window.width, tile_);
+  tiles_y_ = ceilDiv(window.height, tile_);
+  tileMinMax(window);
   buildThresholds();
 
-  const int w = image.width;
-  const int h = image.height;
+  const int w = region.width;
+  const int h = region.height;
   std::uint8_t* out = binary_.data();
   // Zero frame: first and last rows, first and last column of each row.
   std::memset(out, 0, static_cast<std::size_t>(w + 2));
   std::memset(out + (h + 1) * out_stride_, 0, static_cast<std::size_t>(w + 2));
+  // Region columns in window coordinates; the thresholds are spread from the start of the first tile.
+  const int cx0 = region.x0 - wx0;
+  const int tx0 = cx0 / tile_;
+  const int lead = cx0 - tx0 * tile_;
+  const int spread = lead + w;
   std::uint8_t* thr_row = row_threshold_.data();
-  for (int ty = 0; ty < tiles_y_; ++ty) {
+  const int ty_first = (region.y0 - wy0) / tile_;
+  const int ty_last = (ry1 - 1 - wy0) / tile_;
+  for (int ty = ty_first; ty <= ty_last; ++ty) {
     // Spread the tile thresholds over a row of pixels (one store per pixel, no call per tile).
-    const std::uint8_t* __restrict t = threshold_.data() + ty * tiles_x_;
+    const std::uint8_t* __restrict t = threshold_.data() + ty * tiles_x_ + tx0;
     int x = 0;
     if (tile_ == 4) {
-      for (int tx = 0; (tx + 1) * 4 <= w; ++tx, x += 4) {
+      for (int tx = 0; (tx + 1) * 4 <= spread; ++tx, x += 4) {
         const std::uint32_t v = t[tx] * 0x01010101u;
         std::memcpy(thr_row + x, &v, 4);
       }
     }
-    for (; x < w; ++x) thr_row[x] = t[x / tile_];
-    const int y1 = std::min((ty + 1) * tile_, h);
-    for (int y = ty * tile_; y < y1; ++y) {
-      const std::uint8_t* src = image.row(y);
-      std::uint8_t* dst = out + (y + 1) * out_stride_;
+    for (; x < spread; ++x) thr_row[x] = t[x / tile_];
+    const int y0 = std::max(wy0 + ty * tile_, region.y0);
+    const int y1 = std::min(wy0 + (ty + 1) * tile_, ry1);
+    for (int y = y0; y < y1; ++y) {
+      const std::uint8_t* src = image.row(y) + region.x0;
+      std::uint8_t* dst = out + (y - region.y0 + 1) * out_stride_;
       dst[0] = 0;
       dst[w + 1] = 0;
-      compareRow(src, thr_row, dst + 1, w);
+      compareRow(src, thr_row + lead, dst + 1, w);
     }
   }
 }
