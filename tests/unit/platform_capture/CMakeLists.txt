@@ -1,3 +1,8 @@
 fidpose_add_test(NAME test_platform_sim_capture
   SOURCES test_sim_source.cpp
   LIBS fidpose::platform_sim_capture fidpose::platform_clock fidpose_alloc_counter)
+if(TARGET fidpose_platform_lcm_capture)
+  fidpose_add_test(NAME test_platform_lcm_capture HOST
+    SOURCES test_lcm_image_source.cpp
+    LIBS fidpose::platform_lcm_capture fidpose_alloc_counter)
+endif()
