@@ -6,3 +6,8 @@ if(TARGET fidpose_platform_lcm_capture)
     SOURCES test_lcm_image_source.cpp
     LIBS fidpose::platform_lcm_capture fidpose_alloc_counter)
 endif()
+if(TARGET fidpose_platform_libcamera)
+  fidpose_add_test(NAME test_platform_libcamera HOST
+    SOURCES test_libcamera_source.cpp
+    LIBS fidpose::platform_libcamera)
+endif()
