@@ -188,6 +188,15 @@ Status SimSource::acquire(int timeout_ms, CapturedFrame* frame) {
       return Status::failure(StatusCode::kUnavailable, "sim scene ended (loop off)");
     return Status::failure(StatusCode::kUnavailable, "sim source not started");
   }
+  if (config_.paced) {
+    // Like a camera whose reader fell behind: the frames whose time has passed are lost, not queued.
+    const std::int64_t elapsed_ns = monotonicNs() - start_ns_;
+    const auto current = static_cast<std::uint64_t>(elapsed_ns > 0 ? elapsed_ns / period_ns_ : 0);
+    if (current > next_) {
+      stats_.source_lost += current - next_;
+      next_ = current;
+    }
+  }
   if (!config_.loop && next_ >= static_cast<std::uint64_t>(pass_length_)) {
     state_ = CaptureState::kClosed;
     return Status::failure(StatusCode::kUnavailable, "sim scene ended (loop off)");

@@ -7,13 +7,14 @@
 // - Everything is allocated by open(): the renderer for the scene's camera, supersampling and
 //   sub-exposures, the scene lists, `buffers` frame buffers and, with prerender_frames > 0, the stored
 //   frames. acquire() and release() never allocate.
-// - Frame k handed out (sequence k, from 0 at start()) shows the trajectory frame k modulo the pass length
-//   (scene_frame), rendered with the sensor noise of `fidpose sim` (realisation 0), so a frame is
-//   byte-identical to what `fidpose sim` writes for that scene frame.
+// - Frame k of the source's clock (sequence k, from 0 at start()) shows the trajectory frame k modulo the
+//   pass length (scene_frame), rendered with the sensor noise of `fidpose sim` (realisation 0), so a frame
+//   is byte-identical to what `fidpose sim` writes for that scene frame.
 // - Its time stamp is t_capture_us = (monotonic time of start(), us) + k * 1e6 / frame_rate_hz, whether
-//   paced or not. Paced, acquire() waits on CLOCK_MONOTONIC until that time (a frame that took longer to
-//   render is handed out at once, keeping its nominal stamp); waits longer than the timeout end in
-//   kTimeout.
+//   paced or not. Not paced, every frame is handed out in turn (k = frames handed out). Paced, acquire()
+//   waits on CLOCK_MONOTONIC until that time, and when the caller is late the frames whose time has
+//   passed are skipped as a camera drops them (a gap in sequence, counted in stats().source_lost): the
+//   frame handed out is the one due last. Waits longer than the timeout end in kTimeout.
 // - Without `loop`, the frame after the last one of the pass returns kUnavailable ("sim scene ended")
 //   and state() turns kClosed; start() begins again from frame 0.
 // - prerender_frames > 0: that many frames (at most one pass) are rendered at open and replayed; the

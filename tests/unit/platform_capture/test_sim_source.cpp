@@ -3,9 +3,11 @@
 // problem, and never allocates in acquire() and release().
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "platform/capture/sim/sim_source.hpp"
@@ -209,6 +211,26 @@ TEST_CASE("a paced sim source waits for each frame's time and times out before i
   CHECK(f1.t_capture_us - f0.t_capture_us == 500000);
   // Never handed out before its capture time.
   CHECK(f1.t_ready_ns >= f1.t_capture_us * 1000);
+}
+
+TEST_CASE("a paced sim source drops the frames a late reader missed", "[platform_capture]") {
+  SimSourceConfig config;
+  config.scene_path = writeTemp("late.yaml", testScene(20.0, 40));  // a frame every 50 ms
+  config.paced = true;
+  std::unique_ptr<FrameSource> source;
+  REQUIRE(openSimSource(config, &source, nullptr).ok());
+  REQUIRE(source->start().ok());
+  CapturedFrame f0, f1;
+  REQUIRE(source->acquire(1000, &f0).ok());
+  source->release(f0.slot);
+  const std::int64_t resume_ns = monotonicNs() + 175000000;  // three and a half periods later
+  std::this_thread::sleep_for(std::chrono::nanoseconds(resume_ns - monotonicNs()));
+  REQUIRE(source->acquire(1000, &f1).ok());
+  CHECK(f1.sequence >= f0.sequence + 3);
+  CHECK(f1.scene_frame == static_cast<std::int64_t>(f1.sequence));
+  CHECK(f1.t_capture_us - f0.t_capture_us == 50000 * static_cast<std::int64_t>(f1.sequence - f0.sequence));
+  CHECK(source->stats().source_lost == f1.sequence - f0.sequence - 1);
+  CHECK(source->stats().frames == 2);
 }
 
 TEST_CASE("sim acquire and release allocate nothing", "[platform_capture][alloc]") {
