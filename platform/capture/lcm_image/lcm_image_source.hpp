@@ -13,8 +13,10 @@
 //   stats().source_lost, as are gaps in frame_seq.
 // - A frame's t_capture_us is the message's utime (the bench's capture time), sequence its frame_seq.
 // - Messages that come while stopped are discarded.
-// LCM's own receive path is not ours: its UDP provider reassembles a message of more than one datagram
-// (about 64 kB) in a buffer it allocates per message.
+// LCM's own part: a message of more than one UDP datagram (about 64 kB) is reassembled by LCM's receive
+// thread in a buffer it allocates per message (measured; one-datagram messages allocate nothing), and
+// the kernel's receive buffer (net.core.rmem_max, which LCM warns about) must hold a whole image, or
+// images are lost before LCM sees them (gaps in frame_seq, counted in stats().source_lost).
 
 #include <cstdint>
 #include <vector>

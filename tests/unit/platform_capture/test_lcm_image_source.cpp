@@ -172,12 +172,12 @@ TEST_CASE("images round trip over lcm and hostile ones are skipped", "[platform_
   CHECK(source->stats().timeouts == 1);
 
   SECTION("padded rows arrive as a compact plane with the sender's time and sequence") {
-    const fidpose::image_t m = makeImage(5, 200, 150, 208);  // > 64 kB: fragmented by LCM
+    const fidpose::image_t m = makeImage(5, 300, 240, 304);  // > 64 kB: sent as several datagrams
     const auto bytes = encode(m);
     REQUIRE(lcm_publish(sender, kChannel, bytes.data(), static_cast<unsigned>(bytes.size())) == 0);
     REQUIRE(source->acquire(2000, &f).ok());
     CHECK(holdsImage(f, m));
-    CHECK(f.image.stride == 200);
+    CHECK(f.image.stride == 300);
     CHECK(f.t_capture_us == m.utime);
     CHECK(f.sequence == 5);
     CHECK(f.scene_frame == -1);
@@ -237,7 +237,7 @@ TEST_CASE("images round trip over lcm and hostile ones are skipped", "[platform_
   lcm_destroy(sender);
 }
 
-TEST_CASE("receiving small images allocates nothing in acquire and release",
+TEST_CASE("receiving one-datagram images allocates nothing in acquire and release",
           "[platform_capture][lcm][alloc]") {
   if (!test::allocationCountingActive()) {
     WARN("allocation counting inactive (sanitizer build): skipped");
@@ -251,40 +251,46 @@ TEST_CASE("receiving small images allocates nothing in acquire and release",
   config.lcm_url = kUrl;
   config.channel = kChannel;
   config.max_width = 160;
-  config.max_height = 120;
+  config.max_height = 200;
   std::unique_ptr<FrameSource> source;
   REQUIRE(openLcmImageSource(config, &source).ok());
   REQUIRE(source->start().ok());
   lcm_t* sender = lcm_create(kUrl);
   REQUIRE(sender != nullptr);
-  std::vector<std::vector<std::uint8_t>> messages;
-  for (int k = 0; k < 20; ++k) messages.push_back(encode(makeImage(k, 160, 120, 160)));  // one datagram each
   const auto hostile = hostileMessages();
-  // A first frame through, so that LCM's lazily created receive path exists before counting.
-  REQUIRE(lcm_publish(sender, kChannel, messages[0].data(), static_cast<unsigned>(messages[0].size())) == 0);
-  CapturedFrame f;
-  REQUIRE(source->acquire(2000, &f).ok());
-  source->release(f.slot);
+  // Images of one datagram: LCM reassembles a message of several datagrams (> 64 kB) in a buffer its
+  // receive thread allocates per message, which is LCM's and not counted here.
+  {
+    const int width = 160;
+    std::vector<std::vector<std::uint8_t>> messages;
+    for (int k = 0; k < 20; ++k) messages.push_back(encode(makeImage(k, width, 200, width)));
+    // A first frame through, so that LCM's lazily created receive path exists before counting.
+    REQUIRE(lcm_publish(sender, kChannel, messages[0].data(), static_cast<unsigned>(messages[0].size())) ==
+            0);
+    CapturedFrame f;
+    REQUIRE(source->acquire(2000, &f).ok());
+    source->release(f.slot);
 
-  int frames = 0;
-  int refused = 0;
-  std::uint64_t allocations = 0;
-  for (int k = 1; k < 20; ++k) {
-    const auto& m = k % 4 == 0 ? hostile[static_cast<std::size_t>(k) % hostile.size()].bytes
-                               : messages[static_cast<std::size_t>(k)];
-    REQUIRE(lcm_publish(sender, kChannel, m.data(), static_cast<unsigned>(m.size())) == 0);
-    const test::AllocationScope scope;
-    const Status s = source->acquire(2000, &f);
-    if (s.ok()) {
-      ++frames;
-      source->release(f.slot);
-    } else if (s.code == StatusCode::kIoError) {
-      ++refused;
+    int frames = 0;
+    int refused = 0;
+    std::uint64_t allocations = 0;
+    for (int k = 1; k < 20; ++k) {
+      const auto& m = k % 4 == 0 ? hostile[static_cast<std::size_t>(k) % hostile.size()].bytes
+                                 : messages[static_cast<std::size_t>(k)];
+      REQUIRE(lcm_publish(sender, kChannel, m.data(), static_cast<unsigned>(m.size())) == 0);
+      const test::AllocationScope scope;
+      const Status s = source->acquire(2000, &f);
+      if (s.ok()) {
+        ++frames;
+        source->release(f.slot);
+      } else if (s.code == StatusCode::kIoError) {
+        ++refused;
+      }
+      allocations += scope.count();
     }
-    allocations += scope.count();
+    CHECK(allocations == 0);
+    CHECK(frames == 15);
+    CHECK(refused == 4);
   }
-  CHECK(allocations == 0);
-  CHECK(frames == 15);
-  CHECK(refused == 4);
   lcm_destroy(sender);
 }
