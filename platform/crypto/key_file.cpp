@@ -1,0 +1,139 @@
+#include "platform/crypto/key_file.hpp"
+
+#include <cerrno>
+#include <cstring>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "platform/crypto/hmac_sha256.hpp"
+
+namespace fidpose::platform {
+namespace {
+
+int hexValue(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+bool isBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+
+/// Wipes a buffer of key text when it goes out of scope.
+struct WipeOnExit {
+  std::span<std::uint8_t> bytes;
+  ~WipeOnExit() { wipeSecret(bytes); }
+};
+
+}  // namespace
+
+HmacKey::~HmacKey() { clear(); }
+
+Status HmacKey::set(std::span<const std::uint8_t> bytes) {
+  if (bytes.size() < kMinKeyBytes) {
+    return Status::failure(StatusCode::kInvalidArgument, "key shorter than 32 bytes (64 hex digits)");
+  }
+  if (bytes.size() > kMaxKeyBytes) {
+    return Status::failure(StatusCode::kInvalidArgument, "key longer than 128 bytes (256 hex digits)");
+  }
+  clear();
+  std::memcpy(bytes_.data(), bytes.data(), bytes.size());
+  size_ = bytes.size();
+  return Status::success();
+}
+
+void HmacKey::clear() {
+  wipeSecret(bytes_);
+  size_ = 0;
+}
+
+Status parseKeyText(std::string_view text, HmacKey* key) {
+  std::array<std::uint8_t, kMaxKeyBytes + 1> decoded{};
+  const WipeOnExit wipe{decoded};
+  std::size_t digits = 0;
+  bool line_start = true;
+  bool in_comment = false;
+  int high = 0;
+  for (const char c : text) {
+    if (c == '\n') {
+      line_start = true;
+      in_comment = false;
+      continue;
+    }
+    if (in_comment) continue;
+    if (isBlank(c)) continue;
+    if (c == '#' && line_start) {
+      in_comment = true;
+      continue;
+    }
+    line_start = false;
+    const int v = hexValue(c);
+    if (v < 0)
+      return Status::failure(StatusCode::kParseError, "key holds a character that is not a hex digit");
+    if (digits / 2 >= decoded.size()) {
+      return Status::failure(StatusCode::kInvalidArgument, "key longer than 128 bytes (256 hex digits)");
+    }
+    if (digits % 2 == 0) {
+      high = v;
+    } else {
+      decoded[digits / 2] = static_cast<std::uint8_t>(high * 16 + v);
+    }
+    ++digits;
+  }
+  if (digits % 2 != 0) return Status::failure(StatusCode::kParseError, "key has an odd number of hex digits");
+  return key->set(std::span<const std::uint8_t>(decoded.data(), digits / 2));
+}
+
+Status loadKeyFile(const std::string& path, HmacKey* key, std::string* error, std::string* warning) {
+  warning->clear();
+  const std::string where = "key file '" + path + "': ";
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    *error = where + "cannot open: " + std::strerror(errno);
+    return Status::failure(StatusCode::kIoError, "cannot open the key file");
+  }
+  struct stat info {};
+  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+    ::close(fd);
+    *error = where + "not a regular file";
+    return Status::failure(StatusCode::kIoError, "the key file is not a regular file");
+  }
+  if (static_cast<std::size_t>(info.st_size) > kMaxKeyFileBytes) {
+    ::close(fd);
+    *error = where + "larger than 4096 bytes; a key file holds one hex key";
+    return Status::failure(StatusCode::kCapacityExceeded, "the key file is too large");
+  }
+  std::array<std::uint8_t, kMaxKeyFileBytes + 1> text{};
+  const WipeOnExit wipe{text};
+  std::size_t size = 0;
+  while (size < text.size()) {
+    const ssize_t n = ::read(fd, text.data() + size, text.size() - size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int e = errno;
+      ::close(fd);
+      *error = where + "read failed: " + std::strerror(e);
+      return Status::failure(StatusCode::kIoError, "cannot read the key file");
+    }
+    if (n == 0) break;
+    size += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  if (size > kMaxKeyFileBytes) {
+    *error = where + "larger than 4096 bytes; a key file holds one hex key";
+    return Status::failure(StatusCode::kCapacityExceeded, "the key file is too large");
+  }
+  const Status parsed = parseKeyText(std::string_view(reinterpret_cast<const char*>(text.data()), size), key);
+  if (!parsed.ok()) {
+    *error = where + parsed.detail;
+    return parsed;
+  }
+  if ((info.st_mode & (S_IRGRP | S_IROTH)) != 0) {
+    *warning = where + "is readable by group or others; chmod 600 it";
+  }
+  return Status::success();
+}
+
+}  // namespace fidpose::platform
