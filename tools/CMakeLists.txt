@@ -32,9 +32,11 @@ fidpose_tool_library(NAME fidpose_tool_demo DIR demo LIBS fidpose_tools_common)
 target_compile_definitions(fidpose_tool_demo PRIVATE FIDPOSE_DEMO_TESTDATA_DIR="${FIDPOSE_TESTDATA_DIR}")
 fidpose_tool_library(NAME fidpose_tool_sim DIR sim LIBS fidpose_tools_common)
 fidpose_tool_library(NAME fidpose_tool_eval DIR eval LIBS fidpose_tools_common fidpose_tool_sim fidpose_tool_detect)
+fidpose_tool_library(NAME fidpose_tool_map DIR map
+  LIBS fidpose_tools_common fidpose::platform_lcm fidpose::platform_crypto)
 
 add_executable(fidpose fidpose/main.cpp)
 target_compile_options(fidpose PRIVATE ${FIDPOSE_WARNINGS})
 target_link_libraries(fidpose PRIVATE fidpose_tool_detect fidpose_tool_bench fidpose_tool_demo fidpose_tool_sim
-  fidpose_tool_eval)
+  fidpose_tool_eval fidpose_tool_map)
 install(TARGETS fidpose RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

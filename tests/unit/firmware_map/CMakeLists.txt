@@ -1,0 +1,21 @@
+if(FIDPOSE_CORE_ONLY)
+  return()
+endif()
+add_library(fidpose_map_upload_fixture STATIC upload_fixture.cpp)
+target_include_directories(fidpose_map_upload_fixture PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fidpose_map_upload_fixture PUBLIC fidpose::node_map fidpose::platform_crypto)
+
+# The program the crash test runs and kills: handles a stream of signed uploads on a store.
+add_executable(firmware_map_crash_child crash_child.cpp)
+target_link_libraries(firmware_map_crash_child PRIVATE fidpose_map_upload_fixture)
+
+fidpose_add_test(NAME test_firmware_map HOST
+  SOURCES test_map_manager.cpp test_map_refusals.cpp test_map_store.cpp test_map_crash.cpp
+  LIBS fidpose_map_upload_fixture fidpose::platform_store fidpose_alloc_counter)
+target_compile_definitions(test_firmware_map PRIVATE
+  FIDPOSE_MAP_CRASH_CHILD="$<TARGET_FILE:firmware_map_crash_child>")
+add_dependencies(test_firmware_map firmware_map_crash_child)
+
+# `fidpose map upload`: messages the node accepts, argument errors.
+fidpose_add_test(NAME test_map_upload_tool HOST SOURCES test_map_upload_tool.cpp
+  LIBS fidpose_tool_map fidpose_map_upload_fixture)

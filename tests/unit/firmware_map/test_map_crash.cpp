@@ -1,0 +1,134 @@
+// A node killed with SIGKILL at any moment of an upload restarts with either the old or the new map, never
+// a damaged or mixed one, and with the sequence that came with that map. The child program handles a
+// stream of uploads alternating two maps; it is killed at random moments (fixed seed), some of them while
+// the store is being written (the temporary file then exists), some during its start-up.
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <random>
+#include <string>
+#include <thread>
+
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "firmware/map/map_store.hpp"
+#include "firmware/map/upload_map.hpp"
+#include "platform/store/atomic_file.hpp"
+#include "upload_fixture.hpp"
+
+extern char** environ;
+
+using namespace fidpose;
+
+namespace {
+
+constexpr int kMarkers = 300;
+
+/// Starts the child with its stdout on a pipe; the read end in `*out`.
+pid_t spawnChild(const std::string& dir, int* out) {
+  int fds[2];
+  REQUIRE(::pipe(fds) == 0);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
+  posix_spawn_file_actions_addclose(&actions, fds[0]);
+  const std::string markers = std::to_string(kMarkers);
+  char* argv[] = {const_cast<char*>(FIDPOSE_MAP_CRASH_CHILD), const_cast<char*>(dir.c_str()),
+                  const_cast<char*>(markers.c_str()), nullptr};
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, FIDPOSE_MAP_CRASH_CHILD, &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(fds[1]);
+  REQUIRE(rc == 0);
+  *out = fds[0];
+  return pid;
+}
+
+/// True when the child wrote its "R" within the timeout.
+bool waitReady(int fd, int timeout_ms) {
+  pollfd p{fd, POLLIN, 0};
+  if (::poll(&p, 1, timeout_ms) != 1) return false;
+  char c = 0;
+  return ::read(fd, &c, 1) == 1 && c == 'R';
+}
+
+}  // namespace
+
+TEST_CASE("a node killed during uploads restarts with exactly one of the maps sent",
+          "[firmware_map][crash]") {
+  const std::string dir = test::makeTempDir("crash");
+  const std::string store = dir + "/map.store";
+  std::mt19937 rng(20261212);
+  std::uniform_int_distribution<int> late_us(0, 25000);
+  std::uniform_int_distribution<int> early_us(0, 4000);
+  constexpr int kKills = 64;
+  std::int64_t last_seq = 0;
+  int kills_during_write = 0;
+  int kills_before_ready = 0;
+  int restarts_with_store = 0;
+  for (int k = 0; k < kKills; ++k) {
+    int out = -1;
+    const pid_t pid = spawnChild(dir, &out);
+    if (k % 8 == 0) {
+      // During start-up (reading the store) or its first upload.
+      std::this_thread::sleep_for(std::chrono::microseconds(early_us(rng)));
+      ++kills_before_ready;
+    } else {
+      const bool ready = waitReady(out, 20000);
+      if (!ready) ::kill(pid, SIGKILL);
+      REQUIRE(ready);
+      std::this_thread::sleep_for(std::chrono::microseconds(late_us(rng)));
+    }
+    REQUIRE(::kill(pid, SIGKILL) == 0);
+    int status = 0;
+    REQUIRE(::waitpid(pid, &status, 0) == pid);
+    ::close(out);
+    INFO("kill " << k);
+    // Killed, not exited: the child never saw a refusal (it exits with 2 on one).
+    REQUIRE(WIFSIGNALED(status));
+    CHECK(WTERMSIG(status) == SIGKILL);
+    struct stat info {};
+    if (::stat(platform::temporaryPathFor(store).c_str(), &info) == 0) ++kills_during_write;
+
+    test::TestNode node(dir, kMarkers);
+    const Status started = node.init();
+    INFO(std::string(node.manager.lastError()));
+    REQUIRE(started.ok());
+    MarkerMap stored;
+    MarkerMap scratch;
+    REQUIRE(stored.init(kMarkers).ok());
+    REQUIRE(scratch.init(kMarkers).ok());
+    std::int64_t seq = -1;
+    bool found = false;
+    std::string error;
+    REQUIRE(node::readMapStore(store, &stored, &scratch, &seq, &found, &error).ok());
+    if (!found) {
+      CHECK(last_seq == 0);
+      CHECK(node.version == 0);
+      CHECK(node.active.empty());
+      continue;
+    }
+    ++restarts_with_store;
+    CHECK(seq >= last_seq);
+    CHECK(node.version == seq);
+    MarkerMap expected;
+    REQUIRE(expected.init(kMarkers).ok());
+    REQUIRE(
+        node::markerMapFromUpload(
+            test::makeUpload(kMarkers, seq % 2 == 1 ? 0 : 1, seq, static_cast<std::int32_t>(seq)), &expected)
+            .accepted());
+    CHECK(node.active == expected);
+    CHECK(stored == expected);
+    last_seq = seq;
+  }
+  INFO("kills during the write " << kills_during_write << ", before ready " << kills_before_ready
+                                 << ", last sequence " << last_seq);
+  CHECK(kills_during_write >= 3);
+  CHECK(restarts_with_store >= kKills - 10);
+  CHECK(last_seq >= 8);
+}

@@ -1,0 +1,107 @@
+#include "upload_fixture.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "platform/crypto/map_upload_signature.hpp"
+#include "platform/lcm/fixed_encoder.hpp"
+#include "platform/lcm/message_rules.hpp"
+
+namespace fidpose::test {
+
+std::string makeTempDir(const std::string& tag) {
+  const std::string dir = "/tmp/fidpose_map_test_" + std::to_string(::getpid()) + "_" + tag;
+  const std::string command = "rm -rf '" + dir + "'";
+  if (std::system(command.c_str()) != 0) throw std::runtime_error("cannot empty " + dir);
+  if (::mkdir(dir.c_str(), 0700) != 0) throw std::runtime_error("cannot create " + dir);
+  return dir;
+}
+
+void makeKey(std::uint8_t fill, platform::HmacKey* key) {
+  const std::vector<std::uint8_t> bytes(32, fill);
+  if (!key->set(bytes).ok()) throw std::runtime_error("key refused");
+}
+
+std::string writeKeyFile(const std::string& dir, const std::string& name, std::uint8_t fill) {
+  static const char kDigits[] = "0123456789abcdef";
+  std::string hex;
+  for (int i = 0; i < 32; ++i) {
+    hex.push_back(kDigits[fill >> 4]);
+    hex.push_back(kDigits[fill & 15]);
+  }
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << "# test key\n" << hex << "\n";
+  ::chmod(path.c_str(), 0600);
+  return path;
+}
+
+map_upload_t makeUpload(int markers, int variant, std::int64_t sender_seq, std::int32_t version,
+                        std::int32_t key_id) {
+  map_upload_t upload{};
+  upload.utime = 1700000000000000 + sender_seq;
+  upload.sender_seq = sender_seq;
+  upload.key_id = key_id;
+  upload.version = version;
+  upload.num_markers = markers;
+  upload.markers.resize(static_cast<std::size_t>(markers));
+  for (int i = 0; i < markers; ++i) {
+    map_marker_t& m = upload.markers[static_cast<std::size_t>(i)];
+    m.id = i;
+    m.kind = map_marker_t::KIND_DICTIONARY;
+    m.dictionary = variant == 0 ? 11 : 20;  // DICT_6X6_1000, DICT_APRILTAG_36h11 (587 ids)
+    m.side_m = (variant == 0 ? 0.05 : 0.08) + 0.001 * (i % 7);
+    const double angle = 0.01 * (i % 200) + 0.5 * variant;  // below pi: w >= 0
+    m.q_T_M_wxyz[0] = std::cos(0.5 * angle);
+    m.q_T_M_wxyz[1] = 0.0;
+    m.q_T_M_wxyz[2] = 0.0;
+    m.q_T_M_wxyz[3] = std::sin(0.5 * angle);
+    m.t_T_M_m[0] = 0.1 * i;
+    m.t_T_M_m[1] = 0.05 * (i % 5) - 0.3 * variant;
+    m.t_T_M_m[2] = 0.01 * variant;
+    for (int k = 0; k < 36; ++k) m.cov_T_M[k] = 0.0;
+    for (int d = 0; d < 6; ++d) m.cov_T_M[7 * d] = (d < 3 ? 1e-8 : 1e-6) * (1 + (i + variant) % 3);
+    m.cov_T_M[1] = m.cov_T_M[6] = 2e-9;
+  }
+  return upload;
+}
+
+std::vector<std::uint8_t> encodeUnsigned(const map_upload_t& upload) {
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(upload.getEncodedSize()));
+  if (!platform::encodeInto(upload, bytes).ok()) throw std::runtime_error("upload does not encode");
+  return bytes;
+}
+
+std::vector<std::uint8_t> signUpload(const map_upload_t& upload, const platform::HmacKey& key) {
+  std::vector<std::uint8_t> bytes = encodeUnsigned(upload);
+  if (!platform::signMapUpload(key, bytes).ok()) throw std::runtime_error("upload does not sign");
+  return bytes;
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TestNode::TestNode(const std::string& dir, std::size_t max_markers) {
+  config.store_path = dir + "/map.store";
+  config.key_path = writeKeyFile(dir, "key.hex", 0x42);
+  config.key_id = 1;
+  config.max_markers = max_markers;
+  if (!active.init(max_markers).ok()) throw std::runtime_error("map init failed");
+}
+
+Status TestNode::init() { return manager.init(config, &active, &version); }
+
+map_ack_t TestNode::upload(const std::vector<std::uint8_t>& bytes) {
+  map_ack_t ack{};
+  manager.handleUpload(bytes, &ack);
+  return ack;
+}
+
+}  // namespace fidpose::test

@@ -1,0 +1,55 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "fidpose/map_ack_t.hpp"
+#include "fidpose/map_upload_t.hpp"
+#include "firmware/map/map_manager.hpp"
+#include "map/marker_map.hpp"
+#include "platform/crypto/key_file.hpp"
+
+namespace fidpose::test {
+
+/// A fresh directory under /tmp for one test (`tag` and the process id in its name), emptied of what an
+/// earlier run left.
+std::string makeTempDir(const std::string& tag);
+
+/// The 32-byte key whose every byte is `fill`.
+void makeKey(std::uint8_t fill, platform::HmacKey* key);
+
+/// Writes the key of makeKey(fill) as a key file `dir`/`name` (mode 0600); returns its path.
+std::string writeKeyFile(const std::string& dir, const std::string& name, std::uint8_t fill);
+
+/// An upload of `markers` dictionary markers, ids 0..markers-1, each with a covariance. Variant 0 uses
+/// DICT_6X6_1000, variant 1 DICT_APRILTAG_36h11 (at most 587 markers) with other poses and sides, so the two
+/// maps differ in every marker.
+map_upload_t makeUpload(int markers, int variant, std::int64_t sender_seq, std::int32_t version,
+                        std::int32_t key_id = 1);
+
+/// The encoding of `upload` signed with `key`.
+std::vector<std::uint8_t> signUpload(const map_upload_t& upload, const platform::HmacKey& key);
+
+/// The encoding of `upload` without a valid signature (all zeros).
+std::vector<std::uint8_t> encodeUnsigned(const map_upload_t& upload);
+
+/// Reads the whole file (empty when missing).
+std::string readFile(const std::string& path);
+
+/// A map manager as a node holds it: store `dir`/map.store, key file `dir`/key.hex (makeKey(0x42)), key id
+/// 1, its active map and version.
+struct TestNode {
+  explicit TestNode(const std::string& dir, std::size_t max_markers = 64);
+  /// MapManager::init on the config.
+  Status init();
+  /// handleUpload of `bytes`; the ack.
+  map_ack_t upload(const std::vector<std::uint8_t>& bytes);
+
+  node::MapManagerConfig config;
+  MarkerMap active;
+  std::int32_t version = -1;
+  node::MapManager manager;
+};
+
+}  // namespace fidpose::test

@@ -1,0 +1,201 @@
+#include "tools/map/map_command.hpp"
+
+#include <charconv>
+#include <chrono>
+#include <climits>
+#include <cstdio>
+#include <optional>
+#include <string>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "platform/lcm/channels.hpp"
+#include "platform/lcm/fixed_encoder.hpp"
+#include "platform/lcm/map_messages.hpp"
+#include "tools/common/args.hpp"
+#include "tools/common/map_file.hpp"
+#include "tools/common/tool_error.hpp"
+#include "tools/map/map_upload_message.hpp"
+
+namespace fidpose::tools {
+namespace {
+
+constexpr const char* kUsage = R"(usage: fidpose map upload MAP --key KEY [options]
+
+Signs the marker map file MAP (src/map/marker_map_format.md) with the pre-shared key KEY (HMAC-SHA256),
+publishes it on the node's map upload channel and waits for the node's ack.
+
+options:
+  --key KEY          key file: 64..256 hex digits, '#' comment lines allowed (openssl rand -hex 32)
+  --url URL          LCM URL (default: LCM's default, $LCM_DEFAULT_URL or udpm://239.255.76.67:7667)
+  --prefix P         channel prefix of the node (default: none, FIDPOSE_MAP_UPLOAD / FIDPOSE_MAP_ACK)
+  --map-version N    map version to send, > 0 (default: the file's `version`)
+  --seq N            sender sequence, > 0 (default: wall-clock microseconds, increasing across runs)
+  --key-id N         id of the key the node knows it by (default: 1)
+  --timeout S        seconds to wait for the ack (default: 5)
+
+exit status: 0 accepted; 1 error (file, key, LCM); 2 usage; 3 refused by the node (its reason is
+printed); 4 no ack within the timeout.
+)";
+
+constexpr int kExitRefused = 3;
+constexpr int kExitTimeout = 4;
+
+template <typename Int>
+std::optional<Int> integerOption(const ParsedArgs& args, const std::string& name, Int min_value) {
+  const std::optional<std::string> text = args.value(name);
+  if (!text) return std::nullopt;
+  Int value = 0;
+  const char* end = text->data() + text->size();
+  const auto [ptr, ec] = std::from_chars(text->data(), end, value);
+  if (ec != std::errc() || ptr != end || value < min_value) {
+    throw UsageError("option '--" + name + "' needs an integer >= " + std::to_string(min_value) + ", got '" +
+                     *text + "'");
+  }
+  return value;
+}
+
+double timeoutOption(const ParsedArgs& args) {
+  const std::optional<std::string> text = args.value("timeout");
+  if (!text) return 5.0;
+  double seconds = 0.0;
+  const char* end = text->data() + text->size();
+  const auto [ptr, ec] = std::from_chars(text->data(), end, seconds);
+  if (ec != std::errc() || ptr != end || !(seconds > 0.0) || seconds > 3600.0) {
+    throw UsageError("option '--timeout' needs seconds in (0, 3600], got '" + *text + "'");
+  }
+  return seconds;
+}
+
+/// Receives map_ack_t messages and keeps the one answering `sender_seq`.
+class AckWaiter {
+ public:
+  explicit AckWaiter(std::int64_t sender_seq) : sender_seq_(sender_seq) {}
+
+  void onAck(const lcm::ReceiveBuffer* buffer, const std::string& /*channel*/) {
+    map_ack_t ack{};
+    const std::span<const std::uint8_t> bytes(static_cast<const std::uint8_t*>(buffer->data),
+                                              buffer->data_size);
+    if (!platform::decodeChecked(bytes, 4096, &ack).ok()) {
+      ++ignored_;
+      return;
+    }
+    if (ack.sender_seq != sender_seq_) {
+      ++ignored_;
+      return;
+    }
+    ack_ = ack;
+  }
+
+  [[nodiscard]] const std::optional<map_ack_t>& ack() const { return ack_; }
+  [[nodiscard]] int ignored() const { return ignored_; }
+
+ private:
+  std::int64_t sender_seq_;
+  std::optional<map_ack_t> ack_;
+  int ignored_ = 0;
+};
+
+int runUpload(const ParsedArgs& args, const std::string& map_path) {
+  const std::optional<std::string> key_path = args.value("key");
+  if (!key_path) throw UsageError("--key KEY is required");
+  const double timeout_s = timeoutOption(args);
+  const std::optional<std::int32_t> version_option = integerOption<std::int32_t>(args, "map-version", 1);
+  const std::optional<std::int64_t> seq_option = integerOption<std::int64_t>(args, "seq", 1);
+  const std::int32_t key_id = integerOption<std::int32_t>(args, "key-id", INT32_MIN).value_or(1);
+  platform::ChannelNames channels;
+  if (const Status s = platform::makeChannelNames(args.value("prefix").value_or(""), &channels); !s.ok()) {
+    throw UsageError(std::string("option '--prefix': ") + s.detail);
+  }
+
+  MarkerMap map;
+  loadMarkerMapFile(map_path, &map);
+  platform::HmacKey key;
+  std::string error;
+  std::string warning;
+  if (!platform::loadKeyFile(*key_path, &key, &error, &warning).ok()) throw ToolError(error);
+  if (!warning.empty()) std::fprintf(stderr, "fidpose map: warning: %s\n", warning.c_str());
+
+  MapUploadFields fields;
+  if (version_option) {
+    fields.version = *version_option;
+  } else if (map.version() <= 0 || map.version() > INT32_MAX) {
+    throw ToolError(
+        "map '" + map_path + "': version " + std::to_string(map.version()) +
+        " cannot be sent (an upload needs 1..2147483647); raise `version:` or pass --map-version");
+  } else {
+    fields.version = static_cast<std::int32_t>(map.version());
+  }
+  fields.sender_seq = seq_option.value_or(wallClockSequence());
+  fields.key_id = key_id;
+  fields.utime = wallClockSequence();
+  const std::vector<std::uint8_t> bytes = encodeSignedMapUpload(buildMapUpload(map, fields), key);
+
+  lcm::LCM lcm(args.value("url").value_or(""));
+  if (!lcm.good()) throw ToolError("cannot open LCM at '" + args.value("url").value_or("(default)") + "'");
+  AckWaiter waiter(fields.sender_seq);
+  lcm::Subscription* subscription = lcm.subscribe(channels.map_ack, &AckWaiter::onAck, &waiter);
+  if (subscription == nullptr) throw ToolError("cannot subscribe to " + channels.map_ack);
+  if (lcm.publish(channels.map_upload, bytes.data(), static_cast<unsigned>(bytes.size())) != 0) {
+    throw ToolError("cannot publish on " + channels.map_upload);
+  }
+  std::printf("sent map '%s' (%zu markers, version %d, sender_seq %lld, %zu bytes) on %s\n", map_path.c_str(),
+              map.size(), static_cast<int>(fields.version), static_cast<long long>(fields.sender_seq),
+              bytes.size(), channels.map_upload.c_str());
+
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!waiter.ack()) {
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) break;
+    if (lcm.handleTimeout(static_cast<int>(left.count())) < 0) throw ToolError("LCM receive failed");
+  }
+  lcm.unsubscribe(subscription);
+  if (!waiter.ack()) {
+    std::fprintf(stderr,
+                 "fidpose map: error: no ack on %s within %.3g s (is the node running, with prefix '%s', on "
+                 "this LCM URL?)\n",
+                 channels.map_ack.c_str(), timeout_s, args.value("prefix").value_or("").c_str());
+    return kExitTimeout;
+  }
+  const map_ack_t& ack = *waiter.ack();
+  const std::string text(platform::mapAckReasonText(ack));
+  if (ack.accepted && ack.reason == map_ack_t::REASON_ACCEPTED) {
+    std::printf("accepted: map version %d is in use from the next frame\n",
+                static_cast<int>(ack.active_version));
+    return 0;
+  }
+  std::fprintf(stderr, "fidpose map: refused by the node: %s: %s (map in use: version %d)\n",
+               std::string(mapAckReasonName(ack.reason)).c_str(), text.c_str(),
+               static_cast<int>(ack.active_version));
+  return kExitRefused;
+}
+
+int run(const std::vector<std::string>& raw) {
+  const ParsedArgs args(raw, {{"key", true},
+                              {"url", true},
+                              {"prefix", true},
+                              {"map-version", true},
+                              {"seq", true},
+                              {"key-id", true},
+                              {"timeout", true}});
+  if (args.has("help")) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  const std::vector<std::string>& positional = args.positional();
+  if (positional.empty()) throw UsageError("missing the action ('upload')");
+  if (positional[0] != "upload") throw UsageError("unknown action '" + positional[0] + "' (only 'upload')");
+  if (positional.size() != 2) throw UsageError("'map upload' takes one MAP file");
+  return runUpload(args, positional[1]);
+}
+
+}  // namespace
+
+const Subcommand& mapSubcommand() {
+  static const Subcommand command{"map", "sign and upload a marker map to a node, wait for its ack", kUsage,
+                                  run};
+  return command;
+}
+
+}  // namespace fidpose::tools

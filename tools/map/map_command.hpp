@@ -1,0 +1,11 @@
+#pragma once
+
+#include "tools/common/subcommand.hpp"
+
+namespace fidpose::tools {
+
+/// `fidpose map upload MAP --key KEY ...`: signs a marker map, sends it to a node over LCM and waits for
+/// the node's ack.
+const Subcommand& mapSubcommand();
+
+}  // namespace fidpose::tools
