@@ -28,6 +28,15 @@ class MapManagerImpl;
 /// HMAC-SHA256 signature, increasing sender sequence), persists an accepted map atomically and hands it to
 /// the frame path, which swaps it in at a frame boundary.
 ///
+/// Checks, in order, each with its map_ack_t reason: length over max_upload_bytes (TOO_LARGE) or under
+/// an empty upload, wrong fingerprint (MALFORMED); key_id not config.key_id or HMAC mismatch over the
+/// received bytes (BAD_SIGNATURE) -- nothing unauthenticated is decoded; decodeChecked (MALFORMED, or
+/// TOO_LARGE for a count over MAX_MARKERS); version <= 0 (INVALID_VALUES); sender_seq not above the last
+/// accepted (STALE_SEQUENCE); version not above the newest accepted (STALE_VERSION); more markers than
+/// max_markers (TOO_LARGE); a marker's values (INVALID_VALUES); a repeated id (DUPLICATE_MARKER); the
+/// store write (STORAGE_FAILED). A refusal changes nothing held. The ack echoes sender_seq and version
+/// from the wire whenever the fixed fields are there, so a sender can match even a refusal.
+///
 /// Threads: handleUpload() runs on the LCM receive thread (off the frame path, may allocate);
 /// takePending() runs on the frame path and never blocks or allocates.
 class MapManager {

@@ -16,6 +16,6 @@ target_compile_definitions(test_firmware_map PRIVATE
   FIDPOSE_MAP_CRASH_CHILD="$<TARGET_FILE:firmware_map_crash_child>")
 add_dependencies(test_firmware_map firmware_map_crash_child)
 
-# `fidpose map upload`: messages the node accepts, argument errors.
-fidpose_add_test(NAME test_map_upload_tool HOST SOURCES test_map_upload_tool.cpp
+# `fidpose map upload`: messages the node accepts, argument errors, the LCM round trip (ttl=0).
+fidpose_add_test(NAME test_map_upload_tool HOST SOURCES test_map_upload_tool.cpp test_map_upload_round_trip.cpp
   LIBS fidpose_tool_map fidpose_map_upload_fixture)
