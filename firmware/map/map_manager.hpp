@@ -4,6 +4,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "core/status.hpp"
 #include "fidpose/map_ack_t.hpp"
@@ -13,11 +14,12 @@ namespace fidpose::node {
 
 /// Where the map manager keeps its state.
 struct MapManagerConfig {
-  std::string initial_map_path;  ///< the map to use when the store holds none (YAML, map format)
-  std::string store_path;        ///< the accepted map, persisted atomically (with its sender sequence)
-  std::string key_path;          ///< pre-shared HMAC-SHA256 key file
-  std::size_t max_markers = 1024;
-  std::size_t max_upload_bytes = 1 << 20;
+  std::string initial_map_path;    ///< the map to use when the store holds none (YAML, map format)
+  std::string store_path;          ///< the accepted map, persisted atomically (with its sender sequence)
+  std::string key_path;            ///< pre-shared HMAC-SHA256 key file (platform/crypto/key_file.hpp)
+  std::int32_t key_id = 1;         ///< map_upload_t.key_id of that key; uploads naming another are refused
+  std::size_t max_markers = 1024;  ///< map capacity, 1..map_upload_t::MAX_MARKERS
+  std::size_t max_upload_bytes = 1 << 20;  ///< longest upload message decoded, bytes
 };
 
 class MapManagerImpl;
@@ -25,6 +27,15 @@ class MapManagerImpl;
 /// Receives map uploads, verifies them (size, decode, limits, finite values, unique ids, capacity,
 /// HMAC-SHA256 signature, increasing sender sequence), persists an accepted map atomically and hands it to
 /// the frame path, which swaps it in at a frame boundary.
+///
+/// Checks, in order, each with its map_ack_t reason: length over max_upload_bytes (TOO_LARGE) or under
+/// an empty upload, wrong fingerprint (MALFORMED); key_id not config.key_id or HMAC mismatch over the
+/// received bytes (BAD_SIGNATURE) -- nothing unauthenticated is decoded; decodeChecked (MALFORMED, or
+/// TOO_LARGE for a count over MAX_MARKERS); version <= 0 (INVALID_VALUES); sender_seq not above the last
+/// accepted (STALE_SEQUENCE); version not above the newest accepted (STALE_VERSION); more markers than
+/// max_markers (TOO_LARGE); a marker's values (INVALID_VALUES); a repeated id (DUPLICATE_MARKER); the
+/// store write (STORAGE_FAILED). A refusal changes nothing held. The ack echoes sender_seq and version
+/// from the wire whenever the fixed fields are there, so a sender can match even a refusal.
 ///
 /// Threads: handleUpload() runs on the LCM receive thread (off the frame path, may allocate);
 /// takePending() runs on the frame path and never blocks or allocates.
@@ -34,12 +45,20 @@ class MapManager {
   ~MapManager();
 
   /// Reads the key and the stored map (or the initial one), sizes everything, and fills `active` (which
-  /// must be init()ed with max_markers capacity) with the map to start with.
+  /// must be init()ed with max_markers capacity) with the map to start with: the store's when the store
+  /// file exists, else the initial map file's, else an empty map (version 0). A store that cannot be
+  /// read or is damaged fails init (it is never used, nor silently replaced by the initial map, which
+  /// would let older uploads be replayed). On failure lastError() says what and where.
   Status init(const MapManagerConfig& config, MarkerMap* active, std::int32_t* version);
   /// Verifies one upload (its encoded bytes) and fills the ack (version, accepted, reason).
   void handleUpload(std::span<const std::uint8_t> bytes, map_ack_t* ack);
   /// Frame path: when an accepted map waits, swaps it into `active` and sets `version`; true then.
   bool takePending(MarkerMap* active, std::int32_t* version);
+
+  /// One line about the last init() failure, naming the file and the problem; empty after success.
+  [[nodiscard]] std::string_view lastError() const;
+  /// A warning from init() to log (a key file readable by group or others); empty when none.
+  [[nodiscard]] std::string_view warning() const;
 
  private:
   std::unique_ptr<MapManagerImpl> impl_;
