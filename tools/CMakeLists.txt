@@ -31,10 +31,12 @@ fidpose_tool_library(NAME fidpose_tool_demo DIR demo LIBS fidpose_tools_common)
 # The demo's default data folder: the shared test data next to the source tree.
 target_compile_definitions(fidpose_tool_demo PRIVATE FIDPOSE_DEMO_TESTDATA_DIR="${FIDPOSE_TESTDATA_DIR}")
 fidpose_tool_library(NAME fidpose_tool_sim DIR sim LIBS fidpose_tools_common)
-fidpose_tool_library(NAME fidpose_tool_eval DIR eval LIBS fidpose_tools_common fidpose_tool_sim fidpose_tool_detect)
+fidpose_tool_library(NAME fidpose_tool_eval DIR eval
+  LIBS fidpose_tools_common fidpose_tool_sim fidpose_tool_detect fidpose::platform_lcm)
+fidpose_tool_library(NAME fidpose_tool_monitor DIR monitor LIBS fidpose_tool_eval fidpose::platform_lcm)
 
 add_executable(fidpose fidpose/main.cpp)
 target_compile_options(fidpose PRIVATE ${FIDPOSE_WARNINGS})
 target_link_libraries(fidpose PRIVATE fidpose_tool_detect fidpose_tool_bench fidpose_tool_demo fidpose_tool_sim
-  fidpose_tool_eval)
+  fidpose_tool_eval fidpose_tool_monitor)
 install(TARGETS fidpose RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -5,11 +5,13 @@
 #include <filesystem>
 #include <thread>
 
+#include "platform/lcm/channels.hpp"
 #include "tools/common/args.hpp"
 #include "tools/common/map_file.hpp"
 #include "tools/common/tool_error.hpp"
 #include "tools/eval/eval_frames.hpp"
 #include "tools/eval/eval_report.hpp"
+#include "tools/eval/lcm_log_poses.hpp"
 #include "tools/eval/monte_carlo.hpp"
 #include "tools/eval/pose_log.hpp"
 #include "tools/sim/scene_output.hpp"
@@ -20,6 +22,8 @@ namespace {
 constexpr const char* kUsage =
     R"(usage: fidpose eval --truth TRUTH --poses POSES --out DIR [--target NAME]
                    [--monte-carlo N] [--mc-frames K | --mc-frame I[,J...]] [--jobs N]
+       fidpose eval --lcm-log LOG (--scene SCENE | --truth TRUTH) --out DIR [--prefix P]
+                   [--loop-frames N] [--target NAME] [--monte-carlo N] ...
 
 Compares the pipeline's poses of a rendered sequence with its ground truth and writes a metrology report
 (DIR/report.md with plots in DIR/plots/*.svg, and CSV tables): errors per axis (position mm, Z-Y-X
@@ -31,6 +35,13 @@ of each frame and their correlation table, and a Monte Carlo of chosen frames.
   --poses POSES     the pipeline's output: the JSON lines of
                     'fidpose detect FRAMES --camera camera.yaml --map <target>.map.yaml --json'
   --out DIR         the report's folder (created)
+  --lcm-log LOG     instead of --poses: an LCM log recorded with lcm-logger from a node running the sim
+                    camera; its pose_t messages on the pose channel are compared with the truth of
+                    scene frame frame_seq mod (frames of the scene), so looped passes count apart
+  --scene SCENE     with --lcm-log: the scene file the node rendered (its camera and map are written
+                    into DIR); or give --truth, the truth.jsonl of 'fidpose sim' on that scene
+  --prefix P        with --lcm-log: the node's channel prefix (default none: FIDPOSE_POSE)
+  --loop-frames N   with --lcm-log: the period of frame_seq when the node replays N prerendered frames
   --target NAME     the target the poses are of (default: the scene's only target)
   --monte-carlo N   noise realisations per Monte Carlo frame, each rendered and run through the
                     detector and the pose (default 200; 0: no Monte Carlo)
@@ -75,6 +86,81 @@ std::vector<int> spreadFrames(int count, int frames) {
   return out;
 }
 
+// The Monte Carlo of the chosen frames (when `realisations` > 0), the report and the summary on stdout.
+int finishReport(const ParsedArgs& parsed, EvalReportInput* in, const TruthHeader& header,
+                 const scenario::SceneSpec& spec, const std::string& scene_path, int target,
+                 const std::string& camera_path, const std::string& map_path, int realisations, int jobs) {
+  EvalReportInput& input = *in;
+  if (realisations > 0) {
+    if (spec.name != header.scene_name || spec.camera.camera.width != header.width ||
+        spec.camera.camera.height != header.height || spec.frames < header.frames ||
+        spec.seed != header.seed) {
+      throw ToolError(scene_path +
+                      ": the scene does not match the truth file (name, size, seed or frames differ)");
+    }
+    std::vector<int> mc_frames;
+    if (auto list = parsed.value("mc-frame")) {
+      mc_frames = parseFrameList(*list, header.frames);
+    } else {
+      int count = 3;
+      if (auto k = parsed.positiveInt("mc-frames")) count = *k;
+      mc_frames = spreadFrames(count, header.frames);
+    }
+    for (int f : mc_frames) {
+      std::fprintf(stderr, "fidpose eval: Monte Carlo of frame %d: %d realisations...\n", f, realisations);
+      input.monte_carlo.push_back(
+          monteCarloFrame(spec, target, camera_path, map_path, f, realisations, jobs));
+    }
+  }
+  const std::string report = writeEvalReport(input, *parsed.value("out"));
+  std::fputs(evalSummaryText(input, report).c_str(), stdout);
+  return 0;
+}
+
+// `fidpose eval --lcm-log`: the node's poses from an LCM log against the truth of the scene it rendered.
+int runLcmLog(const ParsedArgs& parsed, int realisations, int jobs) {
+  const std::string log_path = *parsed.value("lcm-log");
+  const std::string truth_path = parsed.has("scene") ? *parsed.value("scene") : *parsed.value("truth");
+  const LoopTruth truth =
+      parsed.has("scene") ? LoopTruth::fromScene(truth_path) : LoopTruth::fromTruthFile(truth_path);
+  platform::ChannelNames channels;
+  const std::string prefix = parsed.value("prefix").value_or("");
+  if (const Status s = platform::makeChannelNames(prefix, &channels); !s.ok()) {
+    throw UsageError("--prefix '" + prefix + "': " + (s.detail ? s.detail : "not a channel prefix"));
+  }
+  int loop_frames = 0;
+  if (auto n = parsed.positiveInt("loop-frames")) loop_frames = *n;
+  const int target = truth.chooseTarget(parsed.value("target").value_or(""));
+  const std::string out_dir = *parsed.value("out");
+  const auto [camera_path, map_path] =
+      truth.inputFiles(target, (std::filesystem::path(out_dir) / "inputs").string());
+  MarkerMap map;
+  loadMarkerMapFile(map_path, &map);
+
+  const std::vector<NodePose> poses = readNodePoses(log_path, channels.pose);
+  const PairedPoses paired = pairWithTruth(poses, truth, loop_frames);
+  if (paired.skipped > 0) {
+    std::fprintf(stderr, "fidpose eval: %d pose(s) of frames past the truth left out\n", paired.skipped);
+  }
+  if (paired.log.empty()) throw ToolError(log_path + ": no pose of the log has a frame in the truth");
+  EvalReportInput input;
+  input.scene_name = truth.file().header.scene_name;
+  input.target_name = truth.file().header.targets[static_cast<std::size_t>(target)].name;
+  input.truth_path = truth_path;
+  input.log_path = log_path;
+  input.frames = evaluateNodePoses(paired, target, map, log_path);
+  input.summary = summarise(input.frames);
+  input.repeatability = repeatability(input.frames);
+  if (realisations > 0 && !truth.scene()) {
+    throw ToolError(truth_path +
+                    ": the scene file next to the truth is missing (needed by the Monte Carlo; "
+                    "or give --monte-carlo 0)");
+  }
+  return finishReport(parsed, &input, truth.file().header,
+                      realisations > 0 ? *truth.scene() : scenario::SceneSpec{}, truth_path, target,
+                      camera_path, map_path, realisations, jobs);
+}
+
 int run(const std::vector<std::string>& args) {
   const ParsedArgs parsed(args, {{"truth", true},
                                  {"poses", true},
@@ -84,14 +170,29 @@ int run(const std::vector<std::string>& args) {
                                  {"mc-frames", true},
                                  {"mc-frame", true},
                                  {"jobs", true},
+                                 {"lcm-log", true},
+                                 {"scene", true},
+                                 {"prefix", true},
+                                 {"loop-frames", true},
                                  {"help", false}});
   if (parsed.has("help")) {
     std::fputs(kUsage, stdout);
     return 0;
   }
   if (!parsed.positional().empty()) throw UsageError("unexpected argument '" + parsed.positional()[0] + "'");
-  for (const char* required : {"truth", "poses", "out"}) {
-    if (!parsed.value(required)) throw UsageError(std::string("--") + required + " is required");
+  const bool lcm_log = parsed.has("lcm-log");
+  if (lcm_log) {
+    if (parsed.has("poses")) throw UsageError("give --poses or --lcm-log, not both");
+    if (parsed.has("scene") == parsed.has("truth"))
+      throw UsageError("--lcm-log needs one of --scene and --truth");
+    if (!parsed.value("out")) throw UsageError("--out is required");
+  } else {
+    for (const char* lcm_only : {"scene", "prefix", "loop-frames"}) {
+      if (parsed.has(lcm_only)) throw UsageError(std::string("--") + lcm_only + " goes with --lcm-log");
+    }
+    for (const char* required : {"truth", "poses", "out"}) {
+      if (!parsed.value(required)) throw UsageError(std::string("--") + required + " is required");
+    }
   }
   int realisations = 200;
   if (auto v = parsed.value("monte-carlo")) {
@@ -106,6 +207,7 @@ int run(const std::vector<std::string>& args) {
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (auto n = parsed.positiveInt("jobs")) jobs = *n;
 
+  if (lcm_log) return runLcmLog(parsed, realisations, jobs);
   const std::string truth_path = *parsed.value("truth");
   const std::string poses_path = *parsed.value("poses");
   const TruthFile truth = TruthFile::load(truth_path);
@@ -137,32 +239,10 @@ int run(const std::vector<std::string>& args) {
   input.summary = summarise(input.frames);
   input.repeatability = repeatability(input.frames);
 
-  if (realisations > 0) {
-    const std::string scene_path = (folder / truth.header.scene).string();
-    const scenario::SceneSpec spec = loadScene(scene_path);
-    if (spec.name != truth.header.scene_name || spec.camera.camera.width != truth.header.width ||
-        spec.camera.camera.height != truth.header.height || spec.frames < truth.header.frames ||
-        spec.seed != truth.header.seed) {
-      throw ToolError(scene_path +
-                      ": the scene does not match the truth file (name, size, seed or frames differ)");
-    }
-    std::vector<int> mc_frames;
-    if (auto list = parsed.value("mc-frame")) {
-      mc_frames = parseFrameList(*list, truth.header.frames);
-    } else {
-      int count = 3;
-      if (auto k = parsed.positiveInt("mc-frames")) count = *k;
-      mc_frames = spreadFrames(count, truth.header.frames);
-    }
-    for (int f : mc_frames) {
-      std::fprintf(stderr, "fidpose eval: Monte Carlo of frame %d: %d realisations...\n", f, realisations);
-      input.monte_carlo.push_back(
-          monteCarloFrame(spec, target, camera_path, map_path, f, realisations, jobs));
-    }
-  }
-  const std::string report = writeEvalReport(input, *parsed.value("out"));
-  std::fputs(evalSummaryText(input, report).c_str(), stdout);
-  return 0;
+  const std::string scene_path = (folder / truth.header.scene).string();
+  return finishReport(parsed, &input, truth.header,
+                      realisations > 0 ? loadScene(scene_path) : scenario::SceneSpec{}, scene_path, target,
+                      camera_path, map_path, realisations, jobs);
 }
 
 }  // namespace

@@ -14,13 +14,15 @@
 #include "tools/demo/demo_command.hpp"
 #include "tools/detect/detect_command.hpp"
 #include "tools/eval/eval_command.hpp"
+#include "tools/monitor/monitor_command.hpp"
 #include "tools/sim/sim_command.hpp"
 
 namespace fidpose::tools {
 namespace {
 
 std::vector<const Subcommand*> subcommands() {
-  return {&detectSubcommand(), &simSubcommand(), &evalSubcommand(), &benchSubcommand(), &demoSubcommand()};
+  return {&detectSubcommand(), &simSubcommand(),  &evalSubcommand(),
+          &benchSubcommand(),  &demoSubcommand(), &monitorSubcommand()};
 }
 
 void printUsage(std::FILE* out) {

@@ -4,3 +4,9 @@ if(FIDPOSE_CORE_ONLY)
 endif()
 fidpose_add_test(NAME test_tools HOST SOURCES test_svg_plot.cpp test_report_tables.cpp test_eval_report.cpp
   LIBS fidpose_tool_eval fidpose::metrology)
+# The node's poses from LCM logs and live: `fidpose eval --lcm-log` and `fidpose monitor`.
+fidpose_add_test(NAME test_tools_lcm HOST SOURCES test_lcm_log.cpp test_monitor_session.cpp
+  LIBS fidpose_tool_eval fidpose_tool_monitor fidpose::metrology)
+if(TARGET test_tools_lcm)
+  target_compile_definitions(test_tools_lcm PRIVATE FIDPOSE_SCENES_DIR="${PROJECT_SOURCE_DIR}/tools/sim/scenes")
+endif()
