@@ -1,0 +1,39 @@
+# The real fidpose-node end to end (host only). Every test program here runs inside a private network
+# namespace with loopback multicast (tests/support/netns_run.sh): LCM traffic stays inside the test, and
+# where no namespace can be made the test is reported as skipped (exit 77).
+if(FIDPOSE_CORE_ONLY)
+  return()
+endif()
+
+set(FIDPOSE_NETNS_RUN ${PROJECT_SOURCE_DIR}/tests/support/netns_run.sh)
+
+# fidpose_add_netns_test(NAME name COMMAND program [args...] [TIMEOUT seconds]): a ctest running the
+# command in its own network namespace; exit code 77 (no namespace here) counts as a skip.
+function(fidpose_add_netns_test)
+  cmake_parse_arguments(T "" "NAME;TIMEOUT" "COMMAND" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 600)
+  endif()
+  add_test(NAME ${T_NAME} COMMAND bash ${FIDPOSE_NETNS_RUN} ${T_COMMAND})
+  set_tests_properties(${T_NAME} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${T_TIMEOUT} RUN_SERIAL TRUE)
+endfunction()
+
+if(NOT TARGET fidpose-node OR NOT TARGET fidpose)
+  # Until the node is part of the tree the tests are reported, and skipped.
+  add_test(NAME test_node_integration
+    COMMAND bash -c "echo 'node integration tests: no fidpose-node target in this build: skipped'; exit 77")
+  set_tests_properties(test_node_integration PROPERTIES SKIP_RETURN_CODE 77)
+  return()
+endif()
+
+add_executable(test_node_integration test_node.cpp node_harness.cpp)
+target_link_libraries(test_node_integration PRIVATE fidpose_test_main fidpose_tool_eval fidpose::platform_lcm)
+target_include_directories(test_node_integration PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+target_compile_options(test_node_integration PRIVATE -Wall -Wextra)
+target_compile_definitions(test_node_integration PRIVATE
+  FIDPOSE_NODE_BINARY="$<TARGET_FILE:fidpose-node>"
+  FIDPOSE_CLI_BINARY="$<TARGET_FILE:fidpose>"
+  FIDPOSE_SCENES_DIR="${PROJECT_SOURCE_DIR}/tools/sim/scenes"
+  FIDPOSE_NODE_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
+add_dependencies(test_node_integration fidpose-node fidpose)
+fidpose_add_netns_test(NAME test_node_integration COMMAND $<TARGET_FILE:test_node_integration>)

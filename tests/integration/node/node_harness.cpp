@@ -1,0 +1,180 @@
+#include "node_harness.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <span>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "platform/lcm/fixed_encoder.hpp"
+#include "platform/lcm/message_rules.hpp"
+
+namespace fidpose::test {
+namespace fs = std::filesystem;
+
+fs::path nodeScratchDir(const std::string& name) {
+  const fs::path dir = fs::path(FIDPOSE_NODE_SCRATCH_DIR) / std::to_string(::getpid()) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+fs::path writeFastScene(const fs::path& dir) {
+  std::ifstream in(std::string(FIDPOSE_SCENES_DIR) + "/mockup_rotation.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const auto replace = [&](const std::string& a, const std::string& b) {
+    const auto at = s.find(a);
+    if (at == std::string::npos) throw std::runtime_error("scene: no '" + a + "'");
+    s.replace(at, a.size(), b);
+  };
+  replace("motion_samples: 3", "motion_samples: 1");
+  replace("supersample: 4", "supersample: 1");
+  const fs::path out = dir / "scene.yaml";
+  std::ofstream(out) << s;
+  return out;
+}
+
+namespace {
+
+pid_t spawn(const std::vector<std::string>& argv, const fs::path& log) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+      ::close(fd);
+    }
+    ::execv(args[0], args.data());
+    ::_exit(127);
+  }
+  if (pid < 0) throw std::runtime_error("fork failed");
+  return pid;
+}
+
+int exitCode(int status) {
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return -1;
+}
+
+template <typename Msg>
+bool decodeInto(const lcm::ReceiveBuffer* rbuf, std::vector<Msg>* out) {
+  Msg msg{};
+  const std::span<const std::uint8_t> bytes(static_cast<const std::uint8_t*>(rbuf->data), rbuf->data_size);
+  if (!platform::decodeChecked(bytes, platform::MessageRules<Msg>::encodedSize(), &msg).ok()) return false;
+  out->push_back(msg);
+  return true;
+}
+
+}  // namespace
+
+NodeProcess::NodeProcess(const fs::path& dir, const std::string& config_yaml,
+                         const std::vector<std::string>& extra_args)
+    : log_path_(dir / "node.log") {
+  const fs::path config = dir / "node.yaml";
+  std::ofstream(config) << config_yaml;
+  std::vector<std::string> argv = {FIDPOSE_NODE_BINARY, "--config", config.string()};
+  argv.insert(argv.end(), extra_args.begin(), extra_args.end());
+  pid_ = spawn(argv, log_path_);
+}
+
+NodeProcess::~NodeProcess() {
+  if (pid_ > 0) stop(std::chrono::milliseconds(2000));
+}
+
+bool NodeProcess::running() {
+  if (pid_ <= 0) return false;
+  int status = 0;
+  const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+  if (r == pid_) {
+    status_ = exitCode(status);
+    pid_ = -1;
+    return false;
+  }
+  return true;
+}
+
+int NodeProcess::stop(std::chrono::milliseconds grace) {
+  if (!running()) return status_;
+  ::kill(pid_, SIGINT);
+  const auto deadline = std::chrono::steady_clock::now() + grace;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (!running()) return status_;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ::kill(pid_, SIGKILL);
+  int status = 0;
+  ::waitpid(pid_, &status, 0);
+  pid_ = -1;
+  status_ = exitCode(status);
+  return status_;
+}
+
+std::string NodeProcess::log() const {
+  std::ifstream in(log_path_);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+NodeListener::NodeListener(const std::string& prefix) : lcm_(kTestLcmUrl) {
+  if (!lcm_.good()) throw std::runtime_error("cannot open LCM");
+  if (!platform::makeChannelNames(prefix, &channels_).ok()) throw std::runtime_error("bad prefix");
+  lcm_.subscribe(channels_.pose, &NodeListener::onPose, this);
+  lcm_.subscribe(channels_.health, &NodeListener::onHealth, this);
+  lcm_.subscribe(channels_.map_ack, &NodeListener::onAck, this);
+  lcm_.subscribe(channels_.map_upload, &NodeListener::onUpload, this);
+}
+
+bool NodeListener::waitFor(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    lcm_.handleTimeout(50);
+  }
+  return true;
+}
+
+void NodeListener::publish(const std::string& channel, const std::vector<std::uint8_t>& bytes) {
+  lcm_.publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
+}
+
+void NodeListener::onPose(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  if (!decodeInto(rbuf, &poses)) ++refused;
+}
+void NodeListener::onHealth(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  if (!decodeInto(rbuf, &health)) ++refused;
+}
+void NodeListener::onAck(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  if (!decodeInto(rbuf, &acks)) ++refused;
+}
+void NodeListener::onUpload(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  const auto* p = static_cast<const std::uint8_t*>(rbuf->data);
+  uploads.emplace_back(p, p + rbuf->data_size);
+}
+
+int runProgram(const std::vector<std::string>& argv, const fs::path& log) {
+  const pid_t pid = spawn(argv, log);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return exitCode(status);
+}
+
+int countOk(const std::vector<fidpose::pose_t>& poses) {
+  int n = 0;
+  for (const fidpose::pose_t& p : poses) n += p.status == fidpose::pose_t::STATUS_OK ? 1 : 0;
+  return n;
+}
+
+}  // namespace fidpose::test

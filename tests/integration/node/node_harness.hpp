@@ -1,0 +1,95 @@
+#pragma once
+
+// Runs the real fidpose-node for the integration tests: writes its config, starts it as a child process
+// (stdout and stderr to a log file), and stops it with SIGINT (then SIGKILL after a grace period). A
+// subscriber collects what it publishes over LCM. Every test runs inside a private network namespace
+// (tests/support/netns_run.sh) and uses a ttl=0 LCM URL besides, so nothing leaves the machine.
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "fidpose/health_t.hpp"
+#include "fidpose/map_ack_t.hpp"
+#include "fidpose/pose_t.hpp"
+#include "platform/lcm/channels.hpp"
+
+namespace fidpose::test {
+
+/// The LCM URL of the tests: the node's default group with ttl=0.
+inline const char* const kTestLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
+
+/// A fresh folder for one test under the build tree.
+std::filesystem::path nodeScratchDir(const std::string& name);
+
+/// The mock-up scene with a cheaper camera (no supersampling, one sub-exposure) so the node renders
+/// quickly, written into `dir`; returns its path.
+std::filesystem::path writeFastScene(const std::filesystem::path& dir);
+
+/// One running fidpose-node.
+class NodeProcess {
+ public:
+  /// Writes `config_yaml` to dir/node.yaml and starts the node on it (extra arguments after --config).
+  NodeProcess(const std::filesystem::path& dir, const std::string& config_yaml,
+              const std::vector<std::string>& extra_args = {});
+  ~NodeProcess();
+  NodeProcess(const NodeProcess&) = delete;
+  NodeProcess& operator=(const NodeProcess&) = delete;
+
+  /// True while the child has not exited.
+  bool running();
+  /// Sends SIGINT and waits up to `grace`; SIGKILL after it. Returns the exit status (128 + signal when
+  /// killed by one).
+  int stop(std::chrono::milliseconds grace = std::chrono::milliseconds(5000));
+  /// The node's output so far.
+  [[nodiscard]] std::string log() const;
+
+ private:
+  pid_t pid_ = -1;
+  int status_ = -1;
+  std::filesystem::path log_path_;
+};
+
+/// Collects the node's messages: poses, health, map acks, and messages that failed to decode.
+class NodeListener {
+ public:
+  explicit NodeListener(const std::string& prefix = "");
+
+  /// Handles messages until `done()` holds or `timeout` passes; true when `done()` held.
+  bool waitFor(const std::function<bool()>& done, std::chrono::milliseconds timeout);
+  /// Publishes raw bytes on a channel.
+  void publish(const std::string& channel, const std::vector<std::uint8_t>& bytes);
+
+  [[nodiscard]] const platform::ChannelNames& channels() const { return channels_; }
+  [[nodiscard]] lcm::LCM& lcm() { return lcm_; }
+
+  std::vector<fidpose::pose_t> poses;
+  std::vector<fidpose::health_t> health;
+  std::vector<fidpose::map_ack_t> acks;
+  std::vector<std::vector<std::uint8_t>> uploads;  ///< raw map uploads seen (from any sender)
+  int refused = 0;                                 ///< messages that did not decode
+
+ private:
+  void onPose(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void onHealth(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void onAck(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void onUpload(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+
+  lcm::LCM lcm_;
+  platform::ChannelNames channels_;
+};
+
+/// Runs a program with arguments, waits for it, returns its exit status; its output goes to `log`.
+int runProgram(const std::vector<std::string>& argv, const std::filesystem::path& log);
+
+/// Poses with status OK among `poses`.
+int countOk(const std::vector<fidpose::pose_t>& poses);
+
+}  // namespace fidpose::test

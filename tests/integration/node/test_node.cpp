@@ -1,0 +1,233 @@
+// The real fidpose-node end to end, each test in a private network namespace: the sim camera's poses
+// against the scene's truth, a signed map upload with `fidpose map upload`, hostile uploads refused while
+// the node keeps tracking, and bench frames published on FIDPOSE_IMAGE tracked.
+#include <catch2/catch.hpp>
+
+#include <sys/stat.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <span>
+#include <thread>
+
+#include "fidpose/image_t.hpp"
+#include "metrology/pose_errors.hpp"
+#include "node_harness.hpp"
+#include "platform/lcm/fixed_encoder.hpp"
+#include "scenario/scenario_renderer.hpp"
+#include "tools/eval/lcm_log_poses.hpp"
+#include "tools/eval/lcm_log_truth.hpp"
+#include "tools/sim/scene_output.hpp"
+
+namespace fidpose::test {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+std::string simConfig(const fs::path& dir, const fs::path& scene) {
+  return "camera:\n"
+         "  backend: sim\n"
+         "  sim: {scene: \"" +
+         scene.string() +
+         "\", paced: true, loop: true, prerender_frames: 0, buffers: 4}\n"
+         "detector: {dictionaries: [DICT_6X6_250], dots: false, max_candidates: 1024, max_markers: 64}\n"
+         "map: {store: \"" +
+         (dir / "map.store").string() + "\", key: \"" + (dir / "map.key").string() +
+         "\", max_markers: 1024}\n"
+         "lcm: {url: \"" +
+         std::string(kTestLcmUrl) +
+         "\", prefix: \"\"}\n"
+         "tracking: {window_frames: 8}\n"
+         "pipeline: {ring_frames: 2, health_period_s: 1.0}\n";
+}
+
+void writeKey(const fs::path& path) {
+  std::ofstream(path) << "# fidpose map upload key of the node integration tests\n"
+                         "00112233445566778899aabbccddeeff00112233445566778899aabbccddeeff\n";
+  ::chmod(path.c_str(), 0600);
+}
+
+// The OK poses' worst errors against the scene's truth.
+struct Accuracy {
+  int ok = 0;
+  double worst_position_mm = 0;
+  double worst_rotation_deg = 0;
+};
+
+Accuracy accuracy(const std::vector<fidpose::pose_t>& poses, const tools::LoopTruth& truth) {
+  Accuracy a;
+  for (const fidpose::pose_t& p : poses) {
+    if (p.status != fidpose::pose_t::STATUS_OK) continue;
+    const int k = truth.sceneFrame(p.frame_seq);
+    REQUIRE(k >= 0);
+    const PoseErrors e = comparePoses(truth.frame(k).targets[0].T_C_T, tools::poseOf(p));
+    ++a.ok;
+    a.worst_position_mm = std::max(a.worst_position_mm, 1000.0 * e.position_error_norm_m);
+    a.worst_rotation_deg = std::max(a.worst_rotation_deg, kRadToDeg * e.rotation_angle_rad);
+  }
+  return a;
+}
+
+TEST_CASE("the node with the sim camera publishes decodable poses that match the truth", "[node]") {
+  const fs::path dir = nodeScratchDir("sim");
+  const fs::path scene = writeFastScene(dir);
+  writeKey(dir / "map.key");
+  const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
+  NodeListener listener;
+  NodeProcess node(dir, simConfig(dir, scene));
+  const bool got =
+      listener.waitFor([&] { return listener.poses.size() >= 30 && !listener.health.empty(); }, 90s);
+  INFO(node.log());
+  REQUIRE(got);
+  CHECK(listener.refused == 0);
+  for (std::size_t i = 1; i < listener.poses.size(); ++i) {
+    CHECK(listener.poses[i].frame_seq > listener.poses[i - 1].frame_seq);
+  }
+  const Accuracy a = accuracy(listener.poses, truth);
+  CHECK(a.ok >= 20);
+  CHECK(a.worst_position_mm < 10.0);
+  CHECK(a.worst_rotation_deg < 1.0);
+  CHECK(listener.health.back().frames_processed > 0);
+  CHECK(listener.health.back().capture_state == fidpose::health_t::CAPTURE_STREAMING);
+  CHECK(node.stop() == 0);
+}
+
+TEST_CASE("a signed map upload is taken and hostile uploads are refused while the node tracks", "[node]") {
+  const fs::path dir = nodeScratchDir("upload");
+  const fs::path scene = writeFastScene(dir);
+  writeKey(dir / "map.key");
+  const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
+  NodeListener listener;
+  NodeProcess node(dir, simConfig(dir, scene));
+  REQUIRE(listener.waitFor([&] { return countOk(listener.poses) >= 3; }, 90s));
+
+  // The scene's nominal map as version 2, sent with the upload tool.
+  const fs::path map = dir / "mockup.map.yaml";
+  std::ofstream(map) << tools::targetMapText(truth.scene()->targets[0]);
+  const int rc =
+      runProgram({FIDPOSE_CLI_BINARY, "map", "upload", map.string(), "--key", (dir / "map.key").string(),
+                  "--url", kTestLcmUrl, "--map-version", "2", "--seq", "10", "--timeout", "10"},
+                 dir / "upload.log");
+  {
+    std::ifstream in(dir / "upload.log");
+    std::stringstream s;
+    s << in.rdbuf();
+    INFO("fidpose map upload: " << s.str() << "\nnode: " << node.log());
+    REQUIRE(rc == 0);
+  }
+  REQUIRE(listener.waitFor([&] { return !listener.acks.empty() && !listener.uploads.empty(); }, 10s));
+  CHECK(listener.acks.back().accepted);
+  CHECK(listener.acks.back().version == 2);
+  CHECK(listener.acks.back().sender_seq == 10);
+  listener.poses.clear();
+  REQUIRE(listener.waitFor([&] { return countOk(listener.poses) >= 3; }, 30s));
+  CHECK(listener.poses.back().map_version == 2);
+
+  const std::vector<std::uint8_t> accepted_bytes = listener.uploads.front();
+  const auto refusedWith = [&](const std::vector<std::uint8_t>& bytes) -> std::int8_t {
+    listener.acks.clear();
+    listener.publish(listener.channels().map_upload, bytes);
+    if (!listener.waitFor([&] { return !listener.acks.empty(); }, 10s)) return -1;
+    CHECK_FALSE(listener.acks.back().accepted);
+    CHECK(listener.acks.back().active_version == 2);
+    return listener.acks.back().reason;
+  };
+  SECTION("hostile uploads") {
+    // Replayed: the accepted upload again, byte for byte.
+    CHECK(refusedWith(accepted_bytes) == fidpose::map_ack_t::REASON_STALE_SEQUENCE);
+    // Forged: one byte of the markers changed, the signature left as it was.
+    std::vector<std::uint8_t> forged = accepted_bytes;
+    forged[forged.size() / 2] ^= 0x5a;
+    CHECK(refusedWith(forged) == fidpose::map_ack_t::REASON_BAD_SIGNATURE);
+    // Oversized: 2 MiB behind a map_upload_t fingerprint.
+    std::vector<std::uint8_t> oversized(2u << 20, 0);
+    std::copy(accepted_bytes.begin(), accepted_bytes.begin() + 8, oversized.begin());
+    CHECK(refusedWith(oversized) == fidpose::map_ack_t::REASON_TOO_LARGE);
+    // Malformed: the fingerprint followed by garbage.
+    std::vector<std::uint8_t> malformed(200);
+    std::mt19937 rng(5);
+    for (auto& b : malformed) b = static_cast<std::uint8_t>(rng());
+    std::copy(accepted_bytes.begin(), accepted_bytes.begin() + 8, malformed.begin());
+    CHECK(refusedWith(malformed) == fidpose::map_ack_t::REASON_MALFORMED);
+    // Still tracking with the accepted map.
+    listener.poses.clear();
+    REQUIRE(listener.waitFor([&] { return countOk(listener.poses) >= 5; }, 30s));
+    CHECK(listener.poses.back().map_version == 2);
+    const Accuracy a = accuracy(listener.poses, truth);
+    CHECK(a.worst_position_mm < 10.0);
+    CHECK(listener.health.back().map_uploads_rejected >= 4);
+  }
+  CHECK(node.stop() == 0);
+}
+
+TEST_CASE("frames published on the image channel are tracked", "[node]") {
+  const fs::path dir = nodeScratchDir("image");
+  const fs::path scene = writeFastScene(dir);
+  writeKey(dir / "map.key");
+  const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
+  const scenario::SceneSpec& spec = *truth.scene();
+  std::ofstream(dir / "camera.yaml") << tools::cameraFileText(spec.camera.pipeline_camera);
+  std::ofstream(dir / "mockup.map.yaml") << tools::targetMapText(spec.targets[0]);
+  const std::string config =
+      "camera:\n"
+      "  backend: lcm\n"
+      "  lcm: {channel: FIDPOSE_IMAGE, max_width: 2208, max_height: 1242, buffers: 4}\n"
+      "calibration: \"" +
+      (dir / "camera.yaml").string() +
+      "\"\n"
+      "detector: {dictionaries: [DICT_6X6_250], dots: false, max_candidates: 1024, max_markers: 64}\n"
+      "map: {initial: \"" +
+      (dir / "mockup.map.yaml").string() + "\", store: \"" + (dir / "map.store").string() + "\", key: \"" +
+      (dir / "map.key").string() +
+      "\", max_markers: 1024}\n"
+      "lcm: {url: \"" +
+      std::string(kTestLcmUrl) +
+      "\", prefix: \"\"}\n"
+      "tracking: {window_frames: 8}\n"
+      "pipeline: {ring_frames: 2, health_period_s: 1.0}\n";
+  NodeListener listener;
+  NodeProcess node(dir, config);
+  // Let the node subscribe (its first health message says it runs).
+  REQUIRE(listener.waitFor([&] { return !listener.health.empty(); }, 30s));
+
+  scenario::ScenarioRenderer renderer;
+  REQUIRE(renderer.init(spec).ok());
+  const int w = spec.camera.camera.width;
+  const int h = spec.camera.camera.height;
+  fidpose::image_t image{};
+  image.width = w;
+  image.height = h;
+  image.stride = w;
+  image.pixel_format = fidpose::image_t::FORMAT_GRAY8;
+  image.scale = 1;
+  image.num_bytes = w * h;
+  image.data.resize(static_cast<std::size_t>(w) * h);
+  std::vector<std::uint8_t> wire(static_cast<std::size_t>(w) * h + 1024);
+  constexpr int kFrames = 20;
+  for (int k = 0; k < kFrames; ++k) {
+    REQUIRE(renderer.renderFrame(k).ok());
+    REQUIRE(renderer.exposeFrame(0, ImageViewMut{image.data.data(), w, h, w}).ok());
+    image.frame_seq = k;
+    image.utime = 1'000'000 + k * 100'000;
+    const platform::EncodeResult r = platform::encodeInto(image, std::span<std::uint8_t>(wire));
+    REQUIRE(r.ok());
+    listener.publish("FIDPOSE_IMAGE", std::vector<std::uint8_t>(wire.begin(), wire.begin() + r.size));
+    listener.waitFor([] { return false; }, 100ms);  // ~10 frames a second, receiving meanwhile
+  }
+  listener.waitFor([&] { return !listener.poses.empty() && listener.poses.back().frame_seq == kFrames - 1; },
+                   10s);
+  INFO(node.log());
+  CHECK(listener.refused == 0);
+  const Accuracy a = accuracy(listener.poses, truth);
+  CHECK(a.ok >= kFrames / 2);
+  CHECK(a.worst_position_mm < 10.0);
+  CHECK(a.worst_rotation_deg < 1.0);
+  CHECK(node.stop() == 0);
+}
+
+}  // namespace
+}  // namespace fidpose::test
