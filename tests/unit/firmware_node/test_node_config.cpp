@@ -1,0 +1,170 @@
+// The node's YAML config: every example file parses; unknown keys, bad values and missing required keys
+// are refused with an error that names the key path.
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "firmware/node/node_config.hpp"
+
+using namespace fidpose;
+using namespace fidpose::node;
+
+namespace {
+
+std::string parseError(const std::string& text) {
+  NodeConfig config;
+  std::string error;
+  if (parseNodeConfig(text, "/etc/fidpose/", &config, &error)) return "";
+  return error;
+}
+
+const char* kMinimalSim = "camera: {backend: sim}\n";
+
+}  // namespace
+
+TEST_CASE("every example config parses", "[firmware_node][config]") {
+  const std::string dir = FIDPOSE_NODE_CONFIG_DIR;
+  for (const char* name : {"node-sim.yaml", "node-v4l2.yaml", "node-libcamera.yaml", "node-lcm.yaml"}) {
+    INFO(name);
+    NodeConfig config;
+    std::string error;
+    CHECK(loadNodeConfig(dir + "/" + name, &config, &error));
+    CHECK(error.empty());
+  }
+  NodeConfig v4l2;
+  std::string error;
+  REQUIRE(loadNodeConfig(dir + "/node-v4l2.yaml", &v4l2, &error));
+  CHECK(v4l2.camera.backend == CameraBackend::kV4l2);
+  CHECK(v4l2.camera.v4l2.width == 1280);
+  CHECK(v4l2.camera.v4l2.pixel_format == "GREY");
+  CHECK(v4l2.calibration_path == dir + "/camera.yaml");  // relative to the file's folder
+  CHECK(v4l2.map.initial_map_path == dir + "/map.yaml");
+  CHECK(v4l2.map.store_path == "/var/lib/fidpose/map.store");  // absolute stays
+  CHECK(v4l2.pipeline.rt_priority == 50);
+  CHECK(v4l2.pipeline.mlockall);
+  CHECK(v4l2.pipeline.thumbnail_period_s == 2.0);
+
+  NodeConfig libcamera;
+  REQUIRE(loadNodeConfig(dir + "/node-libcamera.yaml", &libcamera, &error));
+  CHECK(libcamera.camera.backend == CameraBackend::kLibcamera);
+  CHECK(libcamera.lcm.prefix == "CAM1");
+  CHECK(libcamera.detector.params.dictionaries[0] == DictionaryId::DICT_APRILTAG_36h11);
+}
+
+TEST_CASE("a minimal sim config takes the defaults", "[firmware_node][config]") {
+  NodeConfig config;
+  std::string error;
+  REQUIRE(parseNodeConfig(kMinimalSim, "", &config, &error));
+  CHECK(config.camera.backend == CameraBackend::kSim);
+  CHECK(config.pipeline.ring_frames == 2);
+  CHECK(config.tracking.window_frames == 8);
+  CHECK(config.detector.params.dictionary_count == 1);
+  CHECK(config.lcm.url == "udpm://239.255.76.67:7667?ttl=0");
+  CHECK(config.captureBuffers() == 4);
+}
+
+TEST_CASE("values are read into the config", "[firmware_node][config]") {
+  NodeConfig config;
+  std::string error;
+  const char* text =
+      "camera:\n  backend: v4l2\n  v4l2: {device: /dev/video2, width: 640, height: 480, fps: 60, buffers: "
+      "6}\n"
+      "calibration: cam.yaml\nmap: {initial: m.yaml, key: \"\"}\n"
+      "detector: {dictionaries: [DICT_4X4_50, DICT_APRILTAG_36h11], dots: true, max_markers: 32}\n"
+      "tracking: {window_frames: 4, accel_psd: 2e-2}\n"
+      "pipeline: {ring_frames: 4, health_period_s: 0.5, publish_detections: false}\n";
+  REQUIRE(parseNodeConfig(text, "/cfg", &config, &error));
+  CHECK(config.camera.v4l2.device == "/dev/video2");
+  CHECK(config.camera.v4l2.width == 640);
+  CHECK(config.camera.v4l2.fps == 60.0);
+  CHECK(config.calibration_path == "/cfg/cam.yaml");
+  CHECK(config.map.key_path.empty());
+  CHECK(config.detector.params.dictionary_count == 2);
+  CHECK(config.detector.params.dictionaries[1] == DictionaryId::DICT_APRILTAG_36h11);
+  CHECK(config.detector.params.detect_dots);
+  CHECK(config.tracking.max_markers == 32);
+  CHECK(config.tracking.window_frames == 4);
+  CHECK(config.tracking.accel_psd == 2e-2);
+  CHECK(config.pipeline.ring_frames == 4);
+  CHECK_FALSE(config.pipeline.publish_detections);
+}
+
+TEST_CASE("unknown keys are errors naming the key", "[firmware_node][config]") {
+  CHECK(parseError("camera: {backend: sim}\ncamrea: 1\n").rfind("camrea: unknown key", 0) == 0);
+  CHECK(parseError("camera: {backend: sim, sim: {paced: true, pace: 1}}\n")
+            .rfind("camera.sim.pace: unknown key", 0) == 0);
+  CHECK(parseError("camera: {backend: sim}\npipeline: {ring: 2}\n").rfind("pipeline.ring: unknown key", 0) ==
+        0);
+  CHECK(parseError("camera:\n  backend: v4l2\n  v4l2:\n    widht: 640\ncalibration: c\nmap: {initial: m}\n")
+            .find("camera.v4l2.widht: unknown key") == 0);
+}
+
+TEST_CASE("bad values are errors naming the key and the range", "[firmware_node][config]") {
+  const std::string v4l2 =
+      "camera:\n  backend: v4l2\n  v4l2: {width: 9000}\ncalibration: c\nmap: {initial: m}\n";
+  const std::string e = parseError(v4l2);
+  CHECK(e.rfind("camera.v4l2.width: must be an integer in [16, 8192], not '9000'", 0) == 0);
+  CHECK(e.find("line 3") != std::string::npos);
+  CHECK(parseError("camera: {backend: usb}\n").rfind("camera.backend: must be one of v4l2", 0) == 0);
+  CHECK(parseError("camera: {backend: sim, sim: {paced: yes}}\n")
+            .rfind("camera.sim.paced: must be true or false", 0) == 0);
+  CHECK(parseError("camera: {backend: sim}\ntracking: {window_frames: 0}\n")
+            .rfind("tracking.window_frames:", 0) == 0);
+  CHECK(parseError("camera: {backend: sim}\ntracking: {accel_psd: 0}\n")
+            .rfind("tracking.accel_psd: must be", 0) == 0);
+  CHECK(parseError("camera: {backend: sim}\ntracking: {roi_margin_px: abc}\n")
+            .rfind("tracking.roi_margin_px:", 0) == 0);
+  CHECK(parseError("camera: {backend: sim}\npipeline: {rt_priority: 100}\n")
+            .rfind("pipeline.rt_priority:", 0) == 0);
+  CHECK(parseError("camera: {backend: sim}\npipeline: {health_period_s: 0}\n")
+            .rfind("pipeline.health_period_s:", 0) == 0);
+  CHECK(parseError("camera: {backend: sim}\ndetector: {dictionaries: [DICT_7X7_9]}\n")
+            .rfind("detector.dictionaries: unknown dictionary 'DICT_7X7_9'", 0) == 0);
+  CHECK(parseError("camera: {backend: sim}\ndetector: {dictionaries: []}\n")
+            .rfind("detector.dictionaries:", 0) == 0);
+  CHECK(
+      parseError("camera: {backend: sim}\ndetector: {max_markers: -3}\n").rfind("detector.max_markers:", 0) ==
+      0);
+  CHECK(parseError("camera: {backend: sim}\nlcm: {prefix: \"1bad\"}\n").rfind("lcm.prefix:", 0) == 0);
+  CHECK(parseError("camera: {backend: sim}\nlcm: {url: nowhere}\n").rfind("lcm.url:", 0) == 0);
+  CHECK(parseError("camera: {backend: sim}\nmap: {store: \"\"}\n").rfind("map.store: must not be empty", 0) ==
+        0);
+  CHECK(parseError("camera: {backend: sim}\nmap: {max_markers: 5000}\n").rfind("map.max_markers:", 0) == 0);
+  CHECK(parseError("camera: {backend: sim}\npipeline: [1, 2]\n").rfind("pipeline: must be a mapping", 0) ==
+        0);
+  CHECK(parseError("camera: {backend: sim}\npipeline: {ring_frames: 3}\n")
+            .rfind("pipeline.ring_frames: must be at most camera.sim.buffers - 2 = 2", 0) == 0);
+  CHECK(parseError("camera: {backend: sim, sim: {buffers: 1}}\n").rfind("camera.sim.buffers:", 0) == 0);
+  CHECK(parseError("camera: {backend: lcm, lcm: {channel: \"\"}}\ncalibration: c\nmap: {initial: m}\n")
+            .rfind("camera.lcm.channel: must not be empty", 0) == 0);
+}
+
+TEST_CASE("missing required keys are errors naming the key", "[firmware_node][config]") {
+  CHECK(parseError("pipeline: {ring_frames: 1}\n").rfind("camera: required key missing", 0) == 0);
+  CHECK(parseError("camera: {sim: {}}\n").rfind("camera.backend: required key missing", 0) == 0);
+  CHECK(parseError("camera: {backend: v4l2}\nmap: {initial: m.yaml}\n").rfind("calibration: required", 0) ==
+        0);
+  CHECK(parseError("camera: {backend: libcamera}\ncalibration: c.yaml\n").rfind("map.initial: required", 0) ==
+        0);
+  CHECK(parseError("").find("camera.backend is required") != std::string::npos);
+}
+
+TEST_CASE("a refused config leaves the held config unchanged", "[firmware_node][config]") {
+  NodeConfig config;
+  std::string error;
+  REQUIRE(parseNodeConfig("camera: {backend: sim}\npipeline: {ring_frames: 1}\n", "", &config, &error));
+  CHECK_FALSE(
+      parseNodeConfig("camera: {backend: sim}\npipeline: {ring_frames: 1, cpu: -5}\n", "", &config, &error));
+  CHECK(error.rfind("pipeline.cpu:", 0) == 0);
+  CHECK(config.pipeline.ring_frames == 1);
+  CHECK(config.pipeline.cpu == -1);
+}
+
+TEST_CASE("a YAML syntax error names line and column", "[firmware_node][config]") {
+  const std::string e = parseError("camera:\n  backend: sim\n   bad: [\n");
+  CHECK(e.rfind("line ", 0) == 0);
+  NodeConfig config;
+  std::string error;
+  CHECK_FALSE(loadNodeConfig("/nonexistent/node.yaml", &config, &error));
+  CHECK(error.find("/nonexistent/node.yaml") != std::string::npos);
+}
