@@ -20,15 +20,12 @@ target_compile_options(fidpose_node_base PRIVATE ${FIDPOSE_WARNINGS} $<$<BOOL:${
 # The frame processing, the LCM link and the composition root. They need the tracker's and the map
 # manager's implementations; the capture backends that were built are compiled in, the others refuse
 # with a clear error at start.
-file(GLOB FIDPOSE_NODE_TRACK_SOURCES ${PROJECT_SOURCE_DIR}/src/track/*.cpp)
-if(NOT FIDPOSE_NODE_TRACK_SOURCES OR NOT TARGET fidpose::node_map)
-  message(STATUS "fidpose-node: tracker or map manager not built yet; only fidpose_node_base")
-  return()
-endif()
-
 add_library(fidpose_node_app STATIC lcm_link.cpp messages.cpp pose_processor.cpp node_app.cpp)
 add_library(fidpose::node_app ALIAS fidpose_node_app)
-target_link_libraries(fidpose_node_app PUBLIC fidpose::node_base fidpose::node_map fidpose::platform_lcm)
+target_link_libraries(fidpose_node_app PUBLIC fidpose::node_base fidpose::platform_lcm)
+if(TARGET fidpose::node_map)
+  target_link_libraries(fidpose_node_app PUBLIC fidpose::node_map)
+endif()
 target_compile_options(fidpose_node_app PRIVATE ${FIDPOSE_WARNINGS} $<$<BOOL:${FIDPOSE_WERROR}>:-Werror>)
 foreach(backend V4L2:fidpose_platform_v4l2 LIBCAMERA:fidpose_platform_libcamera SIM:fidpose_platform_sim_capture
     LCM_IMAGE:fidpose_platform_lcm_capture)
@@ -41,6 +38,11 @@ foreach(backend V4L2:fidpose_platform_v4l2 LIBCAMERA:fidpose_platform_libcamera 
   endif()
 endforeach()
 
+file(GLOB FIDPOSE_NODE_TRACK_SOURCES ${PROJECT_SOURCE_DIR}/src/track/*.cpp)
+if(NOT FIDPOSE_NODE_TRACK_SOURCES OR NOT TARGET fidpose::node_map)
+  message(STATUS "fidpose-node: the tracker or the map manager is not in this tree; the program is not built")
+  return()
+endif()
 add_executable(fidpose-node main.cpp)
 target_link_libraries(fidpose-node PRIVATE fidpose::node_app)
 target_compile_options(fidpose-node PRIVATE ${FIDPOSE_WARNINGS} $<$<BOOL:${FIDPOSE_WERROR}>:-Werror>)

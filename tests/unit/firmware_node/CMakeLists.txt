@@ -2,7 +2,11 @@ if(NOT TARGET fidpose::node_base)
   return()
 endif()
 fidpose_add_test(NAME test_firmware_node HOST
-  SOURCES test_node_config.cpp test_frame_ring.cpp test_pipeline.cpp test_latency_histogram.cpp
-  LIBS fidpose::node_base fidpose_alloc_counter)
+  SOURCES test_node_config.cpp test_frame_ring.cpp test_pipeline.cpp test_latency_histogram.cpp test_messages.cpp
+  LIBS fidpose::node_app fidpose_alloc_counter)
 target_compile_definitions(test_firmware_node PRIVATE
   FIDPOSE_NODE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/firmware/config")
+# Joins a private network namespace (unshare) for LCM multicast: its own program.
+fidpose_add_test(NAME test_firmware_node_lcm HOST
+  SOURCES test_node_lcm.cpp
+  LIBS fidpose::node_app fidpose_alloc_counter)

@@ -1,0 +1,76 @@
+#include "firmware/node/lcm_link.hpp"
+
+#include <lcm/lcm.h>
+
+#include "fidpose/detections_t.hpp"
+#include "fidpose/health_t.hpp"
+#include "fidpose/map_ack_t.hpp"
+#include "fidpose/pose_t.hpp"
+#include "platform/lcm/message_rules.hpp"
+
+namespace fidpose::node {
+
+LcmLink::~LcmLink() {
+  if (lcm_ != nullptr) lcm_destroy(lcm_);
+}
+
+Status LcmLink::init(const std::string& url, const platform::ChannelNames& channels,
+                     std::size_t max_image_bytes, std::string* error) {
+  if (lcm_ != nullptr) {
+    lcm_destroy(lcm_);
+    lcm_ = nullptr;
+  }
+  Status s = pose_encoder.init(platform::MessageRules<pose_t>::encodedSize());
+  if (s.ok()) s = detections_encoder.init(platform::MessageRules<detections_t>::encodedSize());
+  if (s.ok()) s = health_encoder.init(platform::MessageRules<health_t>::encodedSize());
+  if (s.ok()) s = ack_encoder.init(platform::MessageRules<map_ack_t>::encodedSize());
+  if (s.ok()) s = image_encoder.init(platform::imageEncodedSize(max_image_bytes > 0 ? max_image_bytes : 1));
+  if (!s.ok()) {
+    *error = "cannot size the LCM encode buffers";
+    return s;
+  }
+  lcm_ = lcm_create(url.c_str());
+  if (lcm_ == nullptr) {
+    *error = "cannot open LCM at '" + url + "' (is there a multicast route? see firmware/README.md)";
+    return Status::failure(StatusCode::kUnavailable, "lcm_create failed");
+  }
+  channels_ = channels;
+  return Status::success();
+}
+
+void LcmLink::onUpload(const void* rbuf, const char* /*channel*/, void* user) {
+  auto* self = static_cast<LcmLink*>(user);
+  const auto* buf = static_cast<const lcm_recv_buf_t*>(rbuf);
+  if (self->upload_handler_ == nullptr) return;
+  self->upload_handler_(
+      std::span<const std::uint8_t>(static_cast<const std::uint8_t*>(buf->data), buf->data_size),
+      self->upload_user_);
+}
+
+Status LcmLink::subscribeMapUploads(UploadHandler handler, void* user) {
+  if (lcm_ == nullptr) return Status::failure(StatusCode::kUnavailable, "LCM not open");
+  upload_handler_ = handler;
+  upload_user_ = user;
+  lcm_subscription_t* sub = lcm_subscribe(
+      lcm_, channels_.map_upload.c_str(),
+      [](const lcm_recv_buf_t* rbuf, const char* channel, void* u) { onUpload(rbuf, channel, u); }, this);
+  if (sub == nullptr)
+    return Status::failure(StatusCode::kUnavailable, "cannot subscribe to the map upload channel");
+  return Status::success();
+}
+
+int LcmLink::handle(int timeout_ms) {
+  if (lcm_ == nullptr) return -1;
+  return lcm_handle_timeout(lcm_, timeout_ms);
+}
+
+bool LcmLink::publishBytes(const std::string& channel, std::span<const std::uint8_t> bytes) {
+  if (lcm_ == nullptr || bytes.empty() ||
+      lcm_publish(lcm_, channel.c_str(), bytes.data(), static_cast<unsigned int>(bytes.size())) != 0) {
+    failures_.fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace fidpose::node

@@ -1,0 +1,67 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "camera/camera_model.hpp"
+#include "detect/detector.hpp"
+#include "fidpose/detections_t.hpp"
+#include "fidpose/image_t.hpp"
+#include "fidpose/pose_t.hpp"
+#include "firmware/map/map_manager.hpp"
+#include "firmware/node/lcm_link.hpp"
+#include "firmware/node/node_stats.hpp"
+#include "firmware/node/pipeline.hpp"
+#include "map/marker_map.hpp"
+#include "metrology/influencing_params.hpp"
+#include "track/tracker.hpp"
+
+namespace fidpose::node {
+
+/// What the pose processor publishes and how often.
+struct PoseProcessorConfig {
+  bool publish_detections = true;
+  double thumbnail_period_s = 0.0;  ///< 0: no thumbnails
+  int thumbnail_scale = 4;
+  int max_markers = 64;  ///< detector's markers per frame (sizes the influencing points)
+};
+
+/// The frame path of the node: take a pending map at the frame boundary, search the tracker's predicted
+/// region (or the whole frame), update the tracker, compute the influencing parameters, encode and
+/// publish pose_t (and detections_t, and now and then a thumbnail). Everything it borrows is sized before
+/// init(); process() allocates nothing.
+class PoseProcessor : public FrameProcessor {
+ public:
+  /// Borrows every part (they must outlive the processor). `map` is the map the tracker was given;
+  /// `map_manager` may be null (no uploads). Sizes the message buffers and the influencing points.
+  Status init(const PoseProcessorConfig& config, Detector* detector, Tracker* tracker, MarkerMap* map,
+              std::int32_t map_version, MapManager* map_manager, LcmLink* link, NodeStats* stats,
+              int image_width, int image_height);
+
+  void process(const platform::CapturedFrame& frame, const FrameTimes& times) override;
+
+  /// The last pose message published (for tests and the exit summary; read after the pipeline stopped).
+  [[nodiscard]] const pose_t& lastPose() const { return pose_; }
+
+ private:
+  void computeInfluence(const TrackOutput& out, const MarkerDetection* detections, int count);
+
+  PoseProcessorConfig config_;
+  Detector* detector_ = nullptr;
+  Tracker* tracker_ = nullptr;
+  MarkerMap* map_ = nullptr;
+  MapManager* map_manager_ = nullptr;
+  LcmLink* link_ = nullptr;
+  NodeStats* stats_ = nullptr;
+  std::int32_t map_version_ = 0;
+  bool was_lost_ = true;
+  std::int64_t next_thumbnail_us_ = 0;
+  pose_t pose_{};
+  detections_t detections_{};
+  image_t thumbnail_{};
+  std::vector<InfluencePoint> points_;  // reserved at init, reused every frame
+  std::optional<InfluencingParams> influence_;
+};
+
+}  // namespace fidpose::node
