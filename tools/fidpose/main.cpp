@@ -14,6 +14,7 @@
 #include "tools/demo/demo_command.hpp"
 #include "tools/detect/detect_command.hpp"
 #include "tools/eval/eval_command.hpp"
+#include "tools/map/map_command.hpp"
 #include "tools/monitor/monitor_command.hpp"
 #include "tools/sim/sim_command.hpp"
 
@@ -22,7 +23,7 @@ namespace {
 
 std::vector<const Subcommand*> subcommands() {
   return {&detectSubcommand(), &simSubcommand(),  &evalSubcommand(),
-          &benchSubcommand(),  &demoSubcommand(), &monitorSubcommand()};
+          &benchSubcommand(),  &demoSubcommand(), &mapSubcommand(), &monitorSubcommand()};
 }
 
 void printUsage(std::FILE* out) {
