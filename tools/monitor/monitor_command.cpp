@@ -143,8 +143,11 @@ int run(const std::vector<std::string>& args) {
   if (!lcm.good()) throw ToolError("cannot open LCM" + (url.empty() ? std::string() : " at '" + url + "'"));
   MonitorSession session(truth ? &*truth : nullptr, target, options);
   Receiver receiver(&session, channels);
-  lcm.subscribe(channels.pose, &Receiver::onPose, &receiver);
-  lcm.subscribe(channels.health, &Receiver::onHealth, &receiver);
+  // LCM keeps 30 messages per subscription by default and drops the rest while the handler is behind (a
+  // log replayed fast, a slow terminal); a deeper queue keeps a burst.
+  constexpr int kQueueMessages = 10000;
+  lcm.subscribe(channels.pose, &Receiver::onPose, &receiver)->setQueueCapacity(kQueueMessages);
+  lcm.subscribe(channels.health, &Receiver::onHealth, &receiver)->setQueueCapacity(kQueueMessages);
   if (!options.quiet) {
     std::printf("fidpose monitor: listening on %s and %s%s\n", channels.pose.c_str(), channels.health.c_str(),
                 truth ? (" (truth: " + truth->path() + ")").c_str() : "");

@@ -72,7 +72,7 @@ std::string poseLine(const fidpose::pose_t& m) {
 std::string healthLine(const fidpose::health_t& h) {
   char buf[512];
   std::snprintf(buf, sizeof buf,
-                "health  %s  fps %.1f  frames %lld captured %lld processed %lld dropped  poses ok %lld  "
+                "health  %s  fps %.1f  frames captured %lld processed %lld dropped %lld  poses ok %lld  "
                 "latency p50 %s p99 %s ms  map v%d (%d markers, uploads %d accepted %d refused)  "
                 "overflows %lld  publish failures %lld",
                 captureStateName(h.capture_state), static_cast<double>(h.fps),

@@ -131,10 +131,12 @@ std::string NodeProcess::log() const {
 NodeListener::NodeListener(const std::string& prefix) : lcm_(kTestLcmUrl) {
   if (!lcm_.good()) throw std::runtime_error("cannot open LCM");
   if (!platform::makeChannelNames(prefix, &channels_).ok()) throw std::runtime_error("bad prefix");
-  lcm_.subscribe(channels_.pose, &NodeListener::onPose, this);
-  lcm_.subscribe(channels_.health, &NodeListener::onHealth, this);
-  lcm_.subscribe(channels_.map_ack, &NodeListener::onAck, this);
-  lcm_.subscribe(channels_.map_upload, &NodeListener::onUpload, this);
+  // Deeper than LCM's default 30 messages a subscription: the test may be busy while the node publishes.
+  constexpr int kQueue = 10000;
+  lcm_.subscribe(channels_.pose, &NodeListener::onPose, this)->setQueueCapacity(kQueue);
+  lcm_.subscribe(channels_.health, &NodeListener::onHealth, this)->setQueueCapacity(kQueue);
+  lcm_.subscribe(channels_.map_ack, &NodeListener::onAck, this)->setQueueCapacity(kQueue);
+  lcm_.subscribe(channels_.map_upload, &NodeListener::onUpload, this)->setQueueCapacity(kQueue);
 }
 
 bool NodeListener::waitFor(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
