@@ -23,8 +23,9 @@
 
 namespace fidpose::test {
 
-/// The LCM URL of the tests: the node's default group with ttl=0.
-inline const char* const kTestLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
+/// The LCM URL of the tests: the node's default group with ttl=0, and receive buffers large enough for
+/// a few full bench frames (each about 1.2 MB of datagrams).
+inline const char* const kTestLcmUrl = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
 
 /// A fresh folder for one test under the build tree.
 std::filesystem::path nodeScratchDir(const std::string& name);

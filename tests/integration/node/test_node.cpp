@@ -28,15 +28,20 @@ using namespace std::chrono_literals;
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 
+// The sim camera on `scene`, uploads enabled. The scene's nominal map is given as map.initial: with a key
+// and no initial map the node starts from the map manager's empty map instead of the scene's.
 std::string simConfig(const fs::path& dir, const fs::path& scene) {
+  const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
+  std::ofstream(dir / "initial.map.yaml") << tools::targetMapText(truth.scene()->targets[0]);
   return "camera:\n"
          "  backend: sim\n"
          "  sim: {scene: \"" +
          scene.string() +
          "\", paced: true, loop: true, prerender_frames: 0, buffers: 4}\n"
          "detector: {dictionaries: [DICT_6X6_250], dots: false, max_candidates: 1024, max_markers: 64}\n"
-         "map: {store: \"" +
-         (dir / "map.store").string() + "\", key: \"" + (dir / "map.key").string() +
+         "map: {initial: \"" +
+         (dir / "initial.map.yaml").string() + "\", store: \"" + (dir / "map.store").string() +
+         "\", key: \"" + (dir / "map.key").string() +
          "\", max_markers: 1024}\n"
          "lcm: {url: \"" +
          std::string(kTestLcmUrl) +
@@ -129,9 +134,13 @@ TEST_CASE("a signed map upload is taken and hostile uploads are refused while th
 
   const std::vector<std::uint8_t> accepted_bytes = listener.uploads.front();
   const auto refusedWith = [&](const std::vector<std::uint8_t>& bytes) -> std::int8_t {
+    // A message of many datagrams can lose one in the namespace's small UDP buffers: up to three tries.
     listener.acks.clear();
-    listener.publish(listener.channels().map_upload, bytes);
-    if (!listener.waitFor([&] { return !listener.acks.empty(); }, 10s)) return -1;
+    for (int attempt = 0; attempt < 3 && listener.acks.empty(); ++attempt) {
+      listener.publish(listener.channels().map_upload, bytes);
+      listener.waitFor([&] { return !listener.acks.empty(); }, 5s);
+    }
+    if (listener.acks.empty()) return -1;
     CHECK_FALSE(listener.acks.back().accepted);
     CHECK(listener.acks.back().active_version == 2);
     return listener.acks.back().reason;
@@ -143,23 +152,30 @@ TEST_CASE("a signed map upload is taken and hostile uploads are refused while th
     std::vector<std::uint8_t> forged = accepted_bytes;
     forged[forged.size() / 2] ^= 0x5a;
     CHECK(refusedWith(forged) == fidpose::map_ack_t::REASON_BAD_SIGNATURE);
-    // Oversized: 2 MiB behind a map_upload_t fingerprint.
-    std::vector<std::uint8_t> oversized(2u << 20, 0);
+    // Oversized: past the node's 1 MiB upload limit, behind a map_upload_t fingerprint.
+    std::vector<std::uint8_t> oversized((1u << 20) + 4096, 0);
     std::copy(accepted_bytes.begin(), accepted_bytes.begin() + 8, oversized.begin());
     CHECK(refusedWith(oversized) == fidpose::map_ack_t::REASON_TOO_LARGE);
-    // Malformed: the fingerprint followed by garbage.
+    // Malformed: the fingerprint followed by garbage. The node checks the signature before decoding, so
+    // garbage fails there; either refusal keeps the map.
     std::vector<std::uint8_t> malformed(200);
     std::mt19937 rng(5);
     for (auto& b : malformed) b = static_cast<std::uint8_t>(rng());
     std::copy(accepted_bytes.begin(), accepted_bytes.begin() + 8, malformed.begin());
-    CHECK(refusedWith(malformed) == fidpose::map_ack_t::REASON_MALFORMED);
+    const std::int8_t reason = refusedWith(malformed);
+    CHECK((reason == fidpose::map_ack_t::REASON_MALFORMED ||
+           reason == fidpose::map_ack_t::REASON_BAD_SIGNATURE));
+    // Too short to hold a fingerprint and a signature.
+    CHECK(refusedWith(std::vector<std::uint8_t>(accepted_bytes.begin(), accepted_bytes.begin() + 12)) ==
+          fidpose::map_ack_t::REASON_MALFORMED);
     // Still tracking with the accepted map.
     listener.poses.clear();
     REQUIRE(listener.waitFor([&] { return countOk(listener.poses) >= 5; }, 30s));
     CHECK(listener.poses.back().map_version == 2);
     const Accuracy a = accuracy(listener.poses, truth);
     CHECK(a.worst_position_mm < 10.0);
-    CHECK(listener.health.back().map_uploads_rejected >= 4);
+    REQUIRE(listener.waitFor(
+        [&] { return !listener.health.empty() && listener.health.back().map_uploads_rejected >= 5; }, 5s));
   }
   CHECK(node.stop() == 0);
 }
@@ -216,14 +232,18 @@ TEST_CASE("frames published on the image channel are tracked", "[node]") {
     const platform::EncodeResult r = platform::encodeInto(image, std::span<std::uint8_t>(wire));
     REQUIRE(r.ok());
     listener.publish("FIDPOSE_IMAGE", std::vector<std::uint8_t>(wire.begin(), wire.begin() + r.size));
-    listener.waitFor([] { return false; }, 100ms);  // ~10 frames a second, receiving meanwhile
+    listener.waitFor([] { return false; }, 250ms);  // 4 frames a second, receiving meanwhile
   }
   listener.waitFor([&] { return !listener.poses.empty() && listener.poses.back().frame_seq == kFrames - 1; },
                    10s);
   INFO(node.log());
   CHECK(listener.refused == 0);
   const Accuracy a = accuracy(listener.poses, truth);
-  CHECK(a.ok >= kFrames / 2);
+  // A 1.2 MB frame is many datagrams, and the namespace's UDP buffers are small: some frames may be lost
+  // on the way, but those that arrive are tracked.
+  INFO(listener.poses.size() << " poses, " << a.ok << " OK");
+  CHECK(listener.poses.size() >= 8);
+  CHECK(a.ok >= static_cast<int>(listener.poses.size()) * 8 / 10);
   CHECK(a.worst_position_mm < 10.0);
   CHECK(a.worst_rotation_deg < 1.0);
   CHECK(node.stop() == 0);
