@@ -43,6 +43,7 @@ LoopTruth LoopTruth::fromScene(const std::string& scene_path) {
     scenario::buildFrame(spec, k, &scenes, &truth);
     t.file_.frames.push_back(truthFrame(spec, truth, nullptr, 0, frameFileName(k)));
   }
+  t.period_ = spec.frames;
   return t;
 }
 
@@ -62,6 +63,9 @@ LoopTruth LoopTruth::fromTruthFile(const std::string& truth_path) {
   std::error_code ec;
   if (!t.file_.header.scene.empty() && std::filesystem::exists(scene, ec))
     t.spec_ = loadScene(scene.string());
+  // The sim source loops over the scene's frames even when the truth file was cut short.
+  t.period_ = static_cast<int>(t.file_.frames.size());
+  if (t.spec_ && t.spec_->frames > t.period_) t.period_ = t.spec_->frames;
   return t;
 }
 
@@ -75,10 +79,10 @@ LoopTruth LoopTruth::load(const std::string& path) {
 }
 
 int LoopTruth::sceneFrame(std::int64_t frame_seq, int loop_frames) const {
-  const std::int64_t period = loop_frames > 0 ? loop_frames : loopFrames();
+  const std::int64_t period = loop_frames > 0 ? loop_frames : period_;
   if (frame_seq < 0) return -1;
   const std::int64_t k = frame_seq % period;
-  return k < loopFrames() ? static_cast<int>(k) : -1;
+  return k < truthFrames() ? static_cast<int>(k) : -1;
 }
 
 int LoopTruth::chooseTarget(const std::string& name) const {

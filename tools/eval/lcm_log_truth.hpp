@@ -28,13 +28,17 @@ class LoopTruth {
   /// fromTruthFile for a file whose first non-blank character is '{' (JSON lines), else fromScene.
   static LoopTruth load(const std::string& path);
 
-  /// Frames of one pass (the period of frame_seq when the source loops), >= 1.
-  [[nodiscard]] int loopFrames() const { return static_cast<int>(file_.frames.size()); }
+  /// Frames of one pass (the period of frame_seq when the source loops), >= 1: the scene's frames (also
+  /// for a truth file written with `fidpose sim --frames` shorter than the scene, when its scene is next
+  /// to it).
+  [[nodiscard]] int loopFrames() const { return period_; }
+  /// Frames that have a truth (loopFrames(), or fewer for a shortened truth file).
+  [[nodiscard]] int truthFrames() const { return static_cast<int>(file_.frames.size()); }
   /// The scene frame that frame sequence number `frame_seq` shows: frame_seq mod loopFrames() (the sim
   /// source counts from 0). `loop_frames` > 0 overrides the period (a source replaying a prerendered
   /// prefix of the pass); frames past the truth are refused with -1.
   [[nodiscard]] int sceneFrame(std::int64_t frame_seq, int loop_frames = 0) const;
-  /// The truth of scene frame `scene_frame` (0 <= scene_frame < loopFrames()).
+  /// The truth of scene frame `scene_frame` (0 <= scene_frame < truthFrames()).
   [[nodiscard]] const TruthFrame& frame(int scene_frame) const {
     return file_.frames[static_cast<std::size_t>(scene_frame)];
   }
@@ -56,6 +60,7 @@ class LoopTruth {
  private:
   std::string path_;
   bool from_scene_ = false;
+  int period_ = 1;
   TruthFile file_;
   std::optional<scenario::SceneSpec> spec_;
 };

@@ -172,6 +172,7 @@ TEST_CASE("the truth of a looping sim scene repeats with the scene's frames", "[
   const Pose& b = truth.frame(30).targets[0].T_C_T;
   CHECK((a.translation() - b.translation()).norm() > 0.05);
   CHECK(truth.chooseTarget("") == 0);
+  CHECK(truth.truthFrames() == 60);
   CHECK_THROWS_AS(truth.chooseTarget("nothing"), ToolError);
 }
 
@@ -322,6 +323,26 @@ TEST_CASE("fidpose eval writes its report from an LCM log and a scene", "[tools]
   CHECK_THROWS_WITH(eval.run({"--lcm-log", (dir / "run.lcmlog").string(), "--scene", kScene, "--prefix",
                               "NODE2", "--out", (dir / "r4").string(), "--monte-carlo", "0"}),
                     Catch::Contains("NODE2_FIDPOSE_POSE"));
+}
+
+TEST_CASE("a truth file cut short keeps the scene's period and has no truth past its end",
+          "[tools][lcm_log]") {
+  const fs::path dir = tempDir("short_truth");
+  const LoopTruth scene = LoopTruth::fromScene(kScene);
+  fs::copy_file(kScene, dir / "scene.yaml");
+  TruthHeader header = scene.file().header;
+  header.scene = "scene.yaml";
+  header.frames = 10;
+  std::ofstream out(dir / "truth.jsonl");
+  out << truthHeaderLine(header) << "\n";
+  for (int k = 0; k < 10; ++k) out << truthFrameLine(scene.frame(k)) << "\n";
+  out.close();
+  const LoopTruth cut = LoopTruth::fromTruthFile((dir / "truth.jsonl").string());
+  CHECK(cut.truthFrames() == 10);
+  CHECK(cut.loopFrames() == 60);
+  CHECK(cut.sceneFrame(63) == 3);
+  CHECK(cut.sceneFrame(15) == -1);
+  CHECK(cut.frame(3).targets[0].T_C_T.isApprox(scene.frame(3).targets[0].T_C_T, 1e-9));
 }
 
 }  // namespace
