@@ -15,6 +15,7 @@
 #include "tools/detect/detect_command.hpp"
 #include "tools/eval/eval_command.hpp"
 #include "tools/map/map_command.hpp"
+#include "tools/monitor/monitor_command.hpp"
 #include "tools/sim/sim_command.hpp"
 
 namespace fidpose::tools {
@@ -22,7 +23,7 @@ namespace {
 
 std::vector<const Subcommand*> subcommands() {
   return {&detectSubcommand(), &simSubcommand(),  &evalSubcommand(),
-          &benchSubcommand(),  &demoSubcommand(), &mapSubcommand()};
+          &benchSubcommand(),  &demoSubcommand(), &mapSubcommand(), &monitorSubcommand()};
 }
 
 void printUsage(std::FILE* out) {
