@@ -25,6 +25,8 @@ add_library(fidpose::node_app ALIAS fidpose_node_app)
 target_link_libraries(fidpose_node_app PUBLIC fidpose::node_base fidpose::platform_lcm)
 if(TARGET fidpose::node_map)
   target_link_libraries(fidpose_node_app PUBLIC fidpose::node_map)
+  # PUBLIC: node_app.hpp holds the map manager only then, and every includer must agree.
+  target_compile_definitions(fidpose_node_app PUBLIC FIDPOSE_NODE_HAS_MAP_MANAGER=1)
 endif()
 target_compile_options(fidpose_node_app PRIVATE ${FIDPOSE_WARNINGS} $<$<BOOL:${FIDPOSE_WERROR}>:-Werror>)
 foreach(backend V4L2:fidpose_platform_v4l2 LIBCAMERA:fidpose_platform_libcamera SIM:fidpose_platform_sim_capture
@@ -39,9 +41,12 @@ foreach(backend V4L2:fidpose_platform_v4l2 LIBCAMERA:fidpose_platform_libcamera 
 endforeach()
 
 file(GLOB FIDPOSE_NODE_TRACK_SOURCES ${PROJECT_SOURCE_DIR}/src/track/*.cpp)
-if(NOT FIDPOSE_NODE_TRACK_SOURCES OR NOT TARGET fidpose::node_map)
-  message(STATUS "fidpose-node: the tracker or the map manager is not in this tree; the program is not built")
+if(NOT FIDPOSE_NODE_TRACK_SOURCES)
+  message(STATUS "fidpose-node: the tracker is not in this tree; the program is not built")
   return()
+endif()
+if(NOT TARGET fidpose::node_map)
+  message(STATUS "fidpose-node: built without the map manager (uploads refused, the initial map read directly)")
 endif()
 add_executable(fidpose-node main.cpp)
 target_link_libraries(fidpose-node PRIVATE fidpose::node_app)

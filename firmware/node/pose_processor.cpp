@@ -8,7 +8,7 @@
 namespace fidpose::node {
 
 Status PoseProcessor::init(const PoseProcessorConfig& config, Detector* detector, Tracker* tracker,
-                           MarkerMap* map, std::int32_t map_version, MapManager* map_manager, LcmLink* link,
+                           MarkerMap* map, std::int32_t map_version, PendingMapHook pending, LcmLink* link,
                            NodeStats* stats, int image_width, int image_height) {
   if (detector == nullptr || tracker == nullptr || map == nullptr || link == nullptr || stats == nullptr) {
     return Status::failure(StatusCode::kInvalidArgument,
@@ -22,7 +22,7 @@ Status PoseProcessor::init(const PoseProcessorConfig& config, Detector* detector
   tracker_ = tracker;
   map_ = map;
   map_version_ = map_version;
-  map_manager_ = map_manager;
+  pending_ = pending;
   link_ = link;
   stats_ = stats;
   points_.clear();
@@ -58,9 +58,9 @@ void PoseProcessor::computeInfluence(const TrackOutput& out, const MarkerDetecti
 }
 
 void PoseProcessor::process(const platform::CapturedFrame& frame, const FrameTimes& times) {
-  if (map_manager_ != nullptr) {
+  if (pending_.take != nullptr) {
     std::int32_t version = 0;
-    if (map_manager_->takePending(map_, &version)) {
+    if (pending_.take(pending_.user, map_, &version)) {
       tracker_->setMap(*map_);
       map_version_ = version;
       stats_->map_version = version;

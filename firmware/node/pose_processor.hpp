@@ -9,7 +9,6 @@
 #include "fidpose/detections_t.hpp"
 #include "fidpose/image_t.hpp"
 #include "fidpose/pose_t.hpp"
-#include "firmware/map/map_manager.hpp"
 #include "firmware/node/lcm_link.hpp"
 #include "firmware/node/node_stats.hpp"
 #include "firmware/node/pipeline.hpp"
@@ -18,6 +17,13 @@
 #include "track/tracker.hpp"
 
 namespace fidpose::node {
+
+/// Where an accepted map upload waits for the frame boundary: `take` swaps it into `active` and sets
+/// `version` when one waits (true then); it never blocks or allocates. Null `take`: no uploads.
+struct PendingMapHook {
+  bool (*take)(void* user, MarkerMap* active, std::int32_t* version) = nullptr;
+  void* user = nullptr;
+};
 
 /// What the pose processor publishes and how often.
 struct PoseProcessorConfig {
@@ -34,9 +40,10 @@ struct PoseProcessorConfig {
 class PoseProcessor : public FrameProcessor {
  public:
   /// Borrows every part (they must outlive the processor). `map` is the map the tracker was given;
-  /// `map_manager` may be null (no uploads). Sizes the message buffers and the influencing points.
+  /// `pending` gives the uploads (the map manager's takePending). Sizes the message buffers and the
+  /// influencing points.
   Status init(const PoseProcessorConfig& config, Detector* detector, Tracker* tracker, MarkerMap* map,
-              std::int32_t map_version, MapManager* map_manager, LcmLink* link, NodeStats* stats,
+              std::int32_t map_version, PendingMapHook pending, LcmLink* link, NodeStats* stats,
               int image_width, int image_height);
 
   void process(const platform::CapturedFrame& frame, const FrameTimes& times) override;
@@ -51,7 +58,7 @@ class PoseProcessor : public FrameProcessor {
   Detector* detector_ = nullptr;
   Tracker* tracker_ = nullptr;
   MarkerMap* map_ = nullptr;
-  MapManager* map_manager_ = nullptr;
+  PendingMapHook pending_;
   LcmLink* link_ = nullptr;
   NodeStats* stats_ = nullptr;
   std::int32_t map_version_ = 0;

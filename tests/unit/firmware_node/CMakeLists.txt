@@ -10,3 +10,9 @@ target_compile_definitions(test_firmware_node PRIVATE
 fidpose_add_test(NAME test_firmware_node_lcm HOST
   SOURCES test_node_lcm.cpp
   LIBS fidpose::node_app fidpose_alloc_counter)
+# The whole node on the sim backend (needs the tracker and the sim capture in the tree).
+if(TARGET fidpose-node AND TARGET fidpose_platform_sim_capture)
+  fidpose_add_test(NAME test_firmware_node_app HOST
+    SOURCES test_node_app.cpp
+    LIBS fidpose::node_app fidpose_alloc_counter)
+endif()
