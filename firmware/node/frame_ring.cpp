@@ -68,13 +68,25 @@ bool FrameRing::takeReturned(int* slot) {
 }
 
 bool FrameRing::pop(int timeout_ms, platform::CapturedFrame* frame) {
-  std::unique_lock<std::mutex> lock(mutex_);
-  if (!ready_.wait_for(lock, std::chrono::milliseconds(timeout_ms),
-                       [this] { return closed_ || count_ > 0; })) {
-    return false;
+  bool got = false;
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (!ready_.wait_for(lock, std::chrono::milliseconds(timeout_ms),
+                         [this] { return closed_ || count_ > 0; })) {
+      return false;
+    }
+    if (closed_) return false;
+    got = removeOldestLocked(frame);
   }
-  if (closed_) return false;
-  return removeOldestLocked(frame);
+  space_.notify_one();
+  return got;
+}
+
+bool FrameRing::waitForSpace(int timeout_ms) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  const bool woke = space_.wait_for(lock, std::chrono::milliseconds(timeout_ms),
+                                    [this] { return closed_ || count_ < capacity_; });
+  return woke && !closed_;
 }
 
 void FrameRing::giveBack(int slot) {
@@ -92,6 +104,7 @@ void FrameRing::close() {
     closed_ = true;
   }
   ready_.notify_all();
+  space_.notify_all();
 }
 
 void FrameRing::reopen() {

@@ -36,6 +36,10 @@ class FrameRing {
   /// Capture side: appends a frame and wakes the processing thread. When the ring is full (evictIfFull not
   /// called), the oldest waiting frame is moved into `evicted` and true is returned, as evictIfFull.
   bool push(const platform::CapturedFrame& frame, platform::CapturedFrame* evicted);
+  /// Capture side, for sources that do not pace themselves: waits up to `timeout_ms` until a frame can be
+  /// pushed without evicting one (true then), so that such a source is read as fast as frames are
+  /// processed rather than overwritten. False on timeout or when closed.
+  bool waitForSpace(int timeout_ms);
   /// Capture side: one slot given back by the processing thread, if any.
   bool takeReturned(int* slot);
 
@@ -74,6 +78,7 @@ class FrameRing {
   bool closed_ = false;
   mutable std::mutex mutex_;
   std::condition_variable ready_;
+  std::condition_variable space_;
   std::atomic<std::uint64_t> dropped_{0};
   std::atomic<std::uint64_t> pushed_{0};
 };

@@ -154,6 +154,11 @@ bool NodeApp::openMap(std::string* error) {
     map_version_ = static_cast<std::int32_t>(map_.version());
     return true;
   }
+  if (scene_map && loaded.empty()) {
+    // Nothing stored yet: the scene's map until an upload is accepted.
+    map_version_ = static_cast<std::int32_t>(map_.version());
+    return true;
+  }
   map_.swap(loaded);
   map_version_ = version;
   return true;

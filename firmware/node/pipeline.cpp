@@ -34,6 +34,7 @@ Status Pipeline::init(const PipelineConfig& config, platform::FrameSource* sourc
   const Status ring = ring_.init(config.ring_frames);
   if (!ring.ok()) return ring;
   config_ = config;
+  config_.pull = !(source->frameRate() > 0.0);
   source_ = source;
   processor_ = processor;
   stats_ = stats;
@@ -94,6 +95,11 @@ void Pipeline::captureLoop() {
     // comes from a frame counted as waiting or processing here, so at most ring_frames frames are held
     // when the next one is acquired.
     platform::CapturedFrame evicted;
+    if (config_.pull && !ring_.waitForSpace(config_.capture_timeout_ms)) {
+      int returned = -1;
+      while (ring_.takeReturned(&returned)) source_->release(returned);
+      continue;
+    }
     if (ring_.evictIfFull(&evicted)) source_->release(evicted.slot);
     int slot = -1;
     while (ring_.takeReturned(&slot)) source_->release(slot);
@@ -121,8 +127,10 @@ void Pipeline::processLoop() {
     times.cpu_start_ns = threadCpuNs();
     processor_->process(frame, times);
     ring_.giveBack(frame.slot);
-    const std::int64_t now_us = platform::monotonicNs() / 1000;
-    stats_->recordFrame(now_us - frame.t_capture_us, (threadCpuNs() - times.cpu_start_ns) / 1000);
+    // From the frame being handed out by the source (CLOCK_MONOTONIC on every backend; a sim source's
+    // capture stamp follows its scene clock) to its messages being published.
+    const std::int64_t latency_us = (platform::monotonicNs() - frame.t_ready_ns) / 1000;
+    stats_->recordFrame(latency_us, (threadCpuNs() - times.cpu_start_ns) / 1000);
     processed_.store(++processed, std::memory_order_relaxed);
     if (config_.max_frames > 0 && processed >= config_.max_frames) {
       finished_.store(true, std::memory_order_release);

@@ -34,6 +34,10 @@ struct PipelineConfig {
   int rt_priority = 0;           ///< SCHED_FIFO priority of both threads (0: normal)
   int cpu = -1;                  ///< CPU of the processing thread (-1: any)
   std::uint64_t max_frames = 0;  ///< stop processing after this many frames (0: never)
+  /// Sources that do not pace themselves (frameRate() 0: a sim run as fast as possible, a replay) are
+  /// read only when the ring has room, so no frame is overwritten; paced sources (cameras) never wait
+  /// for processing and the newest frame wins. Set by init() from the source.
+  bool pull = false;
 };
 
 /// Capture thread -> FrameRing (newest wins, drops counted) -> processing thread. init() allocates

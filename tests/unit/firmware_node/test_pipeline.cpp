@@ -97,7 +97,7 @@ TEST_CASE("every frame reaches the processor in order and the buffers come back"
 }
 
 TEST_CASE("the newest frame wins when processing falls behind", "[firmware_node][pipeline]") {
-  test::TestFrameSource source(64, 48, 4, 0.0);  // unpaced: frames come far faster than 1 per ms
+  test::TestFrameSource source(64, 48, 4, 4000.0);  // a camera at 4 kHz: faster than 1 frame per ms
   CheckingProcessor processor(1000);
   NodeStats stats;
   Pipeline pipeline;
@@ -120,6 +120,28 @@ TEST_CASE("the newest frame wins when processing falls behind", "[firmware_node]
   CHECK(source.badReleases() == 0);
   CHECK(source.overCapacity() == 0);
   CHECK(source.maxHeld() <= 3);
+}
+
+TEST_CASE("a source that does not pace itself is read as fast as frames are processed",
+          "[firmware_node][pipeline]") {
+  test::TestFrameSource source(64, 48, 4, 0.0);  // unpaced: would hand out frames without end
+  CheckingProcessor processor(200);
+  NodeStats stats;
+  Pipeline pipeline;
+  PipelineConfig config;
+  config.ring_frames = 2;
+  config.max_frames = 100;
+  REQUIRE(pipeline.init(config, &source, &processor, &stats).ok());
+  std::string warnings;
+  REQUIRE(pipeline.start(&warnings).ok());
+  waitFinished(pipeline);
+  pipeline.stop();
+  CHECK(processor.frames == 100);
+  CHECK(pipeline.ringDropped() == 0);
+  CHECK(processor.last_sequence == 99);  // every frame, none skipped
+  CHECK(pipeline.framesCaptured() <= 100 + 3);
+  CHECK(source.held() == 0);
+  CHECK(source.overCapacity() == 0);
 }
 
 TEST_CASE("no heap allocation per frame over 10000 frames after start", "[firmware_node][pipeline][alloc]") {
