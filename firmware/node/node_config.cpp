@@ -111,10 +111,13 @@ void readDetector(ConfigFields f, DetectorSection* d) {
 }
 
 void readMap(ConfigFields f, const std::string& base_dir, MapManagerConfig* m) {
-  f.allowKeys({"initial", "store", "key", "max_markers"});
+  f.allowKeys({"initial", "store", "key", "key_id", "max_markers"});
   f.path("initial", base_dir, &m->initial_map_path);
   f.path("store", base_dir, &m->store_path, true);
   f.path("key", base_dir, &m->key_path);
+  int key_id = m->key_id;
+  f.integer("key_id", 0, 2'147'483'647, &key_id);
+  m->key_id = key_id;
   int max_markers = static_cast<int>(m->max_markers);
   f.integer("max_markers", 1, 1024, &max_markers);
   m->max_markers = static_cast<std::size_t>(max_markers);

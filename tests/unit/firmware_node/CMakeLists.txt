@@ -16,3 +16,10 @@ if(TARGET fidpose-node AND TARGET fidpose_platform_sim_capture)
     SOURCES test_node_app.cpp
     LIBS fidpose::node_app fidpose_alloc_counter)
 endif()
+# Map uploads to the running node (needs the map manager's test fixture).
+if(TARGET fidpose-node AND TARGET fidpose_platform_sim_capture AND TARGET fidpose_map_upload_fixture)
+  fidpose_add_test(NAME test_firmware_node_upload HOST
+    SOURCES test_node_upload.cpp
+    LIBS fidpose::node_app fidpose_map_upload_fixture)
+  target_include_directories(test_firmware_node_upload PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/firmware_map)
+endif()
