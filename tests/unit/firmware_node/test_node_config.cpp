@@ -69,7 +69,7 @@ TEST_CASE("values are read into the config", "[firmware_node][config]") {
   const char* text =
       "camera:\n  backend: v4l2\n  v4l2: {device: /dev/video2, width: 640, height: 480, fps: 60, buffers: "
       "6}\n"
-      "calibration: cam.yaml\nmap: {initial: m.yaml, key: \"\"}\n"
+      "calibration: cam.yaml\nmap: {initial: m.yaml, key: \"\", key_id: 3}\n"
       "detector: {dictionaries: [DICT_4X4_50, DICT_APRILTAG_36h11], dots: true, max_markers: 32}\n"
       "tracking: {window_frames: 4, accel_psd: 2e-2}\n"
       "pipeline: {ring_frames: 4, health_period_s: 0.5, publish_detections: false}\n";
@@ -79,6 +79,7 @@ TEST_CASE("values are read into the config", "[firmware_node][config]") {
   CHECK(config.camera.v4l2.fps == 60.0);
   CHECK(config.calibration_path == "/cfg/cam.yaml");
   CHECK(config.map.key_path.empty());
+  CHECK(config.map.key_id == 3);
   CHECK(config.detector.params.dictionary_count == 2);
   CHECK(config.detector.params.dictionaries[1] == DictionaryId::DICT_APRILTAG_36h11);
   CHECK(config.detector.params.detect_dots);
