@@ -61,6 +61,8 @@ class NodeApp {
   /// The capture timeout the pipeline uses (bounds the time to stop), milliseconds.
   [[nodiscard]] int captureTimeoutMs() const { return pipeline_config_.capture_timeout_ms; }
   [[nodiscard]] const NodeStats& stats() const { return stats_; }
+  /// Messages that could not be encoded or sent since init.
+  [[nodiscard]] std::uint64_t publishFailures() const { return link_.publishFailures(); }
   [[nodiscard]] const Pipeline& pipeline() const { return pipeline_; }
 
  private:

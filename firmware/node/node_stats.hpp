@@ -36,7 +36,6 @@ class NodeStats {
   std::atomic<std::uint64_t> poses_ok{0};
   std::atomic<std::uint64_t> markers_dropped{0};     ///< left out of detections_t
   std::atomic<std::uint64_t> capacity_overflows{0};  ///< candidates, markers, window states dropped
-  std::atomic<std::uint64_t> publish_failures{0};
   std::atomic<std::uint64_t> map_uploads_accepted{0};
   std::atomic<std::uint64_t> map_uploads_rejected{0};
   std::atomic<std::int32_t> map_version{0};

@@ -110,8 +110,11 @@ void PoseProcessor::process(const platform::CapturedFrame& frame, const FrameTim
     stats_->markers_dropped.fetch_add(static_cast<std::uint64_t>(left_out), std::memory_order_relaxed);
     link_->publish(detections_, &link_->detections_encoder, link_->channels().detections);
   }
-  if (config_.thumbnail_period_s > 0.0 && t_us >= next_thumbnail_us_) {
-    next_thumbnail_us_ = t_us + static_cast<std::int64_t>(config_.thumbnail_period_s * 1e6);
+  // Timed on the monotonic hand-out clock: a sim source's capture stamps follow its scene and restart
+  // with each loop.
+  const std::int64_t ready_us = frame.t_ready_ns / 1000;
+  if (config_.thumbnail_period_s > 0.0 && ready_us >= next_thumbnail_us_) {
+    next_thumbnail_us_ = ready_us + static_cast<std::int64_t>(config_.thumbnail_period_s * 1e6);
     if (fillThumbnail(frame.image, config_.thumbnail_scale, t_us, info.frame_seq, &thumbnail_)) {
       link_->publish(thumbnail_, &link_->image_encoder, link_->channels().image);
     }

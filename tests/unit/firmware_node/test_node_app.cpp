@@ -146,6 +146,7 @@ TEST_CASE("the node makes no heap allocation per frame over 10000 frames", "[fir
   }
   NodeConfig config = simConfig("APPALLOC", 16);
   config.camera.sim.paced = false;
+  config.pipeline.thumbnail_period_s = 0.05;  // thumbnails on the frame path too
   NodeApp app;
   std::string error;
   REQUIRE(app.init(config, 10'000, &error));
@@ -162,5 +163,6 @@ TEST_CASE("the node makes no heap allocation per frame over 10000 frames", "[fir
   CHECK(app.stats().frames_processed.load() == 10'000);
   // Unpaced, the ring drops frames and the prerendered loop jumps back: not every frame is tracked.
   CHECK(app.stats().poses_ok.load() > 5'000);
+  CHECK(app.publishFailures() == 0);
   CHECK(counted == 0);
 }
