@@ -8,7 +8,7 @@
 namespace fidpose::node {
 
 Status PoseProcessor::init(const PoseProcessorConfig& config, Detector* detector, Tracker* tracker,
-                           MarkerMap* map, std::int32_t map_version, MapManager* map_manager, LcmLink* link,
+                           MarkerMap* map, std::int32_t map_version, PendingMapHook pending, LcmLink* link,
                            NodeStats* stats, int image_width, int image_height) {
   if (detector == nullptr || tracker == nullptr || map == nullptr || link == nullptr || stats == nullptr) {
     return Status::failure(StatusCode::kInvalidArgument,
@@ -22,7 +22,7 @@ Status PoseProcessor::init(const PoseProcessorConfig& config, Detector* detector
   tracker_ = tracker;
   map_ = map;
   map_version_ = map_version;
-  map_manager_ = map_manager;
+  pending_ = pending;
   link_ = link;
   stats_ = stats;
   points_.clear();
@@ -58,9 +58,9 @@ void PoseProcessor::computeInfluence(const TrackOutput& out, const MarkerDetecti
 }
 
 void PoseProcessor::process(const platform::CapturedFrame& frame, const FrameTimes& times) {
-  if (map_manager_ != nullptr) {
+  if (pending_.take != nullptr) {
     std::int32_t version = 0;
-    if (map_manager_->takePending(map_, &version)) {
+    if (pending_.take(pending_.user, map_, &version)) {
       tracker_->setMap(*map_);
       map_version_ = version;
       stats_->map_version = version;
@@ -110,8 +110,11 @@ void PoseProcessor::process(const platform::CapturedFrame& frame, const FrameTim
     stats_->markers_dropped.fetch_add(static_cast<std::uint64_t>(left_out), std::memory_order_relaxed);
     link_->publish(detections_, &link_->detections_encoder, link_->channels().detections);
   }
-  if (config_.thumbnail_period_s > 0.0 && t_us >= next_thumbnail_us_) {
-    next_thumbnail_us_ = t_us + static_cast<std::int64_t>(config_.thumbnail_period_s * 1e6);
+  // Timed on the monotonic hand-out clock: a sim source's capture stamps follow its scene and restart
+  // with each loop.
+  const std::int64_t ready_us = frame.t_ready_ns / 1000;
+  if (config_.thumbnail_period_s > 0.0 && ready_us >= next_thumbnail_us_) {
+    next_thumbnail_us_ = ready_us + static_cast<std::int64_t>(config_.thumbnail_period_s * 1e6);
     if (fillThumbnail(frame.image, config_.thumbnail_scale, t_us, info.frame_seq, &thumbnail_)) {
       link_->publish(thumbnail_, &link_->image_encoder, link_->channels().image);
     }

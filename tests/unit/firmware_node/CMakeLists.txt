@@ -3,6 +3,7 @@ if(NOT TARGET fidpose::node_base)
 endif()
 fidpose_add_test(NAME test_firmware_node HOST
   SOURCES test_node_config.cpp test_frame_ring.cpp test_pipeline.cpp test_latency_histogram.cpp test_messages.cpp
+    test_realtime.cpp
   LIBS fidpose::node_app fidpose_alloc_counter)
 target_compile_definitions(test_firmware_node PRIVATE
   FIDPOSE_NODE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/firmware/config")
@@ -10,3 +11,16 @@ target_compile_definitions(test_firmware_node PRIVATE
 fidpose_add_test(NAME test_firmware_node_lcm HOST
   SOURCES test_node_lcm.cpp
   LIBS fidpose::node_app fidpose_alloc_counter)
+# The whole node on the sim backend (needs the tracker and the sim capture in the tree).
+if(TARGET fidpose-node AND TARGET fidpose_platform_sim_capture)
+  fidpose_add_test(NAME test_firmware_node_app HOST
+    SOURCES test_node_app.cpp
+    LIBS fidpose::node_app fidpose_alloc_counter)
+endif()
+# Map uploads to the running node (needs the map manager's test fixture).
+if(TARGET fidpose-node AND TARGET fidpose_platform_sim_capture AND TARGET fidpose_map_upload_fixture)
+  fidpose_add_test(NAME test_firmware_node_upload HOST
+    SOURCES test_node_upload.cpp
+    LIBS fidpose::node_app fidpose_map_upload_fixture)
+  target_include_directories(test_firmware_node_upload PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/firmware_map)
+endif()
