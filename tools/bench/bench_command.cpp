@@ -14,6 +14,7 @@
 #include "tools/bench/bench_detector.hpp"
 #include "tools/bench/bench_report.hpp"
 #include "tools/bench/mc_bench.hpp"
+#include "tools/bench/node_bench.hpp"
 #include "tools/bench/pose_bench.hpp"
 #include "tools/common/args.hpp"
 #include "tools/common/synthetic_frames.hpp"
@@ -25,6 +26,7 @@ namespace {
 
 constexpr const char* kUsage = R"(usage: fidpose bench [--json] [--frames N] [--quick] [--pose] [--problems N]
        fidpose bench --monte-carlo [--scene FILE] [--frame K] [--realisations N] [--target NAME] [--json]
+       fidpose bench --node [--node-binary PATH] [--frames N] [--out DIR]
 
 Renders the same frames for every detector (DICT_APRILTAG_36h11 markers, noise sigma 2 grey levels,
 blur sigma 0.6 px, fixed seeds) at 640x480, 1280x960 and 2208x1242 with 1, 12 and 40 markers, and runs,
@@ -57,6 +59,16 @@ no worse than the best OpenCV method, a covariance where OpenCV has none).
   --frame K    the frame (default the middle one)
   --realisations N  noise realisations (default 200)
   --target NAME     the target (default the first)
+  --node       only the node section: fidpose-node's latency from frame ready to pose published (p50,
+               p99), sustained fps and CPU us per frame at 640x480, 1280x960 and 2208x1242, a 12-marker
+               board replayed by the sim backend from frames prerendered at start, the whole node pinned
+               to core 0 and unpaced, with tracking (region of interest) and with full-frame search; then
+               on the same frames, on core 0: cv::aruco::detectMarkers + cv::solvePnP, and AprilTag 3 +
+               solvePnP on the board's tag36h11 twin; the table also goes to DIR/node_bench.md
+  --node-binary PATH  fidpose-node (default <build>/firmware/node/fidpose-node next to this program,
+               else PATH)
+  --frames N   with --node: frames per node run (default 3000)
+  --out DIR    with --node: scenes, configs, logs and node_bench.md (default ./node-bench)
   --json       JSON lines on stdout (one {"row": ...} per row, then {"targets": [...]}; then
                {"p3p_ns_per_solve"}, one {"pose_row": ...} per pose row, {"pose_targets": [...]};
                with --monte-carlo {"mc_frame": ...}, one {"mc_row": ...} per row, {"mc_targets": [...]});
@@ -189,6 +201,7 @@ std::string offsetNotes(const std::vector<BenchRow>& rows) {
 
 void runDetectorSection(int frames, bool json, std::FILE* table_out);
 int runMonteCarloSection(const ParsedArgs& args, bool json, std::FILE* table_out);
+int runNodeSection(const ParsedArgs& args);
 
 int runBench(const std::vector<std::string>& argv) {
   const ParsedArgs args(argv, {{"json", false},
@@ -200,12 +213,16 @@ int runBench(const std::vector<std::string>& argv) {
                                {"scene", true},
                                {"frame", true},
                                {"realisations", true},
-                               {"target", true}});
+                               {"target", true},
+                               {"node", false},
+                               {"node-binary", true},
+                               {"out", true}});
   if (args.has("help")) {
     std::fputs(kUsage, stdout);
     return 0;
   }
   if (!args.positional().empty()) throw UsageError("unexpected argument '" + args.positional().front() + "'");
+  if (args.has("node")) return runNodeSection(args);
   const int frames = args.positiveInt("frames").value_or(args.has("quick") ? kQuickFrames : kDefaultFrames);
   const bool json = args.has("json");
   std::FILE* table_out = json ? stderr : stdout;
@@ -264,6 +281,25 @@ int runMonteCarloSection(const ParsedArgs& args, bool json, std::FILE* table_out
   const McBenchResult result = runMcBench(options);
   std::fputs(mcBenchText(result).c_str(), table_out);
   if (json) std::fputs(mcBenchJson(result).c_str(), stdout);
+  return 0;
+}
+
+/// The node section (node_bench.hpp) alone.
+int runNodeSection(const ParsedArgs& args) {
+  NodeBenchOptions options;
+  options.node_binary = args.value("node-binary").value_or("");
+  options.frames = args.positiveInt("frames").value_or(options.frames);
+  options.out_dir = args.value("out").value_or("node-bench");
+  cv::setNumThreads(1);
+  const NodeBenchResult result = runNodeBench(options);
+  const std::string text = nodeBenchText(result);
+  std::fputs(text.c_str(), stdout);
+  const std::string md = options.out_dir + "/node_bench.md";
+  std::FILE* f = std::fopen(md.c_str(), "w");
+  if (f == nullptr) throw ToolError(md + ": cannot write");
+  const bool written = std::fputs(text.c_str(), f) >= 0;
+  if (std::fclose(f) != 0 || !written) throw ToolError(md + ": cannot write");
+  std::fprintf(stderr, "bench --node: table written to %s\n", md.c_str());
   return 0;
 }
 
