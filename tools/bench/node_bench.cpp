@@ -47,6 +47,14 @@ constexpr FullFrameSwitch kFullFrameSwitches[] = {
     {"roi_margin_px: 4096", "forced by tracking.roi_margin_px 4096 (the node has no tracking.roi switch)"},
 };
 
+/// The first three fields of /proc/loadavg (load averages over 1, 5 and 15 minutes).
+std::string loadAverage() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  if (!(in >> a >> b >> c)) return "unknown";
+  return a + " " + b + " " + c;
+}
+
 std::string resolutionName(int width, int height) {
   return std::to_string(width) + "x" + std::to_string(height);
 }
@@ -197,6 +205,7 @@ NodeBenchResult runNodeBench(const NodeBenchOptions& options) {
   result.frames = options.frames;
   result.cpu = options.cpu;
   result.prerender_frames = options.prerender_frames;
+  result.load_before = loadAverage();
   std::error_code ec;
   const std::filesystem::path dir = std::filesystem::absolute(options.out_dir, ec);
   std::filesystem::create_directories(dir, ec);
@@ -249,6 +258,7 @@ NodeBenchResult runNodeBench(const NodeBenchOptions& options) {
     result.baselines.insert(result.baselines.end(), rows.begin(), rows.end());
   }
 
+  result.load_after = loadAverage();
   const NodeRunRow* tracking = findRun(result, kTargetWidth, kTargetHeight, NodeSearchMode::kTracking);
   const NodeRunRow* full = findRun(result, kTargetWidth, kTargetHeight, NodeSearchMode::kFullFrame);
   result.targets.push_back(target("1280x960 tracking: latency p99 <= 5 ms (us)", tracking,

@@ -53,7 +53,8 @@ struct BaselineRow {
   int height = 0;
   std::string method;              ///< e.g. "opencv-default+iterative", "apriltag3-dec2+iterative"
   std::string frames_from;         ///< "same frames" or "tag36h11 twin"
-  int frames = 0;                  ///< frames timed (each passed several times)
+  int frames = 0;                  ///< distinct frames
+  int samples = 0;                 ///< timed calls (frames x passes)
   double markers_per_frame = 0.0;  ///< mean markers the detector found
   double poses_fraction = 0.0;     ///< frames that gave a pose
   double p50_us = 0.0;             ///< detect + solvePnP wall time per frame, microseconds
@@ -72,6 +73,8 @@ struct NodeBenchResult {
   std::vector<BaselineRow> baselines;  ///< per resolution, in the same order
   std::vector<std::string> notes;      ///< caveats worth reading next to the numbers
   std::vector<BenchTarget> targets;    ///< the issue's targets at 1280x960
+  std::string load_before;             ///< /proc/loadavg (1, 5, 15 min) at the start of the run
+  std::string load_after;              ///< and at its end
 };
 
 /// Runs the benchmark; progress lines go to stderr. Throws ToolError when the node binary cannot be found,

@@ -20,6 +20,10 @@ namespace fidpose::tools {
 
 namespace {
 
+/// A baseline stops after the pass in which its timed calls exceed this many seconds (AprilTag at full
+/// resolution takes about half a second per frame).
+constexpr double kMethodBudgetS = 10.0;
+
 /// The frames of a scene as the sim source prerenders them, and what solvePnP needs about the board.
 struct RenderedScene {
   std::vector<cv::Mat> frames;
@@ -103,7 +107,8 @@ BaselineRow timeMethod(BenchDetector& detector, const RenderedScene& scene, int 
   double cpu_us = 0.0;
   double markers = 0.0;
   int poses = 0;
-  for (int pass = 0; pass < passes; ++pass) {
+  double spent_us = 0.0;
+  for (int pass = 0; pass < passes && spent_us < kMethodBudgetS * 1e6; ++pass) {
     for (const cv::Mat& frame : scene.frames) {
       const std::int64_t c0 = threadCpuTimeNs();
       const std::int64_t t0 = platform::monotonicNs();
@@ -112,12 +117,14 @@ BaselineRow timeMethod(BenchDetector& detector, const RenderedScene& scene, int 
       const std::int64_t t1 = platform::monotonicNs();
       const std::int64_t c1 = threadCpuTimeNs();
       wall_us.push_back(static_cast<double>(t1 - t0) * 1e-3);
+      spent_us += wall_us.back();
       cpu_us += static_cast<double>(c1 - c0) * 1e-3;
       markers += static_cast<double>(found.markers.size());
       poses += solved ? 1 : 0;
     }
   }
   const auto samples = static_cast<double>(wall_us.size());
+  row.samples = static_cast<int>(wall_us.size());
   double sum = 0.0;
   for (double w : wall_us) sum += w;
   row.markers_per_frame = markers / samples;

@@ -13,9 +13,9 @@ namespace fidpose::tools {
 
 /// OpenCV's detectMarkers (corner refinement NONE and SUBPIX) + solvePnP (ITERATIVE) on the first
 /// `frames` frames of `scene_path`, and AprilTag 3 (quad_decimate 1 and 2) + solvePnP on those of
-/// `twin_scene_path` (the same scene with tag36h11 markers); every frame timed `passes` times, after one
-/// untimed warm-up call per method. The caller pins the thread. Throws ToolError when a scene cannot be
-/// read or rendered.
+/// `twin_scene_path` (the same scene with tag36h11 markers); every frame timed `passes` times (fewer when
+/// a method has spent 10 s), after one untimed warm-up call per method. The caller pins the thread. Throws
+/// ToolError when a scene cannot be read or rendered.
 std::vector<BaselineRow> runNodeBaselines(const std::string& scene_path, const std::string& twin_scene_path,
                                           int frames, int passes);
 

@@ -21,10 +21,10 @@ const NodeRunRow* findRun(const NodeBenchResult& result, int width, int height, 
 }
 
 /// "a / b" with two decimals, "-" when b is not measured.
-std::string ratioText(double a, const NodeRunRow* b) {
-  if (b == nullptr || !(b->latency_p50_us > 0.0)) return "-";
+std::string ratioText(double a, const NodeRunRow* run, double NodeRunRow::*field) {
+  if (run == nullptr || !(run->*field > 0.0)) return "-";
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f", a / b->latency_p50_us);
+  std::snprintf(buf, sizeof buf, "%.2f", a / (run->*field));
   return buf;
 }
 
@@ -51,19 +51,23 @@ std::string nodeTable(const NodeBenchResult& result) {
 
 std::string baselineTable(const NodeBenchResult& result) {
   std::string out =
-      "| resolution | baseline | frames | markers/frame | poses | p50 us | p99 us | CPU us/frame | fps | x "
-      "trk | "
-      "x full |\n"
-      "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+      "| resolution | baseline | frames | calls | markers/frame | poses | p50 us | p99 us | CPU us/frame | "
+      "fps "
+      "| x trk | x full | cpu x trk | cpu x full |\n"
+      "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   char line[512];
   for (const BaselineRow& b : result.baselines) {
     const NodeRunRow* tracking = findRun(result, b.width, b.height, NodeSearchMode::kTracking);
     const NodeRunRow* full = findRun(result, b.width, b.height, NodeSearchMode::kFullFrame);
     std::snprintf(
-        line, sizeof line, "| %s | %s | %s, %d | %.1f | %.0f %% | %.0f | %.0f | %.1f | %.1f | %s | %s |\n",
+        line, sizeof line,
+        "| %s | %s | %s, %d | %d | %.1f | %.0f %% | %.0f | %.0f | %.1f | %.1f | %s | %s | %s | %s |\n",
         resolutionName(b.width, b.height).c_str(), b.method.c_str(), b.frames_from.c_str(), b.frames,
-        b.markers_per_frame, 100.0 * b.poses_fraction, b.p50_us, b.p99_us, b.cpu_us_per_frame, b.fps,
-        ratioText(b.p50_us, tracking).c_str(), ratioText(b.p50_us, full).c_str());
+        b.samples, b.markers_per_frame, 100.0 * b.poses_fraction, b.p50_us, b.p99_us, b.cpu_us_per_frame,
+        b.fps, ratioText(b.p50_us, tracking, &NodeRunRow::latency_p50_us).c_str(),
+        ratioText(b.p50_us, full, &NodeRunRow::latency_p50_us).c_str(),
+        ratioText(b.cpu_us_per_frame, tracking, &NodeRunRow::cpu_us_per_frame).c_str(),
+        ratioText(b.cpu_us_per_frame, full, &NodeRunRow::cpu_us_per_frame).c_str());
     out += line;
   }
   return out;
