@@ -277,14 +277,22 @@ NodeBenchResult runNodeBench(const NodeBenchOptions& options) {
       "baselines: single-threaded on core " + std::to_string(options.cpu) + ", the " +
       std::to_string(options.prerender_frames) +
       " frames rendered again here (realisation 0, as "
-      "the sim source does), each timed " +
+      "the sim source does), each timed up to " +
       std::to_string(kBaselinePasses) +
-      " times; time = detect + solvePnP of the board's detected corners; AprilTag 3 reads no "
+      " times (a method stops after the pass that spends 10 s: column calls); time = detect + solvePnP of "
+      "the board's detected corners; AprilTag 3 reads no "
       "DICT_6X6_250 code, so it runs on the same scene with tag36h11 markers (same board, poses, "
       "lighting and noise)");
   result.notes.push_back(
-      "ratios: a baseline's p50 / the node's tracking p50 latency (x trk) and full-frame p50 "
-      "latency (x full); above 1 the node is faster");
+      "ratios: a baseline's p50 / the node's p50 latency with tracking (x trk) and with full-frame search "
+      "(x full), and a baseline's CPU per frame / the node's (cpu x trk, cpu x full); above 1 the node is "
+      "faster. The node's latency includes the wait in its frame ring, which stays full when it runs flat "
+      "out");
+  result.notes.push_back("load average (1, 5, 15 min) at the start " + result.load_before + ", at the end " +
+                         result.load_after +
+                         ": on a busy machine the wall times (fps, p50, p99) include other "
+                         "programs' use of core " +
+                         std::to_string(options.cpu) + "; CPU per frame does not");
   return result;
 }
 
