@@ -32,9 +32,11 @@ Status SlidingWindow::init(const WindowOptions& options, const CameraModel& came
   if (options.capacity_frames < 1 || options.capacity_frames > kMaxCapacity)
     return Status::failure(StatusCode::kInvalidArgument, "sliding window: capacity_frames not in 1..64");
   if (options.max_blocks_per_frame < 1 || options.max_blocks_per_frame > kMaxBlocks)
-    return Status::failure(StatusCode::kInvalidArgument, "sliding window: max_blocks_per_frame not in 1..65536");
+    return Status::failure(StatusCode::kInvalidArgument,
+                           "sliding window: max_blocks_per_frame not in 1..65536");
   if (!positiveFinite(options.accel_psd) || !positiveFinite(options.angular_accel_psd))
-    return Status::failure(StatusCode::kInvalidArgument, "sliding window: acceleration PSDs must be positive");
+    return Status::failure(StatusCode::kInvalidArgument,
+                           "sliding window: acceleration PSDs must be positive");
   if (!positiveFinite(options.huber_sigmas))
     return Status::failure(StatusCode::kInvalidArgument, "sliding window: huber_sigmas must be positive");
   options_ = options;
@@ -90,12 +92,17 @@ void SlidingWindow::storeBlocks(int i, const ObservationBlock* blocks, int count
 }
 
 double SlidingWindow::dtAfter(int i) const {
-  return 1e-6 * static_cast<double>(t_us_[static_cast<std::size_t>(i + 1)] - t_us_[static_cast<std::size_t>(i)]);
+  return 1e-6 *
+         static_cast<double>(t_us_[static_cast<std::size_t>(i + 1)] - t_us_[static_cast<std::size_t>(i)]);
 }
 
-const TrackState& SlidingWindow::newest() const { return states_[static_cast<std::size_t>(std::max(size_ - 1, 0))]; }
+const TrackState& SlidingWindow::newest() const {
+  return states_[static_cast<std::size_t>(std::max(size_ - 1, 0))];
+}
 
-std::int64_t SlidingWindow::newestTime() const { return t_us_[static_cast<std::size_t>(std::max(size_ - 1, 0))]; }
+std::int64_t SlidingWindow::newestTime() const {
+  return t_us_[static_cast<std::size_t>(std::max(size_ - 1, 0))];
+}
 
 void SlidingWindow::start(std::int64_t t_us, const TrackState& initial, const Mat12& prior_information,
                           const ObservationBlock* blocks, int count, int* dropped) {
@@ -108,9 +115,10 @@ void SlidingWindow::start(std::int64_t t_us, const TrackState& initial, const Ma
   storeBlocks(0, blocks, count, dropped);
 }
 
-Status SlidingWindow::push(std::int64_t t_us, const TrackState& initial, const ObservationBlock* blocks, int count,
-                           int* dropped) {
-  if (size_ == 0) return Status::failure(StatusCode::kInvalidArgument, "sliding window: push onto an empty window");
+Status SlidingWindow::push(std::int64_t t_us, const TrackState& initial, const ObservationBlock* blocks,
+                           int count, int* dropped) {
+  if (size_ == 0)
+    return Status::failure(StatusCode::kInvalidArgument, "sliding window: push onto an empty window");
   if (t_us <= newestTime())
     return Status::failure(StatusCode::kInvalidArgument, "sliding window: frame times must increase");
   const int k = options_.capacity_frames;
@@ -127,7 +135,8 @@ Status SlidingWindow::push(std::int64_t t_us, const TrackState& initial, const O
     g0.noalias() -= Jp.transpose() * (prior_information_ * ep);
     double cost = 0.0;
     if (!addFrame(0, oldest, &D0, &g0, &cost, nullptr))
-      return Status::failure(StatusCode::kDegenerate, "sliding window: a point of the oldest frame is behind the camera");
+      return Status::failure(StatusCode::kDegenerate,
+                             "sliding window: a point of the oldest frame is behind the camera");
     const Vec12 em = motionResidual(oldest, next, dt, &Ja, &Jb);
     const Mat12 Qi = processInformation(dt, options_.accel_psd, options_.angular_accel_psd);
     const Mat12 QiJa = Qi * Ja;
@@ -150,7 +159,8 @@ Status SlidingWindow::push(std::int64_t t_us, const TrackState& initial, const O
     Eigen::LLT<Mat12>& llt1 = llt_[1 % (k + 1)];
     llt1.compute(information);
     if (llt1.info() != Eigen::Success)
-      return Status::failure(StatusCode::kDegenerate, "sliding window: the marginal is not positive definite");
+      return Status::failure(StatusCode::kDegenerate,
+                             "sliding window: the marginal is not positive definite");
     const Vec12 shift = llt1.solve(b);
     prior_mean_ = applyStateUpdate(next, shift);
     prior_information_ = information;
@@ -221,7 +231,8 @@ bool SlidingWindow::addFrame(int i, const TrackState& state, Mat12* D, Vec12* g,
   return true;
 }
 
-bool SlidingWindow::buildSystem(const TrackState* states, bool with_system, double* cost, WindowSolution* stats) {
+bool SlidingWindow::buildSystem(const TrackState* states, bool with_system, double* cost,
+                                WindowSolution* stats) {
   const int n = size_;
   *cost = 0.0;
   if (with_system) {

@@ -13,11 +13,11 @@ namespace fidpose {
 
 /// Sizes and noise of a SlidingWindow.
 struct WindowOptions {
-  int capacity_frames = 8;        ///< K, states kept (>= 1)
-  int max_blocks_per_frame = 64;  ///< observation blocks kept per frame
-  double accel_psd = 1e-3;        ///< m^2/s^3, white linear acceleration
+  int capacity_frames = 8;          ///< K, states kept (>= 1)
+  int max_blocks_per_frame = 64;    ///< observation blocks kept per frame
+  double accel_psd = 1e-3;          ///< m^2/s^3, white linear acceleration
   double angular_accel_psd = 1e-3;  ///< rad^2/s^3, white angular acceleration
-  double huber_sigmas = 3.0;      ///< Huber threshold per block, as RefineOptions::huber_sigmas
+  double huber_sigmas = 3.0;        ///< Huber threshold per block, as RefineOptions::huber_sigmas
 };
 
 /// What the last solve found for the newest frame.
@@ -85,7 +85,8 @@ class SlidingWindow {
   bool buildSystem(const TrackState* states, bool with_system, double* cost, WindowSolution* stats);
   // Frame i's reprojection factors at `state` added to D and g (pose rows; skipped when null) and the
   // cost.
-  bool addFrame(int i, const TrackState& state, Mat12* D, Vec12* g, double* cost, WindowSolution* stats) const;
+  bool addFrame(int i, const TrackState& state, Mat12* D, Vec12* g, double* cost,
+                WindowSolution* stats) const;
   // Block-tridiagonal forward elimination and back substitution of the system with its diagonal scaled by
   // 1 + lambda, into delta_; false when not positive definite.
   bool solveSystem(double lambda);

@@ -42,9 +42,11 @@ Status TrackerImpl::init(const TrackerConfig& config, const CameraModel& camera,
     return Status::failure(StatusCode::kInvalidArgument, "tracker: max_markers not in 1..65536");
   if (!(std::isfinite(config.accel_psd) && config.accel_psd > 0.0) ||
       !(std::isfinite(config.angular_accel_psd) && config.angular_accel_psd > 0.0))
-    return Status::failure(StatusCode::kInvalidArgument, "tracker: accel_psd and angular_accel_psd must be > 0");
+    return Status::failure(StatusCode::kInvalidArgument,
+                           "tracker: accel_psd and angular_accel_psd must be > 0");
   if (config.max_coast_frames < 0 || !finiteNonNegative(config.max_coast_s))
-    return Status::failure(StatusCode::kInvalidArgument, "tracker: max_coast_frames and max_coast_s must be >= 0");
+    return Status::failure(StatusCode::kInvalidArgument,
+                           "tracker: max_coast_frames and max_coast_s must be >= 0");
   if (!finiteNonNegative(config.roi_margin_px))
     return Status::failure(StatusCode::kInvalidArgument, "tracker: roi_margin_px must be >= 0");
   if (config.max_iterations < 1)
@@ -150,10 +152,10 @@ void TrackerImpl::restart(std::int64_t t_us, const TargetPose& single, int block
     const Mat12& P = window_.newestCovariance();
     for (int group = 0; group < 2; ++group) {
       const int o = 3 * group;
-      const Eigen::Matrix3d cov =
-          (P.block<3, 3>(o, o) + single.refined.cov.block<3, 3>(o, o)) / (dt * dt);
+      const Eigen::Matrix3d cov = (P.block<3, 3>(o, o) + single.refined.cov.block<3, 3>(o, o)) / (dt * dt);
       const Eigen::LLT<Eigen::Matrix3d> llt(cov);
-      if (llt.info() == Eigen::Success) information.block<3, 3>(6 + o, 6 + o) = llt.solve(Eigen::Matrix3d::Identity());
+      if (llt.info() == Eigen::Success)
+        information.block<3, 3>(6 + o, 6 + o) = llt.solve(Eigen::Matrix3d::Identity());
     }
   }
   window_.start(t_us, initial, information, frame_blocks_.get(), blocks);

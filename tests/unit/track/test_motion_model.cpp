@@ -2,8 +2,8 @@
 // and the process covariance against its closed-form inverse.
 #include <catch2/catch.hpp>
 
-#include "track/motion_model.hpp"
 #include "geometry/so3.hpp"
+#include "track/motion_model.hpp"
 
 using namespace fidpose;
 
@@ -37,9 +37,11 @@ TEST_CASE("motion residual Jacobians match numeric differences", "[track]") {
   Mat12 Na, Nb;
   for (int i = 0; i < 12; ++i) {
     Na.col(i) = (motionResidual(applyStateUpdate(a, unit(i, h)), b, dt, nullptr, nullptr) -
-                 motionResidual(applyStateUpdate(a, unit(i, -h)), b, dt, nullptr, nullptr)) / (2 * h);
+                 motionResidual(applyStateUpdate(a, unit(i, -h)), b, dt, nullptr, nullptr)) /
+                (2 * h);
     Nb.col(i) = (motionResidual(a, applyStateUpdate(b, unit(i, h)), dt, nullptr, nullptr) -
-                 motionResidual(a, applyStateUpdate(b, unit(i, -h)), dt, nullptr, nullptr)) / (2 * h);
+                 motionResidual(a, applyStateUpdate(b, unit(i, -h)), dt, nullptr, nullptr)) /
+                (2 * h);
   }
   CAPTURE(e0.transpose());
   CHECK((Ja - Na).cwiseAbs().maxCoeff() < 1e-6);
@@ -55,7 +57,8 @@ TEST_CASE("prediction Jacobian matches numeric differences", "[track]") {
   Mat12 N;
   for (int i = 0; i < 12; ++i) {
     N.col(i) = (stateDifference(predictState(applyStateUpdate(x, unit(i, h)), dt), p0) -
-                stateDifference(predictState(applyStateUpdate(x, unit(i, -h)), dt), p0)) / (2 * h);
+                stateDifference(predictState(applyStateUpdate(x, unit(i, -h)), dt), p0)) /
+               (2 * h);
   }
   CHECK((F - N).cwiseAbs().maxCoeff() < 1e-6);
 }

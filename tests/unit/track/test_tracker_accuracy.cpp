@@ -29,9 +29,8 @@ TEST_CASE("on the motion model's own trajectories the window beats frame by fram
   config.angular_accel_psd = 1e-4;
   RunStats all;
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
-    const RunStats r =
-        runSequence(randomMotion(200, kDt, config.accel_psd, config.angular_accel_psd, seed), config, kSigmaPx,
-                    100 + seed);
+    const RunStats r = runSequence(randomMotion(200, kDt, config.accel_psd, config.angular_accel_psd, seed),
+                                   config, kSigmaPx, 100 + seed);
     all.windowed.add(r.windowed);
     all.single.add(r.single);
     all.not_ok += r.not_ok;
@@ -46,27 +45,53 @@ TEST_CASE("on the motion model's own trajectories the window beats frame by fram
   checkHonest(all.single);
 }
 
+// Each of the two trajectories with the model's process noise on top (NEES and coverage as for any
+// honest estimate), and without it, where the truth moves more smoothly than the model allows for: the
+// covariance then includes process noise that never happened and is conservative, never over-confident.
+// Each of the two trajectories in 12 stretches of 200 frames with the model's process noise on top (NEES
+// and coverage as for any honest estimate), and whole (4 runs of 600 frames) without it, where the truth
+// moves more smoothly than the model allows for: the covariance then includes process noise that never
+// happened and is conservative, never over-confident.
 TEST_CASE("on a gentle turn and a rotation stage the window beats frame by frame and stays honest",
           "[track]") {
   TrackerConfig config;
   config.window_frames = 8;
-  config.accel_psd = 1e-3;
-  config.angular_accel_psd = 1e-3;
+  config.accel_psd = 1e-4;
+  config.angular_accel_psd = 1e-4;
   for (int trajectory = 0; trajectory < 2; ++trajectory) {
-    RunStats all;
-    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-      const std::vector<TruthFrame> truth = trajectory == 0 ? gentleTurn(600, kDt) : rotationStage(600, kDt);
-      const RunStats r = runSequence(truth, config, kSigmaPx, 200 + seed);
-      all.windowed.add(r.windowed);
-      all.single.add(r.single);
-      all.not_ok += r.not_ok;
+    const std::vector<TruthFrame> path = trajectory == 0 ? gentleTurn(2400, kDt) : rotationStage(2400, kDt);
+    for (const bool jitter : {true, false}) {
+      RunStats all;
+      for (std::uint64_t seed = 0; seed < (jitter ? 12u : 4u); ++seed) {
+        std::vector<TruthFrame> truth;
+        if (jitter) {
+          truth.assign(path.begin() + static_cast<long>(200 * seed),
+                       path.begin() + static_cast<long>(200 * seed + 200));
+          truth = withMotionNoise(truth, config.accel_psd, config.angular_accel_psd, 300 + seed);
+        } else {
+          truth.assign(path.begin() + static_cast<long>(600 * seed),
+                       path.begin() + static_cast<long>(600 * seed + 600));
+        }
+        const RunStats r = runSequence(truth, config, kSigmaPx, 200 + seed);
+        all.windowed.add(r.windowed);
+        all.single.add(r.single);
+        all.not_ok += r.not_ok;
+      }
+      CAPTURE(trajectory, jitter, all.windowed.positionRms(), all.single.positionRms(),
+              all.windowed.rotationRms(), all.single.rotationRms());
+      CHECK(all.not_ok == 0);
+      CHECK(all.windowed.positionRms() <= all.single.positionRms());
+      CHECK(all.windowed.rotationRms() <= all.single.rotationRms());
+      checkHonest(all.single);
+      if (jitter) {
+        checkHonest(all.windowed);
+      } else {
+        CAPTURE(all.windowed.meanNees(), all.windowed.coverage());
+        CHECK(all.windowed.meanNees() >= 4.5);
+        CHECK(all.windowed.meanNees() <= 6.6);
+        CHECK(all.windowed.coverage() >= 0.95);
+      }
     }
-    CAPTURE(trajectory, all.windowed.positionRms(), all.single.positionRms(), all.windowed.rotationRms(),
-            all.single.rotationRms());
-    CHECK(all.not_ok == 0);
-    CHECK(all.windowed.positionRms() <= all.single.positionRms());
-    CHECK(all.windowed.rotationRms() <= all.single.rotationRms());
-    checkHonest(all.windowed);
   }
 }
 

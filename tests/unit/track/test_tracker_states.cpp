@@ -2,9 +2,9 @@
 // (also after a jump), resets on a disagreeing frame, the region of interest, and bad input.
 #include <catch2/catch.hpp>
 
-#include "track_sim.hpp"
 #include "geometry/pose_error.hpp"
 #include "track/tracker.hpp"
+#include "track_sim.hpp"
 
 using namespace fidpose;
 using namespace fidpose::test;
@@ -93,7 +93,8 @@ TEST_CASE("a target that moved while occluded is reacquired within three frames"
   CHECK(rig.tracker.status() == TrackStatus::kLost);
   // Moved 15 cm aside and turned by 0.3 rad.
   const Pose jump = makePose(expSO3(Eigen::Vector3d(0.0, 0.3, 0.0)), Eigen::Vector3d(0.15, -0.05, 0.1));
-  for (int k = 30; k < 60; ++k) truth[static_cast<std::size_t>(k)].T_C_T = jump * truth[static_cast<std::size_t>(k)].T_C_T;
+  for (int k = 30; k < 60; ++k)
+    truth[static_cast<std::size_t>(k)].T_C_T = jump * truth[static_cast<std::size_t>(k)].T_C_T;
   int first_ok = -1;
   for (int k = 30; k < 60; ++k) {
     const TrackOutput out = rig.frame(truth[static_cast<std::size_t>(k)], true);
@@ -111,7 +112,8 @@ TEST_CASE("a frame that disagrees with the prediction restarts the window from i
   Rig rig;
   std::vector<TruthFrame> truth = gentleTurn(60, kDt);
   const Pose jump = makePose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.05, 0.0, 0.0));
-  for (int k = 30; k < 60; ++k) truth[static_cast<std::size_t>(k)].T_C_T = jump * truth[static_cast<std::size_t>(k)].T_C_T;
+  for (int k = 30; k < 60; ++k)
+    truth[static_cast<std::size_t>(k)].T_C_T = jump * truth[static_cast<std::size_t>(k)].T_C_T;
   for (int k = 0; k < 30; ++k) rig.frame(truth[static_cast<std::size_t>(k)], true);
   const TrackOutput out = rig.frame(truth[30], true);
   CHECK(out.status == TrackStatus::kOk);
@@ -174,8 +176,12 @@ TEST_CASE("bad configurations and inputs are refused with the state kept", "[tra
   std::mt19937_64 rng(3);
   const std::vector<TruthFrame> truth = gentleTurn(10, kDt);
   for (int k = 0; k < 5; ++k) {
-    const std::vector<MarkerDetection> dets = observe(map, truth[static_cast<std::size_t>(k)].T_C_T, kSigmaPx, &rng);
-    REQUIRE(tracker.update(truth[static_cast<std::size_t>(k)].t_us, dets.data(), static_cast<int>(dets.size()), true, &out).ok());
+    const std::vector<MarkerDetection> dets =
+        observe(map, truth[static_cast<std::size_t>(k)].T_C_T, kSigmaPx, &rng);
+    REQUIRE(tracker
+                .update(truth[static_cast<std::size_t>(k)].t_us, dets.data(), static_cast<int>(dets.size()),
+                        true, &out)
+                .ok());
   }
   const Status back_in_time = tracker.update(truth[2].t_us, nullptr, 0, true, &out);
   CHECK(back_in_time.code == StatusCode::kInvalidArgument);

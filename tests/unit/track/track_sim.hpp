@@ -74,42 +74,69 @@ inline std::vector<TruthFrame> randomMotion(int frames, double dt, double accel_
   return out;
 }
 
-/// A slow drift with a gentle turn: the board moves across at 5 cm/s on an arc of 1 m radius while it
-/// turns at 0.15 rad/s about a tilted axis.
+/// Constant speed with a gentle turn: the board goes round a circle of 20 cm radius in the x-z plane at
+/// 3 cm/s (centred 1.1 m away) while it sways by -/+ 0.4 rad about a tilted axis (at most 0.04 rad/s).
 inline std::vector<TruthFrame> gentleTurn(int frames, double dt) {
   std::vector<TruthFrame> out;
   const Pose T0 = facingPose(0.9, 0.2);
   const Eigen::Vector3d axis = Eigen::Vector3d(0.2, 1.0, 0.3).normalized();
   for (int k = 0; k < frames; ++k) {
     const double t = k * dt;
-    const double arc = 0.05 * t / 1.0;  // angle on the 1 m circle
+    const double phi = 0.15 * t;
     Pose T = T0;
-    T.translation() += Eigen::Vector3d(std::sin(arc), 0.02 * std::sin(0.3 * t), 1.0 - std::cos(arc)) * 1.0 -
-                       Eigen::Vector3d(0.1, 0.0, 0.0);
-    T.linear() = expSO3(0.15 * t * axis) * T0.linear();
+    T.translation() += Eigen::Vector3d(0.2 * std::sin(phi), 0.0, 0.2 * (1.0 - std::cos(phi)));
+    T.linear() = expSO3(0.4 * std::sin(0.1 * t) * axis) * T0.linear();
     out.push_back({static_cast<std::int64_t>(std::llround(t * 1e6)), T});
   }
   return out;
 }
 
-/// A rotation stage: the board turns at 10 deg/s about a vertical axis 8 cm behind it, swinging -/+ 35 deg.
+/// A rotation stage: the board swings -/+ 35 deg about a vertical axis 8 cm behind it, sinusoidally at up
+/// to 5 deg/s.
 inline std::vector<TruthFrame> rotationStage(int frames, double dt) {
   std::vector<TruthFrame> out;
   const Pose T_C_S = makePose(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix(),
                               Eigen::Vector3d(0.0, 0.02, 0.8));  // stage frame: y down in the image
   const Pose T_S_T = makePose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 0.0, 0.08));
-  const double rate = 10.0 * M_PI / 180.0, amplitude = 35.0 * M_PI / 180.0;
-  const double period = 4.0 * amplitude / rate;
+  const double rate = 5.0 * M_PI / 180.0, amplitude = 35.0 * M_PI / 180.0;
+  const double omega = rate / amplitude;
   for (int k = 0; k < frames; ++k) {
     const double t = k * dt;
-    // A triangle wave: constant rate, reversing at the ends of the swing.
-    const double phase = std::fmod(t, period) / period;
-    const double angle = phase < 0.5 ? -amplitude + 4.0 * amplitude * phase : 3.0 * amplitude - 4.0 * amplitude * phase;
-    const Pose stage = makePose(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix(),
-                                Eigen::Vector3d::Zero());
+    const Pose stage = makePose(
+        Eigen::AngleAxisd(amplitude * std::sin(omega * t), Eigen::Vector3d::UnitY()).toRotationMatrix(),
+        Eigen::Vector3d::Zero());
     out.push_back({static_cast<std::int64_t>(std::llround(t * 1e6)), T_C_S * stage * T_S_T});
   }
   return out;
+}
+
+/// `truth` perturbed by the motion model's own process: white accelerations of the given densities
+/// (m^2/s^3, rad^2/s^3) integrated from rest and applied on the left, in the camera frame (vibration,
+/// unsteady hands).
+inline std::vector<TruthFrame> withMotionNoise(std::vector<TruthFrame> truth, double accel_psd,
+                                               double angular_psd, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = p, th = p, w = p;
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    if (k > 0) {
+      const double dt = 1e-6 * static_cast<double>(truth[k].t_us - truth[k - 1].t_us);
+      const double l00 = std::sqrt(dt * dt * dt / 3.0);
+      const double l10 = (dt * dt / 2.0) / l00;
+      const double l11 = std::sqrt(dt - l10 * l10);
+      for (int a = 0; a < 3; ++a) {
+        const double z0 = n01(rng), z1 = n01(rng), z2 = n01(rng), z3 = n01(rng);
+        p[a] += v[a] * dt + std::sqrt(accel_psd) * l00 * z0;
+        v[a] += std::sqrt(accel_psd) * (l10 * z0 + l11 * z1);
+        th[a] += w[a] * dt + std::sqrt(angular_psd) * l00 * z2;
+        w[a] += std::sqrt(angular_psd) * (l10 * z2 + l11 * z3);
+      }
+    }
+    Pose& T = truth[k].T_C_T;
+    T.linear() = expSO3(th) * T.linear();
+    T.translation() += p;
+  }
+  return truth;
 }
 
 /// The joint covariance of a marker's 8 corner coordinates used for the synthetic noise: sigma^2 on the

@@ -50,8 +50,8 @@ struct RunStats {
   int not_ok = 0;
 };
 
-inline RunStats runSequence(const std::vector<TruthFrame>& truth, const TrackerConfig& config, double sigma_px,
-                            std::uint64_t seed) {
+inline RunStats runSequence(const std::vector<TruthFrame>& truth, const TrackerConfig& config,
+                            double sigma_px, std::uint64_t seed) {
   MarkerMap map;
   makeTrackBoard(&map);
   Tracker tracker;
