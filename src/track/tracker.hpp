@@ -23,14 +23,17 @@ enum class TrackStatus : std::uint8_t {
 
 /// Sizes and tuning of the tracker; everything is allocated by init() from these.
 struct TrackerConfig {
-  int window_frames = 8;  ///< K: frames in the sliding-window bundle adjustment (1 = frame by frame), <= 64
-  int max_markers = 64;   ///< markers per frame kept in the window (more are dropped, counted)
+  /// K: frames in the sliding-window bundle adjustment, 1..64. With K = 1 the pose is frame by frame (the
+  /// velocity, from the last two poses, serves the prediction only); with K >= 2 the oldest frame is
+  /// marginalised into a prior when a new one comes, so no information is thrown away.
+  int window_frames = 8;
+  int max_markers = 64;  ///< markers per frame kept in the window (more are dropped, counted)
   /// Process noise of the constant-velocity model: white acceleration spectral densities
   /// (m^2/s^3 and rad^2/s^3).
   double accel_psd = 1e-3;
   double angular_accel_psd = 1e-3;
-  int max_coast_frames = 5;     ///< after this many frames without markers, LOST
-  double max_coast_s = 0.5;     ///< or after this long without markers, LOST
+  int max_coast_frames = 5;     ///< up to this many frames in a row without markers coast; the next is LOST
+  double max_coast_s = 0.5;     ///< a frame more than this long after the last one with markers is LOST
   double roi_margin_px = 24.0;  ///< added around the predicted markers' box (plus 3 sigma of the prediction)
   int max_iterations = 10;      ///< Gauss-Newton iterations of the window per frame
 };
@@ -42,10 +45,11 @@ struct TrackOutput {
   std::int64_t t_us = 0;
   Pose T_C_T = Pose::Identity();
   PoseCovariance cov = PoseCovariance::Zero();
-  Eigen::Matrix<double, 6, 1> velocity_C = Eigen::Matrix<double, 6, 1>::Zero();  ///< m/s, rad/s
-  int markers_used = 0;
-  int points_used = 0;
-  double reproj_rms_px = 0.0;
+  /// [rate of T_C_T's translation (m/s); angular velocity w with dR_C_T/dt = [w]x R_C_T (rad/s)], in C.
+  Eigen::Matrix<double, 6, 1> velocity_C = Eigen::Matrix<double, 6, 1>::Zero();
+  int markers_used = 0;             ///< this frame's markers with full weight in the window
+  int points_used = 0;              ///< their corners
+  double reproj_rms_px = 0.0;       ///< RMS pixel residual of those corners at the published pose
   bool searched_full_frame = true;  ///< the detections came from a full-frame search
   int window_frames_used = 0;       ///< frames in the window that solved this pose
   TargetPose single_frame;          ///< this frame's own estimate (status kOk only)
@@ -79,7 +83,11 @@ class Tracker {
   /// margin and the prediction's uncertainty, clipped to the image. False when the whole frame must be
   /// searched (LOST, or the prediction is too uncertain or covers most of the image).
   bool predictRoi(std::int64_t t_us, PixelRect* roi) const;
-  /// Takes a frame's detections and produces the frame's pose. Never allocates.
+  /// Takes a frame's detections and produces the frame's pose. Never allocates. The frame's own estimate
+  /// (TargetPoseEstimator) acquires, gates the markers (those its consensus rejects stay out) and checks the
+  /// prediction (a disagreement beyond the 99.9 % quantile restarts the window from the frame). Fails
+  /// (kInvalidArgument, state kept) only for bad arguments: no output, a negative count, a time not after
+  /// the last tracked frame's; what became of the track is out->status.
   Status update(std::int64_t t_us, const MarkerDetection* detections, int count, bool full_frame,
                 TrackOutput* out);
   /// Replaces the map (at a frame boundary); the window is emptied and the state becomes LOST.
