@@ -331,7 +331,7 @@ Status SlidingWindow::solve(int max_iterations, WindowSolution* solution) {
       cost = cost_try;
       lambda = std::max(lambda * 0.1, 1e-12);
       if (settled) break;
-      buildSystem(states_.get(), true, &cost, nullptr);
+      if (!buildSystem(states_.get(), true, &cost, nullptr)) break;
     } else {
       lambda *= 10.0;
       if (lambda > 1e8) break;  // no step lowers the cost: at the minimum to numerical precision

@@ -28,7 +28,7 @@ TEST_CASE("on the motion model's own trajectories the window beats frame by fram
   config.accel_psd = 1e-4;
   config.angular_accel_psd = 1e-4;
   RunStats all;
-  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 24; ++seed) {
     const RunStats r = runSequence(randomMotion(200, kDt, config.accel_psd, config.angular_accel_psd, seed),
                                    config, kSigmaPx, 100 + seed);
     all.windowed.add(r.windowed);
@@ -38,7 +38,7 @@ TEST_CASE("on the motion model's own trajectories the window beats frame by fram
   CAPTURE(all.windowed.positionRms(), all.single.positionRms(), all.windowed.rotationRms(),
           all.single.rotationRms());
   CHECK(all.not_ok == 0);
-  CHECK(all.windowed.frames >= 2000);
+  CHECK(all.windowed.frames >= 4000);
   CHECK(all.windowed.positionRms() <= all.single.positionRms());
   CHECK(all.windowed.rotationRms() <= all.single.rotationRms());
   checkHonest(all.windowed);
