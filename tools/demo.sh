@@ -69,7 +69,7 @@ run_node_demo() {
 # fidpose-node configuration written by tools/demo.sh: the sim camera on $scene
 camera:
   backend: sim
-  sim: {scene: "$scene_abs", paced: true, loop: true, prerender_frames: 0, buffers: 4}
+  sim: {scene: "$scene_abs", paced: true, loop: true, prerender_frames: ${scene_frames:-60}, buffers: 4}
 detector: {dictionaries: [${dictionaries//,/, }], dots: false, max_candidates: 1024, max_markers: 64}
 map: {store: "$(realpath "$out")/map.store", max_markers: 1024}
 lcm: {url: "$url", prefix: ""}
@@ -83,7 +83,7 @@ CONFIG
   echo "demo.sh: fidpose-node --config $out/node.yaml (log in $out/node.log)"
   "$node" --config "$out/node.yaml" >"$out/node.log" 2>&1 &
   node_pid=$!
-  "$fidpose" monitor --url "$url" --scene "$scene" --frames "$poses" --timeout 20 || status=$?
+  "$fidpose" monitor --url "$url" --scene "$scene" --frames "$poses" --timeout 180 || status=$?
   kill -INT "$node_pid" 2>/dev/null || true
   wait "$node_pid" 2>/dev/null || true
   sleep 0.5

@@ -27,6 +27,7 @@ tracking:
   accel_psd: 1e-3           # constant-velocity model: acceleration noise PSD, m^2/s^3
   angular_accel_psd: 1e-3   # angular acceleration noise PSD, rad^2/s^3
   max_coast_frames: 5       # frames without markers before LOST
+  roi: true                 # search only the predicted region of interest while tracking
   roi_margin_px: 24         # margin around the predicted markers' box, pixels
 pipeline:
   ring_frames: 2            # frames waiting between capture and processing; the oldest is overwritten

@@ -137,13 +137,14 @@ void readLcm(ConfigFields f, LcmSection* l) {
 }
 
 void readTracking(ConfigFields f, TrackerConfig* t) {
-  f.allowKeys({"window_frames", "accel_psd", "angular_accel_psd", "max_coast_frames", "max_coast_s",
+  f.allowKeys({"window_frames", "accel_psd", "angular_accel_psd", "max_coast_frames", "max_coast_s", "roi",
                "roi_margin_px", "max_iterations"});
   f.integer("window_frames", 1, 64, &t->window_frames);
   f.number("accel_psd", 0.0, 1e6, &t->accel_psd, true);
   f.number("angular_accel_psd", 0.0, 1e6, &t->angular_accel_psd, true);
   f.integer("max_coast_frames", 0, 10'000, &t->max_coast_frames);
   f.number("max_coast_s", 0.0, 3600.0, &t->max_coast_s);
+  f.boolean("roi", &t->roi_search);
   f.number("roi_margin_px", 0.0, 4096.0, &t->roi_margin_px);
   f.integer("max_iterations", 1, 100, &t->max_iterations);
 }

@@ -32,8 +32,10 @@ struct TrackerConfig {
   /// (m^2/s^3 and rad^2/s^3).
   double accel_psd = 1e-3;
   double angular_accel_psd = 1e-3;
-  int max_coast_frames = 5;     ///< up to this many frames in a row without markers coast; the next is LOST
-  double max_coast_s = 0.5;     ///< a frame more than this long after the last one with markers is LOST
+  int max_coast_frames = 5;  ///< up to this many frames in a row without markers coast; the next is LOST
+  double max_coast_s = 0.5;  ///< a frame more than this long after the last one with markers is LOST
+  /// Search only the predicted region of interest while tracking (false: every frame is searched whole).
+  bool roi_search = true;
   double roi_margin_px = 24.0;  ///< added around the predicted markers' box (plus 3 sigma of the prediction)
   int max_iterations = 10;      ///< Gauss-Newton iterations of the window per frame
 };

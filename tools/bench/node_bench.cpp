@@ -69,14 +69,14 @@ void writeText(const std::filesystem::path& path, const std::string& text) {
 /// A 3 x 4 board of 80 mm markers (12 markers, ids 0..11) moving slowly on a closed loop: one lap of a
 /// 30 mm circle with a few degrees of tilt and yaw over `frames` frames at 30 Hz, so that replaying the
 /// frames in a loop keeps the motion smooth and tracking holds.
-std::string sceneText(int width, int height, const char* dictionary, int frames) {
+std::string sceneText(int width, int height, const char* dictionary, int frames, double fps = 30.0) {
   const double fx = 1000.0 * width / 1280.0;
   std::ostringstream s;
   s << "# Written by `fidpose bench --node`: the node benchmark's board at " << resolutionName(width, height)
     << ".\n";
   s << "fidpose_scene: 1\nname: node-bench-" << resolutionName(width, height) << "\nseed: 5\n";
   s << "camera:\n  resolution: [" << width << ", " << height << "]\n  fx: " << fx
-    << "\n  frame_rate_hz: 30\n  supersample: 1\n"
+    << "\n  frame_rate_hz: " << fps << "\n  supersample: 1\n"
     << "  sensor: {black_level: 25, white_level: 225, blur_sigma_px: 0.6, read_noise_dn: 2.0}\n";
   s << "background: {kind: gradient, reflectance: 0.35, slope_per_px: " << 0.00015 * 1280.0 / width
     << ", angle_deg: 30}\n";
@@ -96,11 +96,12 @@ std::string sceneText(int width, int height, const char* dictionary, int frames)
 }
 
 std::string nodeConfigText(const std::string& scene_path, const std::string& store_path, int prerender_frames,
-                           const char* tracking_extra) {
+                           const char* tracking_extra, bool paced = false) {
   std::ostringstream s;
   s << "# Written by `fidpose bench --node`.\n";
   s << "camera:\n  backend: sim\n  sim: {scene: \"" << scene_path
-    << "\", paced: false, loop: true, prerender_frames: " << prerender_frames << ", buffers: 4}\n";
+    << "\", paced: " << (paced ? "true" : "false") << ", loop: true, prerender_frames: " << prerender_frames
+    << ", buffers: 4}\n";
   s << "detector: {dictionaries: [DICT_6X6_250], max_markers: 64}\n";
   s << "map: {store: \"" << store_path << "\", key: \"\"}\n";
   s << "lcm: {url: \"udpm://239.255.76.67:7667?ttl=0\", prefix: \"BENCH\"}\n";
@@ -196,7 +197,12 @@ const NodeRunRow* findRun(const NodeBenchResult& result, int width, int height, 
 }  // namespace
 
 const char* nodeSearchModeName(NodeSearchMode mode) {
-  return mode == NodeSearchMode::kTracking ? "tracking" : "full-frame";
+  switch (mode) {
+    case NodeSearchMode::kTracking: return "tracking";
+    case NodeSearchMode::kFullFrame: return "full-frame";
+    case NodeSearchMode::kTrackingPaced: return "tracking, paced 200 Hz";
+  }
+  return "unknown";
 }
 
 NodeBenchResult runNodeBench(const NodeBenchOptions& options) {
@@ -226,6 +232,18 @@ NodeBenchResult runNodeBench(const NodeBenchOptions& options) {
                  options.frames, options.cpu);
     result.runs.push_back(runNode(result.node_binary, tracking_config, res.width, res.height,
                                   NodeSearchMode::kTracking, options));
+
+    // The latency target is for a camera at 200 Hz: frames handed out at that rate, so latency is the
+    // node's own and not time spent queued behind earlier frames as in the flat-out run.
+    const std::filesystem::path paced_scene = dir / ("scene_" + name + "_200hz.yaml");
+    writeText(paced_scene,
+              sceneText(res.width, res.height, "DICT_6X6_250", options.prerender_frames, kTargetTrackingFps));
+    const std::filesystem::path paced_config = dir / ("node_" + name + "_tracking_200hz.yaml");
+    writeText(paced_config, nodeConfigText(paced_scene.string(), store, options.prerender_frames, "", true));
+    std::fprintf(stderr, "bench --node: %s, tracking paced at 200 Hz, %d frames on core %d...\n",
+                 name.c_str(), options.frames, options.cpu);
+    result.runs.push_back(runNode(result.node_binary, paced_config, res.width, res.height,
+                                  NodeSearchMode::kTrackingPaced, options));
 
     const std::filesystem::path full_config = dir / ("node_" + name + "_full_frame.yaml");
     std::string note;
@@ -261,8 +279,9 @@ NodeBenchResult runNodeBench(const NodeBenchOptions& options) {
   result.load_after = loadAverage();
   const NodeRunRow* tracking = findRun(result, kTargetWidth, kTargetHeight, NodeSearchMode::kTracking);
   const NodeRunRow* full = findRun(result, kTargetWidth, kTargetHeight, NodeSearchMode::kFullFrame);
-  result.targets.push_back(target("1280x960 tracking: latency p99 <= 5 ms (us)", tracking,
-                                  tracking != nullptr ? tracking->latency_p99_us : 0.0, kTargetP99Us, true));
+  const NodeRunRow* paced = findRun(result, kTargetWidth, kTargetHeight, NodeSearchMode::kTrackingPaced);
+  result.targets.push_back(target("1280x960 tracking at 200 Hz: latency p99 <= 5 ms (us)", paced,
+                                  paced != nullptr ? paced->latency_p99_us : 0.0, kTargetP99Us, true));
   result.targets.push_back(target("1280x960 tracking: sustained fps >= 200", tracking,
                                   tracking != nullptr ? tracking->fps : 0.0, kTargetTrackingFps, false));
   result.targets.push_back(target("1280x960 full-frame search: sustained fps >= 100", full,

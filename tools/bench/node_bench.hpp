@@ -26,9 +26,11 @@ struct NodeBenchOptions {
 };
 
 /// The node's search mode in a run.
-enum class NodeSearchMode : std::uint8_t { kTracking, kFullFrame };
+/// How a node run is driven: flat out with region-of-interest tracking or with full-frame search, or
+/// tracking with the sim camera paced at the latency target's rate (so latency is not queueing).
+enum class NodeSearchMode : std::uint8_t { kTracking, kFullFrame, kTrackingPaced };
 
-/// "tracking" or "full-frame".
+/// "tracking", "full-frame" or "tracking, paced 200 Hz".
 const char* nodeSearchModeName(NodeSearchMode mode);
 
 /// One run of fidpose-node, from its summary line.
