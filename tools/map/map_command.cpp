@@ -4,10 +4,11 @@
 #include <chrono>
 #include <climits>
 #include <cstdio>
+#include <memory>
 #include <optional>
 #include <string>
 
-#include <lcm/lcm-cpp.hpp>
+#include <lcm/lcm.h>
 
 #include "platform/lcm/channels.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
@@ -72,7 +73,12 @@ class AckWaiter {
  public:
   explicit AckWaiter(std::int64_t sender_seq) : sender_seq_(sender_seq) {}
 
-  void onAck(const lcm::ReceiveBuffer* buffer, const std::string& /*channel*/) {
+  /// LCM's C callback (lcm-cpp's templated subscription trips UBSan's type check inside LCM's header).
+  static void onMessage(const lcm_recv_buf_t* buffer, const char* /*channel*/, void* user) {
+    static_cast<AckWaiter*>(user)->onAck(buffer);
+  }
+
+  void onAck(const lcm_recv_buf_t* buffer) {
     map_ack_t ack{};
     const std::span<const std::uint8_t> bytes(static_cast<const std::uint8_t*>(buffer->data),
                                               buffer->data_size);
@@ -131,12 +137,16 @@ int runUpload(const ParsedArgs& args, const std::string& map_path) {
   fields.utime = wallClockSequence();
   const std::vector<std::uint8_t> bytes = encodeSignedMapUpload(buildMapUpload(map, fields), key);
 
-  lcm::LCM lcm(args.value("url").value_or(""));
-  if (!lcm.good()) throw ToolError("cannot open LCM at '" + args.value("url").value_or("(default)") + "'");
+  const std::string url = args.value("url").value_or("");
+  const std::unique_ptr<lcm_t, void (*)(lcm_t*)> lcm(lcm_create(url.empty() ? nullptr : url.c_str()),
+                                                     &lcm_destroy);
+  if (lcm == nullptr) throw ToolError("cannot open LCM at '" + (url.empty() ? "(default)" : url) + "'");
   AckWaiter waiter(fields.sender_seq);
-  lcm::Subscription* subscription = lcm.subscribe(channels.map_ack, &AckWaiter::onAck, &waiter);
+  lcm_subscription_t* subscription =
+      lcm_subscribe(lcm.get(), channels.map_ack.c_str(), &AckWaiter::onMessage, &waiter);
   if (subscription == nullptr) throw ToolError("cannot subscribe to " + channels.map_ack);
-  if (lcm.publish(channels.map_upload, bytes.data(), static_cast<unsigned>(bytes.size())) != 0) {
+  if (lcm_publish(lcm.get(), channels.map_upload.c_str(), bytes.data(),
+                  static_cast<unsigned>(bytes.size())) != 0) {
     throw ToolError("cannot publish on " + channels.map_upload);
   }
   std::printf("sent map '%s' (%zu markers, version %d, sender_seq %lld, %zu bytes) on %s\n", map_path.c_str(),
@@ -148,9 +158,10 @@ int runUpload(const ParsedArgs& args, const std::string& map_path) {
     const auto left =
         std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) break;
-    if (lcm.handleTimeout(static_cast<int>(left.count())) < 0) throw ToolError("LCM receive failed");
+    if (lcm_handle_timeout(lcm.get(), static_cast<int>(left.count())) < 0)
+      throw ToolError("LCM receive failed");
   }
-  lcm.unsubscribe(subscription);
+  lcm_unsubscribe(lcm.get(), subscription);
   if (!waiter.ack()) {
     std::fprintf(stderr,
                  "fidpose map: error: no ack on %s within %.3g s (is the node running, with prefix '%s', on "

@@ -12,6 +12,7 @@
 
 #include "platform/lcm/channels.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
+#include "platform/lcm/member_subscription.hpp"
 #include "tools/common/args.hpp"
 #include "tools/common/tool_error.hpp"
 #include "tools/monitor/monitor_session.hpp"
@@ -146,8 +147,12 @@ int run(const std::vector<std::string>& args) {
   // LCM keeps 30 messages per subscription by default and drops the rest while the handler is behind (a
   // log replayed fast, a slow terminal); a deeper queue keeps a burst.
   constexpr int kQueueMessages = 10000;
-  lcm.subscribe(channels.pose, &Receiver::onPose, &receiver)->setQueueCapacity(kQueueMessages);
-  lcm.subscribe(channels.health, &Receiver::onHealth, &receiver)->setQueueCapacity(kQueueMessages);
+  if (platform::subscribeMember<Receiver, &Receiver::onPose>(lcm, channels.pose, &receiver, kQueueMessages) ==
+          nullptr ||
+      platform::subscribeMember<Receiver, &Receiver::onHealth>(lcm, channels.health, &receiver,
+                                                               kQueueMessages) == nullptr) {
+    throw ToolError("cannot subscribe to " + channels.pose + " and " + channels.health);
+  }
   if (!options.quiet) {
     std::printf("fidpose monitor: listening on %s and %s%s\n", channels.pose.c_str(), channels.health.c_str(),
                 truth ? (" (truth: " + truth->path() + ")").c_str() : "");

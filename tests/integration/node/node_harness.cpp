@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "platform/lcm/fixed_encoder.hpp"
+#include "platform/lcm/member_subscription.hpp"
 #include "platform/lcm/message_rules.hpp"
 
 namespace fidpose::test {
@@ -133,10 +134,14 @@ NodeListener::NodeListener(const std::string& prefix) : lcm_(kTestLcmUrl) {
   if (!platform::makeChannelNames(prefix, &channels_).ok()) throw std::runtime_error("bad prefix");
   // Deeper than LCM's default 30 messages a subscription: the test may be busy while the node publishes.
   constexpr int kQueue = 10000;
-  lcm_.subscribe(channels_.pose, &NodeListener::onPose, this)->setQueueCapacity(kQueue);
-  lcm_.subscribe(channels_.health, &NodeListener::onHealth, this)->setQueueCapacity(kQueue);
-  lcm_.subscribe(channels_.map_ack, &NodeListener::onAck, this)->setQueueCapacity(kQueue);
-  lcm_.subscribe(channels_.map_upload, &NodeListener::onUpload, this)->setQueueCapacity(kQueue);
+  using platform::subscribeMember;
+  if (subscribeMember<NodeListener, &NodeListener::onPose>(lcm_, channels_.pose, this, kQueue) == nullptr ||
+      subscribeMember<NodeListener, &NodeListener::onHealth>(lcm_, channels_.health, this, kQueue) ==
+          nullptr ||
+      subscribeMember<NodeListener, &NodeListener::onAck>(lcm_, channels_.map_ack, this, kQueue) == nullptr ||
+      subscribeMember<NodeListener, &NodeListener::onUpload>(lcm_, channels_.map_upload, this, kQueue) ==
+          nullptr)
+    throw std::runtime_error("cannot subscribe");
 }
 
 bool NodeListener::waitFor(const std::function<bool()>& done, std::chrono::milliseconds timeout) {

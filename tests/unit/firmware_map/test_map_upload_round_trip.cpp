@@ -7,8 +7,8 @@
 #include <string>
 #include <thread>
 
+#include <lcm/lcm.h>
 #include <unistd.h>
-#include <lcm/lcm-cpp.hpp>
 
 #include "platform/lcm/channels.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
@@ -21,34 +21,43 @@ namespace {
 
 constexpr const char* kUrl = "udpm://239.255.76.67:7667?ttl=0";
 
-/// A map manager behind LCM: answers every upload on its channel with an ack, on its own thread.
+/// A map manager behind LCM: answers every upload on its channel with an ack, on its own thread. It uses
+/// LCM's C API, as the node does (lcm-cpp's templated subscription, with a second lcm instance in the same
+/// process, trips UBSan's type check inside LCM's own header).
 class Responder {
  public:
-  Responder(const std::string& prefix, test::TestNode* node) : node_(node), lcm_(kUrl) {
+  Responder(const std::string& prefix, test::TestNode* node) : node_(node), lcm_(lcm_create(kUrl)) {
     REQUIRE(platform::makeChannelNames(prefix, &channels_).ok());
-    if (!lcm_.good()) return;
-    lcm_.subscribe(channels_.map_upload, &Responder::onUpload, this);
+    if (lcm_ == nullptr) return;
+    lcm_subscribe(lcm_, channels_.map_upload.c_str(), &Responder::onMessage, this);
     thread_ = std::thread([this] {
-      while (!stop_) lcm_.handleTimeout(20);
+      while (!stop_) lcm_handle_timeout(lcm_, 20);
     });
   }
   ~Responder() {
     stop_ = true;
     if (thread_.joinable()) thread_.join();
+    if (lcm_ != nullptr) lcm_destroy(lcm_);
   }
-  bool good() { return lcm_.good(); }
+  Responder(const Responder&) = delete;
+  Responder& operator=(const Responder&) = delete;
+  bool good() const { return lcm_ != nullptr; }
 
-  void onUpload(const lcm::ReceiveBuffer* buffer, const std::string& /*channel*/) {
+ private:
+  static void onMessage(const lcm_recv_buf_t* buffer, const char* /*channel*/, void* user) {
+    static_cast<Responder*>(user)->onUpload(buffer);
+  }
+  void onUpload(const lcm_recv_buf_t* buffer) {
     map_ack_t ack{};
     node_->manager.handleUpload({static_cast<const std::uint8_t*>(buffer->data), buffer->data_size}, &ack);
     std::uint8_t bytes[512];
     const platform::EncodeResult encoded = platform::encodeInto(ack, bytes);
-    if (encoded.ok()) lcm_.publish(channels_.map_ack, bytes, static_cast<unsigned>(encoded.size));
+    if (encoded.ok())
+      lcm_publish(lcm_, channels_.map_ack.c_str(), bytes, static_cast<unsigned>(encoded.size));
   }
 
- private:
   test::TestNode* node_;
-  lcm::LCM lcm_;
+  lcm_t* lcm_;
   platform::ChannelNames channels_;
   std::atomic<bool> stop_{false};
   std::thread thread_;
