@@ -64,7 +64,8 @@ class PublishingProcessor : public FrameProcessor {
     link_->publish(pose_, &link_->pose_encoder, link_->channels().pose);
     fillDetections(detections_, 3, info.utime, info.frame_seq, &dets_);
     link_->publish(dets_, &link_->detections_encoder, link_->channels().detections);
-    if (frame.sequence % 50 == 0 && fillThumbnail(frame.image, 2, info.utime, info.frame_seq, &thumbnail_)) {
+    // Every 50th frame processed (not by sequence: the ring may drop a frame when processing falls behind).
+    if (processed_++ % 50 == 0 && fillThumbnail(frame.image, 2, info.utime, info.frame_seq, &thumbnail_)) {
       link_->publish(thumbnail_, &link_->image_encoder, link_->channels().image);
     }
   }
@@ -75,6 +76,7 @@ class PublishingProcessor : public FrameProcessor {
   detections_t dets_{};
   image_t thumbnail_{};
   MarkerDetection detections_[3];
+  std::uint64_t processed_ = 0;
 };
 
 struct Received {
@@ -171,7 +173,7 @@ TEST_CASE("published pose detections and thumbnails decode at the receiver", "[f
   // Loopback multicast inside the namespace loses nothing at this rate.
   CHECK(received.poses == 300);
   CHECK(received.detections == 300);
-  CHECK(received.images >= 5);
+  CHECK(received.images == 6);
   CHECK(received.last_seq >= 299);
 }
 
