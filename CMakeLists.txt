@@ -10,11 +10,11 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 # The frame path relies on the compiler's loop vectoriser (per-pixel loops over bytes): -O3 for optimised
 # builds. No -march: the same binary must run on any x86-64 / armv8-a.
-# The sanitizer build is the slowest phase of the test run to compile: line tables only (-g1, enough for the
-# sanitizers' stack traces) cut its debug information. (-O2 is not an option: GCC 12 then reports false
-# array-bounds errors inside std::sort on small fixed arrays.)
+# The sanitizer build is the slowest phase of the test run to compile: -O1 (the sanitizers' own advice, and
+# half the compile time of -O3) with line tables only (-g1, enough for their stack traces). (-O2 is not an
+# option: GCC 12 then reports false array-bounds errors inside std::sort on small fixed arrays.)
 if(FIDPOSE_SANITIZE)
-  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O3 -g1 -DNDEBUG" CACHE STRING "Flags for RelWithDebInfo" FORCE)
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG" CACHE STRING "Flags for RelWithDebInfo" FORCE)
 else()
   set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O3 -g -DNDEBUG" CACHE STRING "Flags for RelWithDebInfo" FORCE)
 endif()

@@ -11,6 +11,8 @@ endif()
 
 add_library(fidpose_test_main STATIC support/catch_main.cpp)
 target_link_libraries(fidpose_test_main PUBLIC Catch2::Catch2)
+# Catch's runner is the single largest file of the build (half a minute at -O3 -g); it needs neither.
+target_compile_options(fidpose_test_main PRIVATE -O1 -g0)
 
 # Counts heap allocations (operator new and malloc) for the fixed-memory tests.
 add_library(fidpose_alloc_counter STATIC support/alloc_counter.cpp)
@@ -18,12 +20,19 @@ target_include_directories(fidpose_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_D
 
 set(FIDPOSE_TEST_DEFINES FIDPOSE_TESTDATA_DIR="${FIDPOSE_TESTDATA_DIR}")
 
-# fidpose_add_test(NAME name SOURCES ... [LIBS ...] [HOST] [NATIVE]); LIBS defaults to fidpose::core.
+# fidpose_add_test(NAME name SOURCES ... [LIBS ...] [HOST] [NATIVE] [STATISTICAL]); LIBS defaults to
+# fidpose::core.
 # HOST: needs host libraries (OpenCV, ...). NATIVE: core only, but statistical runs over thousands of
 # rendered frames that an emulated cross build would take tens of minutes for; built natively only.
+# STATISTICAL: as NATIVE, and left out of the sanitizer build too: accuracy and covariance statistics over
+# thousands of frames, whose code paths the unit tests already run under the sanitizers, a few frames each.
+#
+# Test code is compiled at -O1 whatever the build type: the libraries it calls keep the build's flags, and
+# the tests spend their time there; -O3 on the test sources only doubled their compile time.
 function(fidpose_add_test)
-  cmake_parse_arguments(T "HOST;NATIVE" "NAME" "SOURCES;LIBS" ${ARGN})
-  if((T_HOST AND FIDPOSE_CORE_ONLY) OR (T_NATIVE AND CMAKE_CROSSCOMPILING))
+  cmake_parse_arguments(T "HOST;NATIVE;STATISTICAL" "NAME" "SOURCES;LIBS" ${ARGN})
+  if((T_HOST AND FIDPOSE_CORE_ONLY) OR ((T_NATIVE OR T_STATISTICAL) AND CMAKE_CROSSCOMPILING)
+     OR (T_STATISTICAL AND FIDPOSE_SANITIZE))
     return()
   endif()
   add_executable(${T_NAME} ${T_SOURCES})
@@ -33,7 +42,7 @@ function(fidpose_add_test)
   target_link_libraries(${T_NAME} PRIVATE fidpose_test_main ${T_LIBS})
   target_include_directories(${T_NAME} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${T_NAME} PRIVATE ${FIDPOSE_TEST_DEFINES})
-  target_compile_options(${T_NAME} PRIVATE -Wall -Wextra)
+  target_compile_options(${T_NAME} PRIVATE -Wall -Wextra -O1)
   catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}:" DISCOVERY_TIMEOUT 60)
 endfunction()
 

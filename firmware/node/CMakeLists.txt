@@ -17,17 +17,12 @@ target_link_libraries(fidpose_node_base PUBLIC fidpose::core fidpose::platform_f
   fidpose::platform_lcm Threads::Threads)
 target_compile_options(fidpose_node_base PRIVATE ${FIDPOSE_WARNINGS} $<$<BOOL:${FIDPOSE_WERROR}>:-Werror>)
 
-# The frame processing, the LCM link and the composition root. They need the tracker's and the map
-# manager's implementations; the capture backends that were built are compiled in, the others refuse
-# with a clear error at start.
+# The frame processing, the LCM link and the composition root, with the tracker and the map manager
+# (firmware/map, configured before this directory). The capture backends that were built are compiled in;
+# the others refuse with a clear error at start.
 add_library(fidpose_node_app STATIC lcm_link.cpp messages.cpp pose_processor.cpp node_app.cpp)
 add_library(fidpose::node_app ALIAS fidpose_node_app)
-target_link_libraries(fidpose_node_app PUBLIC fidpose::node_base fidpose::platform_lcm)
-if(TARGET fidpose::node_map)
-  target_link_libraries(fidpose_node_app PUBLIC fidpose::node_map)
-  # PUBLIC: node_app.hpp holds the map manager only then, and every includer must agree.
-  target_compile_definitions(fidpose_node_app PUBLIC FIDPOSE_NODE_HAS_MAP_MANAGER=1)
-endif()
+target_link_libraries(fidpose_node_app PUBLIC fidpose::node_base fidpose::platform_lcm fidpose::node_map)
 target_compile_options(fidpose_node_app PRIVATE ${FIDPOSE_WARNINGS} $<$<BOOL:${FIDPOSE_WERROR}>:-Werror>)
 foreach(backend V4L2:fidpose_platform_v4l2 LIBCAMERA:fidpose_platform_libcamera SIM:fidpose_platform_sim_capture
     LCM_IMAGE:fidpose_platform_lcm_capture)
@@ -40,14 +35,6 @@ foreach(backend V4L2:fidpose_platform_v4l2 LIBCAMERA:fidpose_platform_libcamera 
   endif()
 endforeach()
 
-file(GLOB FIDPOSE_NODE_TRACK_SOURCES ${PROJECT_SOURCE_DIR}/src/track/*.cpp)
-if(NOT FIDPOSE_NODE_TRACK_SOURCES)
-  message(STATUS "fidpose-node: the tracker is not in this tree; the program is not built")
-  return()
-endif()
-if(NOT TARGET fidpose::node_map)
-  message(STATUS "fidpose-node: built without the map manager (uploads refused, the initial map read directly)")
-endif()
 add_executable(fidpose-node main.cpp)
 target_link_libraries(fidpose-node PRIVATE fidpose::node_app)
 target_compile_options(fidpose-node PRIVATE ${FIDPOSE_WARNINGS} $<$<BOOL:${FIDPOSE_WERROR}>:-Werror>)

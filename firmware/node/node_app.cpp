@@ -111,28 +111,11 @@ bool NodeApp::openCamera(std::string* error) {
   return true;
 }
 
-bool NodeApp::readInitialMap(std::string* error) {
-  std::string text;
-  std::string read_error;
-  if (!platform::readTextFile(config_.map.initial_map_path, &text, &read_error)) {
-    *error = "map.initial: " + read_error;
-    return false;
-  }
-  const MapParseError parsed = parseMarkerMap(text, &map_);
-  if (!parsed.ok()) {
-    *error = "map.initial: '" + config_.map.initial_map_path + "': " + std::string(parsed.message);
-    return false;
-  }
-  map_version_ = static_cast<std::int32_t>(map_.version());
-  return true;
-}
-
 bool NodeApp::openMap(std::string* error) {
   const bool scene_map =
       config_.camera.backend == CameraBackend::kSim && config_.map.initial_map_path.empty();
   uploads_enabled_ = !config_.map.key_path.empty();
   if (!uploads_enabled_) init_warnings_ += "warning: map.key is empty: map uploads are refused\n";
-#if FIDPOSE_NODE_HAS_MAP_MANAGER
   if (scene_map && !uploads_enabled_) {
     map_version_ = static_cast<std::int32_t>(map_.version());
     return true;  // the scene's map, nothing to persist or receive
@@ -162,17 +145,6 @@ bool NodeApp::openMap(std::string* error) {
   map_.swap(loaded);
   map_version_ = version;
   return true;
-#else
-  if (uploads_enabled_) {
-    init_warnings_ += "warning: this build has no map manager: map uploads are refused, map.store unused\n";
-    uploads_enabled_ = false;
-  }
-  if (scene_map) {
-    map_version_ = static_cast<std::int32_t>(map_.version());
-    return true;
-  }
-  return readInitialMap(error);
-#endif
 }
 
 bool NodeApp::init(const NodeConfig& config, std::uint64_t max_frames, std::string* error) {
@@ -283,26 +255,19 @@ void NodeApp::receiveLoop() {
 
 PendingMapHook NodeApp::pendingHook() {
   PendingMapHook hook;
-#if FIDPOSE_NODE_HAS_MAP_MANAGER
   if (uploads_enabled_ && map_manager_ != nullptr) {
     hook.user = map_manager_.get();
     hook.take = [](void* user, MarkerMap* active, std::int32_t* version) {
       return static_cast<MapManager*>(user)->takePending(active, version);
     };
   }
-#endif
   return hook;
 }
 
 void NodeApp::onUpload(std::span<const std::uint8_t> bytes, void* user) {
   auto* self = static_cast<NodeApp*>(user);
   self->ack_ = map_ack_t{};
-#if FIDPOSE_NODE_HAS_MAP_MANAGER
   self->map_manager_->handleUpload(bytes, &self->ack_);
-#else
-  (void)bytes;
-  return;  // never subscribed without a map manager
-#endif
   self->ack_.utime = platform::monotonicNs() / 1000;
   auto& counter = self->ack_.accepted ? self->stats_.map_uploads_accepted : self->stats_.map_uploads_rejected;
   counter.fetch_add(1, std::memory_order_relaxed);

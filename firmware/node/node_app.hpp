@@ -9,9 +9,7 @@
 #include "camera/camera_model.hpp"
 #include "detect/detector.hpp"
 #include "fidpose/health_t.hpp"
-#if FIDPOSE_NODE_HAS_MAP_MANAGER
 #include "firmware/map/map_manager.hpp"
-#endif
 #include "firmware/node/lcm_link.hpp"
 #include "firmware/node/node_config.hpp"
 #include "firmware/node/node_stats.hpp"
@@ -68,7 +66,6 @@ class NodeApp {
  private:
   bool openCamera(std::string* error);
   bool openMap(std::string* error);
-  bool readInitialMap(std::string* error);
   void receiveLoop();
   void publishHealth(std::int64_t now_ns);
   PendingMapHook pendingHook();
@@ -79,9 +76,7 @@ class NodeApp {
   CameraModel camera_;
   MarkerMap map_;
   std::int32_t map_version_ = 0;
-#if FIDPOSE_NODE_HAS_MAP_MANAGER
   std::unique_ptr<MapManager> map_manager_;
-#endif
   bool uploads_enabled_ = false;
   Detector detector_;
   Tracker tracker_;

@@ -77,13 +77,25 @@ void* countedNewAligned(std::size_t n, std::size_t a) {
 void* operator new(std::size_t n) { return countedNew(n); }
 void* operator new[](std::size_t n) { return countedNew(n); }
 void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  try { return countedNew(n); } catch (...) { return nullptr; }
+  try {
+    return countedNew(n);
+  } catch (...) {
+    return nullptr;
+  }
 }
 void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  try { return countedNew(n); } catch (...) { return nullptr; }
+  try {
+    return countedNew(n);
+  } catch (...) {
+    return nullptr;
+  }
 }
-void* operator new(std::size_t n, std::align_val_t a) { return countedNewAligned(n, static_cast<std::size_t>(a)); }
-void* operator new[](std::size_t n, std::align_val_t a) { return countedNewAligned(n, static_cast<std::size_t>(a)); }
+void* operator new(std::size_t n, std::align_val_t a) {
+  return countedNewAligned(n, static_cast<std::size_t>(a));
+}
+void* operator new[](std::size_t n, std::align_val_t a) {
+  return countedNewAligned(n, static_cast<std::size_t>(a));
+}
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
@@ -96,4 +108,5 @@ void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::f
 namespace fidpose::test {
 std::uint64_t allocationCount() { return g_allocations.load(std::memory_order_relaxed); }
 bool allocationCountingActive() { return true; }
+bool mallocCounted() { return FIDPOSE_COUNT_MALLOC != 0; }
 }  // namespace fidpose::test

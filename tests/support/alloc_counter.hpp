@@ -8,8 +8,12 @@ namespace fidpose::test {
 /// made by this process since start. Linking fidpose_alloc_counter replaces the global allocators.
 std::uint64_t allocationCount();
 
-/// True when the counting allocator is active (false under sanitizers, which own malloc).
+/// True when the counting allocator is linked in (always, once fidpose_alloc_counter is linked).
 bool allocationCountingActive();
+
+/// True when malloc and its kin are counted as well as operator new: false under AddressSanitizer, which
+/// owns malloc (there only C++ allocations are counted).
+bool mallocCounted();
 
 /// Counts allocations made while it lives.
 class AllocationScope {

@@ -6,3 +6,7 @@ fidpose_add_test(NAME test_detect_images HOST SOURCES test_images.cpp LIBS fidpo
 fidpose_add_test(NAME test_detect_distortion NATIVE SOURCES test_distortion.cpp
   LIBS fidpose::detect fidpose::estimate fidpose::sim)
 fidpose_add_test(NAME test_detect_roi SOURCES test_roi.cpp LIBS fidpose::detect fidpose::sim fidpose_alloc_counter)
+if(TARGET test_detect_images)
+  # GCC 12 at -O1 warns falsely inside libstdc++'s <regex> (std::function in its automaton's states).
+  target_compile_options(test_detect_images PRIVATE -Wno-maybe-uninitialized)
+endif()

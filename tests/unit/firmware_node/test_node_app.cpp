@@ -3,11 +3,8 @@
 // start the frame path makes no heap allocation over 10 000 frames.
 #include <catch2/catch.hpp>
 
-#include <sched.h>
-
 #include <atomic>
 #include <chrono>
-#include <cstdlib>
 #include <thread>
 
 #include <lcm/lcm.h>
@@ -17,20 +14,12 @@
 #include "platform/clock/monotonic_clock.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/private_network.hpp"
 
 using namespace fidpose;
 using namespace fidpose::node;
 
 namespace {
-
-bool privateNetwork() {
-  static const bool ok = [] {
-    if (unshare(CLONE_NEWNET) != 0) return false;
-    return std::system(
-               "ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo") == 0;
-  }();
-  return ok;
-}
 
 NodeConfig simConfig(const char* prefix, int prerender) {
   const std::string text = std::string("camera:\n  backend: sim\n  sim: {paced: false, prerender_frames: ") +
@@ -95,7 +84,7 @@ void runUntilFinished(NodeApp* app) {
 }  // namespace
 
 TEST_CASE("the node tracks the sim scene and its messages decode", "[firmware_node][app]") {
-  if (!privateNetwork()) {
+  if (!test::enterPrivateNetwork()) {
     WARN("cannot create a private network namespace with loopback multicast (needs root): skipped");
     return;
   }
@@ -136,11 +125,13 @@ TEST_CASE("the node tracks the sim scene and its messages decode", "[firmware_no
 }
 
 TEST_CASE("the node makes no heap allocation per frame over 10000 frames", "[firmware_node][app][alloc]") {
-  if (!test::allocationCountingActive()) {
-    WARN("allocation counting inactive (sanitizer build): skipped");
+  if (!test::mallocCounted()) {
+    // Under AddressSanitizer only operator new is counted and the run takes minutes; the node's frame path
+    // runs under the sanitizers in the test above.
+    WARN("the sanitizer build counts C++ allocations only: skipped here, the host build runs it in full");
     return;
   }
-  if (!privateNetwork()) {
+  if (!test::enterPrivateNetwork()) {
     WARN("cannot create a private network namespace with loopback multicast (needs root): skipped");
     return;
   }

@@ -3,11 +3,8 @@
 // LCM link; a receiver decodes every message. With publishing, the frame path still allocates nothing.
 #include <catch2/catch.hpp>
 
-#include <sched.h>
-
 #include <atomic>
 #include <chrono>
-#include <cstdlib>
 #include <thread>
 
 #include <lcm/lcm.h>
@@ -17,6 +14,7 @@
 #include "firmware/node/pipeline.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/private_network.hpp"
 #include "test_frame_source.hpp"
 
 using namespace fidpose;
@@ -25,15 +23,6 @@ using namespace fidpose::node;
 namespace {
 
 constexpr const char* kUrl = "udpm://239.255.76.67:7667?ttl=0";
-
-bool privateNetwork() {
-  static const bool ok = [] {
-    if (unshare(CLONE_NEWNET) != 0) return false;
-    return std::system(
-               "ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo") == 0;
-  }();
-  return ok;
-}
 
 // Publishes what the pose processor publishes, from a made-up track: the pose moves with the frame number.
 class PublishingProcessor : public FrameProcessor {
@@ -130,7 +119,7 @@ void waitFinished(const Pipeline& pipeline) {
 }  // namespace
 
 TEST_CASE("published pose detections and thumbnails decode at the receiver", "[firmware_node][lcm]") {
-  if (!privateNetwork()) {
+  if (!test::enterPrivateNetwork()) {
     WARN("cannot create a private network namespace with loopback multicast (needs root): skipped");
     return;
   }
@@ -183,7 +172,7 @@ TEST_CASE("publishing over LCM allocates nothing per frame over 10000 frames",
     WARN("allocation counting inactive (sanitizer build): skipped");
     return;
   }
-  if (!privateNetwork()) {
+  if (!test::enterPrivateNetwork()) {
     WARN("cannot create a private network namespace with loopback multicast (needs root): skipped");
     return;
   }

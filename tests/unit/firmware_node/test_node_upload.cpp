@@ -2,11 +2,8 @@
 // acknowledged as accepted, and the poses that follow carry the new map version; a bad signature is refused.
 #include <catch2/catch.hpp>
 
-#include <sched.h>
-
 #include <atomic>
 #include <chrono>
-#include <cstdlib>
 #include <thread>
 
 #include <lcm/lcm.h>
@@ -15,18 +12,13 @@
 #include "firmware/node/node_config.hpp"
 #include "platform/clock/monotonic_clock.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
+#include "support/private_network.hpp"
 #include "upload_fixture.hpp"
 
 using namespace fidpose;
 using namespace fidpose::node;
 
 namespace {
-
-bool privateNetwork() {
-  if (unshare(CLONE_NEWNET) != 0) return false;
-  return std::system("ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo") ==
-         0;
-}
 
 struct Seen {
   std::atomic<int> acks{0}, accepted{0}, refused_signature{0};
@@ -65,7 +57,7 @@ bool waitFor(NodeApp* app, Pred pred) {
 }  // namespace
 
 TEST_CASE("a signed upload over LCM is accepted and swapped in", "[firmware_node][upload]") {
-  if (!privateNetwork()) {
+  if (!test::enterPrivateNetwork()) {
     WARN("cannot create a private network namespace with loopback multicast (needs root): skipped");
     return;
   }

@@ -2,8 +2,6 @@
 // every message on its bytes, refuses hostile ones (counted, with the reason) and keeps working.
 #include <catch2/catch.hpp>
 
-#include <sched.h>
-
 #include <cstdlib>
 #include <cstring>
 #include <vector>
@@ -14,6 +12,7 @@
 #include "platform/capture/lcm_image/image_wire.hpp"
 #include "platform/capture/lcm_image/lcm_image_source.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/private_network.hpp"
 
 using namespace fidpose;
 using namespace fidpose::platform;
@@ -23,15 +22,6 @@ namespace {
 // Loopback multicast inside a network namespace of this process only; never the host's network.
 constexpr const char* kUrl = "udpm://239.255.76.67:7667?ttl=0";
 constexpr const char* kChannel = "TEST_CAPTURE_IMAGE";
-
-bool privateNetwork() {
-  static const bool ok = [] {
-    if (unshare(CLONE_NEWNET) != 0) return false;
-    return std::system(
-               "ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo") == 0;
-  }();
-  return ok;
-}
 
 fidpose::image_t makeImage(std::int64_t seq, int width, int height, int stride) {
   fidpose::image_t m{};
@@ -149,7 +139,7 @@ TEST_CASE("bad lcm image source configurations are refused", "[platform_capture]
 }
 
 TEST_CASE("images round trip over lcm and hostile ones are skipped", "[platform_capture][lcm]") {
-  if (!privateNetwork()) {
+  if (!test::enterPrivateNetwork()) {
     WARN("cannot create a private network namespace with loopback multicast (needs root): skipped");
     return;
   }
@@ -243,7 +233,7 @@ TEST_CASE("receiving one-datagram images allocates nothing in acquire and releas
     WARN("allocation counting inactive (sanitizer build): skipped");
     return;
   }
-  if (!privateNetwork()) {
+  if (!test::enterPrivateNetwork()) {
     WARN("cannot create a private network namespace with loopback multicast (needs root): skipped");
     return;
   }

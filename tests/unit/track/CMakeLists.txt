@@ -1,8 +1,8 @@
 fidpose_add_test(NAME test_track SOURCES test_motion_model.cpp test_tracker_states.cpp LIBS fidpose::track)
-fidpose_add_test(NAME test_track_accuracy SOURCES test_tracker_accuracy.cpp LIBS fidpose::track NATIVE)
+fidpose_add_test(NAME test_track_accuracy SOURCES test_tracker_accuracy.cpp LIBS fidpose::track STATISTICAL)
 fidpose_add_test(NAME test_track_alloc SOURCES test_tracker_alloc.cpp LIBS fidpose::track fidpose_alloc_counter)
 fidpose_add_test(NAME test_track_rendered SOURCES test_tracker_rendered.cpp
-  LIBS fidpose::track fidpose::scenario fidpose::detect NATIVE)
+  LIBS fidpose::track fidpose::scenario fidpose::detect STATISTICAL)
 if(TARGET test_track_rendered)
   target_compile_definitions(test_track_rendered PRIVATE FIDPOSE_SCENES_DIR="${PROJECT_SOURCE_DIR}/tools/sim/scenes")
 endif()
