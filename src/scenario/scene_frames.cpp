@@ -1,7 +1,6 @@
 #include "scenario/scene_frames.hpp"
 
 #include <algorithm>
-#include <numeric>
 
 #include "sim/rng.hpp"
 
@@ -26,6 +25,56 @@ sim::MarkerItem markerItem(const MapMarker& m, const TargetSpec& target, const P
   item.black_reflectance = target.marker_black;
   item.white_reflectance = target.marker_white;
   return item;
+}
+
+// The targets in drawing order, farthest from the camera first, ties in scene order: a stable insertion
+// sort (std::stable_sort may allocate), into order[0..n).
+void drawingOrder(const Pose* T_C_T, std::size_t n, std::size_t* order) {
+  for (std::size_t t = 0; t < n; ++t) {
+    std::size_t k = t;
+    const double d = T_C_T[t].translation().norm();
+    while (k > 0 && T_C_T[order[k - 1]].translation().norm() < d) {
+      order[k] = order[k - 1];
+      --k;
+    }
+    order[k] = t;
+  }
+}
+
+// Fills the sub-exposure scenes of a frame from each target's trajectory sample and pose at the frame
+// time (T_C_T), in drawing order; appends the owner of every marker drawn when `owners` is not null.
+// Allocates only when a list outgrows its capacity.
+void drawScenes(const SceneSpec& spec, const sim::TrajectorySample* samples, const Pose* T_C_T_frame,
+                const std::size_t* order, sim::Scene* scenes, int n_sub, std::vector<MarkerOwner>* owners) {
+  const Pose T_C_B = inversePose(spec.camera.T_B_C);
+  const int mid = n_sub / 2;
+  for (int k = 0; k < n_sub; ++k) {
+    sim::Scene& scene = scenes[k];
+    scene.clear();
+    scene.background = spec.background;
+    const double dt = n_sub > 1 ? spec.camera.exposure_s * ((k + 0.5) / n_sub - 0.5) : 0.0;
+    for (std::size_t i_order = 0; i_order < spec.targets.size(); ++i_order) {
+      const std::size_t t = order[i_order];
+      const TargetSpec& target = spec.targets[t];
+      const Pose& T_C_T_mid = T_C_T_frame[t];
+      const Pose T_C_T = k == mid && (n_sub % 2 == 1) ? T_C_T_mid : T_C_B * sim::poseAtOffset(samples[t], dt);
+      for (const Plate& plate : target.plates) {
+        if (!facesCamera(T_C_T_mid * plate.T_T_P)) continue;
+        sim::PolygonItem poly;
+        poly.T_C_P = T_C_T * plate.T_T_P;
+        poly.first_vertex = static_cast<int>(scene.polygon_vertices.size());
+        poly.vertex_count = static_cast<int>(plate.vertices_m.size());
+        poly.reflectance = plate.reflectance;
+        for (const Eigen::Vector2d& v : plate.vertices_m) scene.polygon_vertices.push_back(v);
+        scene.polygons.push_back(poly);
+      }
+      for (std::size_t i = 0; i < target.markers.size(); ++i) {
+        if (!facesCamera(T_C_T_mid * target.T_T_M_actual[i])) continue;
+        scene.markers.push_back(markerItem(target.markers[i], target, T_C_T * target.T_T_M_actual[i]));
+        if (k == 0 && owners != nullptr) owners->push_back({static_cast<int>(t), static_cast<int>(i)});
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -67,40 +116,48 @@ void buildFrame(const SceneSpec& spec, int frame, std::vector<sim::Scene>* sub_s
     }
   }
 
-  // Farthest target first, so that a nearer one is drawn over it.
+  std::vector<Pose> T_C_T(spec.targets.size());
+  for (std::size_t t = 0; t < spec.targets.size(); ++t) T_C_T[t] = truth->targets[t].T_C_T;
   std::vector<std::size_t> order(spec.targets.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return truth->targets[a].T_C_T.translation().norm() > truth->targets[b].T_C_T.translation().norm();
-  });
+  drawingOrder(T_C_T.data(), T_C_T.size(), order.data());
+  drawScenes(spec, samples.data(), T_C_T.data(), order.data(), sub_scenes->data(), n_sub, &truth->owners);
+}
 
-  const int mid = n_sub / 2;
-  for (int k = 0; k < n_sub; ++k) {
-    sim::Scene& scene = (*sub_scenes)[static_cast<std::size_t>(k)];
-    scene.clear();
-    scene.background = spec.background;
-    const double dt = n_sub > 1 ? spec.camera.exposure_s * ((k + 0.5) / n_sub - 0.5) : 0.0;
-    for (std::size_t t : order) {
-      const TargetSpec& target = spec.targets[t];
-      const Pose T_C_T_mid = truth->targets[t].T_C_T;
-      const Pose T_C_T = k == mid && (n_sub % 2 == 1) ? T_C_T_mid : T_C_B * sim::poseAtOffset(samples[t], dt);
-      for (const Plate& plate : target.plates) {
-        if (!facesCamera(T_C_T_mid * plate.T_T_P)) continue;
-        sim::PolygonItem poly;
-        poly.T_C_P = T_C_T * plate.T_T_P;
-        poly.first_vertex = static_cast<int>(scene.polygon_vertices.size());
-        poly.vertex_count = static_cast<int>(plate.vertices_m.size());
-        poly.reflectance = plate.reflectance;
-        for (const Eigen::Vector2d& v : plate.vertices_m) scene.polygon_vertices.push_back(v);
-        scene.polygons.push_back(poly);
-      }
-      for (std::size_t i = 0; i < target.markers.size(); ++i) {
-        if (!facesCamera(T_C_T_mid * target.T_T_M_actual[i])) continue;
-        scene.markers.push_back(markerItem(target.markers[i], target, T_C_T * target.T_T_M_actual[i]));
-        if (k == 0) truth->owners.push_back({static_cast<int>(t), static_cast<int>(i)});
-      }
-    }
+Status FrameBuilder::init(const SceneSpec& spec) {
+  if (spec.frames <= 0) return Status::failure(StatusCode::kInvalidArgument, "the scene has no frames");
+  spec_ = &spec;
+  std::size_t markers = 0;
+  std::size_t plates = 0;
+  std::size_t vertices = 0;
+  for (const TargetSpec& t : spec.targets) {
+    markers += t.markers.size();
+    plates += t.plates.size();
+    for (const Plate& p : t.plates) vertices += p.vertices_m.size();
   }
+  scenes_.assign(static_cast<std::size_t>(std::max(1, spec.camera.motion_samples)), sim::Scene{});
+  for (sim::Scene& s : scenes_) {
+    s.markers.reserve(markers);
+    s.polygons.reserve(plates);
+    s.polygon_vertices.reserve(vertices);
+  }
+  samples_.assign(spec.targets.size(), sim::TrajectorySample{});
+  T_C_T_.assign(spec.targets.size(), Pose::Identity());
+  order_.assign(spec.targets.size(), 0);
+  return Status::success();
+}
+
+Status FrameBuilder::build(int frame) {
+  if (spec_ == nullptr) return Status::failure(StatusCode::kInvalidArgument, "sim frame built before init");
+  if (frame < 0 || frame >= spec_->frames)
+    return Status::failure(StatusCode::kInvalidArgument, "sim frame out of the scene's range");
+  const Pose T_C_B = inversePose(spec_->camera.T_B_C);
+  for (std::size_t t = 0; t < spec_->targets.size(); ++t) {
+    samples_[t] = targetSample(spec_->targets[t], frame);
+    T_C_T_[t] = T_C_B * samples_[t].T_B_T;
+  }
+  drawingOrder(T_C_T_.data(), T_C_T_.size(), order_.data());
+  drawScenes(*spec_, samples_.data(), T_C_T_.data(), order_.data(), scenes_.data(), sceneCount(), nullptr);
+  return Status::success();
 }
 
 }  // namespace fidpose::scenario

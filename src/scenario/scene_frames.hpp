@@ -3,11 +3,14 @@
 // Frame by frame: what the renderer draws for a frame of a scenario (its sub-exposures for motion blur)
 // and the truth of every target in it.
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
+#include "core/status.hpp"
 #include "scenario/scene_spec.hpp"
 #include "sim/scene.hpp"
+#include "sim/trajectory.hpp"
 
 namespace fidpose::scenario {
 
@@ -45,6 +48,36 @@ struct FrameTruth {
 /// nearer target's plate does not hide a farther target's markers (a box's own faces never overlap).
 /// Reuses the scenes' capacity.
 void buildFrame(const SceneSpec& spec, int frame, std::vector<sim::Scene>* sub_scenes, FrameTruth* truth);
+
+/// buildFrame's scenes, frame after frame, without allocating: storage for the largest frame the scene can
+/// produce is reserved once, so that a live synthetic camera renders allocation-free. The scenes are those
+/// buildFrame gives (the same code draws both).
+///
+///     FrameBuilder b;
+///     b.init(spec);       // allocates; `spec` must outlive the builder
+///     b.build(k);         // never allocates
+///     renderer.renderCleanExposure(b.scenes(), b.sceneCount(), ...);
+class FrameBuilder {
+ public:
+  /// Reserves every list for all markers and plates facing the camera at once. kInvalidArgument for a
+  /// scene without frames.
+  Status init(const SceneSpec& spec);
+
+  /// Builds the scenes of frame `frame` (0 <= frame < spec.frames); kInvalidArgument outside that range or
+  /// before init.
+  Status build(int frame);
+
+  /// The sub-exposure scenes of the last build (CameraSpec::motion_samples of them, at least one).
+  [[nodiscard]] const sim::Scene* scenes() const { return scenes_.data(); }
+  [[nodiscard]] int sceneCount() const { return static_cast<int>(scenes_.size()); }
+
+ private:
+  const SceneSpec* spec_ = nullptr;
+  std::vector<sim::Scene> scenes_;
+  std::vector<sim::TrajectorySample> samples_;  ///< per target, at the frame
+  std::vector<Pose> T_C_T_;                     ///< per target, at the frame time
+  std::vector<std::size_t> order_;              ///< targets, farthest first
+};
 
 /// The sensor-noise seed of a frame's realisation: realisation 0 is the frame `fidpose sim` writes,
 /// 1, 2, ... the Monte Carlo re-renders of `fidpose eval`; all distinct and fixed by the scene's seed.

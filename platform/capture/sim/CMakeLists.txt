@@ -9,7 +9,7 @@ add_custom_command(OUTPUT ${FIDPOSE_SIM_SCENE_CPP}
   COMMENT "Embedding the sim capture's default scene"
   VERBATIM)
 
-add_library(fidpose_platform_sim_capture sim_source.cpp sim_frame_builder.cpp ${FIDPOSE_SIM_SCENE_CPP})
+add_library(fidpose_platform_sim_capture sim_source.cpp ${FIDPOSE_SIM_SCENE_CPP})
 add_library(fidpose::platform_sim_capture ALIAS fidpose_platform_sim_capture)
 set_target_properties(fidpose_platform_sim_capture PROPERTIES EXPORT_NAME platform_sim_capture)
 target_include_directories(fidpose_platform_sim_capture PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

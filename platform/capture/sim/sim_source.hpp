@@ -30,7 +30,7 @@
 
 #include "platform/capture/capture_config.hpp"
 #include "platform/capture/frame_source.hpp"
-#include "platform/capture/sim/sim_frame_builder.hpp"
+#include "scenario/scene_frames.hpp"
 #include "scenario/scene_spec.hpp"
 #include "sim/renderer.hpp"
 
@@ -73,7 +73,7 @@ class SimSource final : public FrameSource {
   SimSourceConfig config_;
   scenario::SceneSpec spec_;
   sim::Renderer renderer_;
-  SimFrameBuilder builder_;
+  scenario::FrameBuilder builder_;
   std::vector<std::uint8_t> buffers_;    ///< config_.buffers frames, back to back (live rendering)
   std::vector<std::uint8_t> prerender_;  ///< prerender_frames frames, back to back
   std::vector<std::uint8_t> held_;       ///< per slot: 1 while handed out

@@ -11,6 +11,7 @@
 #include "scenario/scenario_renderer.hpp"
 #include "scenario/scene_file.hpp"
 #include "scenario/scene_frames.hpp"
+#include "support/alloc_counter.hpp"
 
 using namespace fidpose;
 using namespace fidpose::scenario;
@@ -59,7 +60,97 @@ targets:
       frames: 10
 )";
 
+// Two targets that pass each other in depth, so the drawing order changes during the scene: a box coming
+// closer and a board moving away, both seen with motion blur of four sub-exposures.
+const char* kCrossing = R"(fidpose_scene: 1
+name: crossing
+seed: 9
+camera:
+  resolution: [640, 480]
+  fx: 600
+  frame_rate_hz: 10
+  exposure_s: 0.03
+  motion_samples: 4
+targets:
+  - name: box
+    kind: box
+    size_m: [0.2, 0.2, 0.2]
+    faces:
+      - {face: -z, grid: {rows: 2, cols: 2, side_m: 0.06, first_id: 0}}
+      - {face: +x, grid: {rows: 1, cols: 1, side_m: 0.1, first_id: 4}}
+    trajectory:
+      kind: rotation_slide
+      start: {t_m: [-0.3, 0, 2.5], rpy_deg: [0, 20, 0]}
+      axis: [0, 1, 0]
+      pivot_m: [-0.3, 0, 2.5]
+      rate_deg_s: 30
+      slide: [0, 0, -1]
+      speed_m_s: 1.5
+      frames: 12
+  - name: board
+    kind: board
+    grid: {rows: 2, cols: 3, side_m: 0.05, gap_m: 0.01, first_id: 10}
+    trajectory:
+      kind: rotation_slide
+      start: {t_m: [0.3, 0, 1.2], rpy_deg: [180, 0, 0]}
+      axis: [1, 0, 0]
+      pivot_m: [0.3, 0, 1.2]
+      rate_deg_s: 10
+      slide: [0, 0, 1]
+      speed_m_s: 1.0
+      frames: 12
+)";
+
+bool sameScene(const sim::Scene& a, const sim::Scene& b) {
+  if (a.markers.size() != b.markers.size() || a.polygons.size() != b.polygons.size() ||
+      a.polygon_vertices != b.polygon_vertices)
+    return false;
+  for (std::size_t i = 0; i < a.markers.size(); ++i) {
+    const sim::MarkerItem &x = a.markers[i], &y = b.markers[i];
+    if (x.id != y.id || x.dictionary != y.dictionary || x.style != y.style || x.side_m != y.side_m ||
+        x.T_C_M.matrix() != y.T_C_M.matrix())
+      return false;
+  }
+  for (std::size_t i = 0; i < a.polygons.size(); ++i) {
+    const sim::PolygonItem &x = a.polygons[i], &y = b.polygons[i];
+    if (x.first_vertex != y.first_vertex || x.vertex_count != y.vertex_count ||
+        x.reflectance != y.reflectance || x.T_C_P.matrix() != y.T_C_P.matrix())
+      return false;
+  }
+  return true;
+}
+
 }  // namespace
+
+TEST_CASE("the frame builder draws buildFrame's scenes without allocating", "[scenario][alloc]") {
+  const SceneSpec spec = parseOk(kCrossing);
+  FrameBuilder builder;
+  CHECK(builder.build(0).code == StatusCode::kInvalidArgument);  // before init
+  REQUIRE(builder.init(spec).ok());
+  CHECK(builder.build(-1).code == StatusCode::kInvalidArgument);
+  CHECK(builder.build(spec.frames).code == StatusCode::kInvalidArgument);
+  std::vector<sim::Scene> scenes;
+  FrameTruth truth;
+  bool box_first = false, board_first = false;
+  for (int frame = 0; frame < spec.frames; ++frame) {
+    buildFrame(spec, frame, &scenes, &truth);
+    std::uint64_t allocations = 0;
+    {
+      const test::AllocationScope scope;
+      REQUIRE(builder.build(frame).ok());
+      allocations = scope.count();
+    }
+    CHECK(allocations == 0);
+    REQUIRE(builder.sceneCount() == 4);
+    REQUIRE(scenes.size() == 4);
+    for (int k = 0; k < 4; ++k) CHECK(sameScene(builder.scenes()[k], scenes[static_cast<std::size_t>(k)]));
+    // The drawing order is farthest first: it flips once the box has come nearer than the board.
+    REQUIRE(!truth.owners.empty());
+    (truth.owners.front().target == 0 ? box_first : board_first) = true;
+  }
+  CHECK(box_first);
+  CHECK(board_first);
+}
 
 TEST_CASE("a frame draws the faces toward the camera and its truth is in the camera frame", "[scenario]") {
   const SceneSpec spec = parseOk(kBox);
