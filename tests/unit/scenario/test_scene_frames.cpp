@@ -61,7 +61,7 @@ targets:
 )";
 
 // Two targets that pass each other in depth, so the drawing order changes during the scene: a box coming
-// closer and a board moving away, both seen with motion blur of four sub-exposures.
+// closer and a board moving away, both seen with motion blur of five sub-exposures.
 const char* kCrossing = R"(fidpose_scene: 1
 name: crossing
 seed: 9
@@ -70,7 +70,7 @@ camera:
   fx: 600
   frame_rate_hz: 10
   exposure_s: 0.03
-  motion_samples: 4
+  motion_samples: 5
 targets:
   - name: box
     kind: box
@@ -141,9 +141,9 @@ TEST_CASE("the frame builder draws buildFrame's scenes without allocating", "[sc
       allocations = scope.count();
     }
     CHECK(allocations == 0);
-    REQUIRE(builder.sceneCount() == 4);
-    REQUIRE(scenes.size() == 4);
-    for (int k = 0; k < 4; ++k) CHECK(sameScene(builder.scenes()[k], scenes[static_cast<std::size_t>(k)]));
+    REQUIRE(builder.sceneCount() == 5);
+    REQUIRE(scenes.size() == 5);
+    for (int k = 0; k < 5; ++k) CHECK(sameScene(builder.scenes()[k], scenes[static_cast<std::size_t>(k)]));
     // The drawing order is farthest first: it flips once the box has come nearer than the board.
     REQUIRE(!truth.owners.empty());
     (truth.owners.front().target == 0 ? box_first : board_first) = true;
