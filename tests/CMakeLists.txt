@@ -27,8 +27,15 @@ set(FIDPOSE_TEST_DEFINES FIDPOSE_TESTDATA_DIR="${FIDPOSE_TESTDATA_DIR}")
 # STATISTICAL: as NATIVE, and left out of the sanitizer build too: accuracy and covariance statistics over
 # thousands of frames, whose code paths the unit tests already run under the sanitizers, a few frames each.
 #
-# Test code is compiled at -O1 whatever the build type: the libraries it calls keep the build's flags, and
-# the tests spend their time there; -O3 on the test sources only doubled their compile time.
+# On x86-64, test code is compiled at -O1 whatever the build type: the libraries it calls keep the build's
+# flags, and the tests spend their time there; -O3 on the test sources only doubled their compile time.
+# Not where GCC fuses multiply-adds (aarch64): there the optimisation level changes the rounding, and tests
+# that compare the library's bytes with their own reference arithmetic need both compiled alike.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
+  set(FIDPOSE_TEST_OPT -O1)
+else()
+  set(FIDPOSE_TEST_OPT "")
+endif()
 function(fidpose_add_test)
   cmake_parse_arguments(T "HOST;NATIVE;STATISTICAL" "NAME" "SOURCES;LIBS" ${ARGN})
   if((T_HOST AND FIDPOSE_CORE_ONLY) OR ((T_NATIVE OR T_STATISTICAL) AND CMAKE_CROSSCOMPILING)
@@ -42,7 +49,7 @@ function(fidpose_add_test)
   target_link_libraries(${T_NAME} PRIVATE fidpose_test_main ${T_LIBS})
   target_include_directories(${T_NAME} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${T_NAME} PRIVATE ${FIDPOSE_TEST_DEFINES})
-  target_compile_options(${T_NAME} PRIVATE -Wall -Wextra -O1)
+  target_compile_options(${T_NAME} PRIVATE -Wall -Wextra ${FIDPOSE_TEST_OPT})
   catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}:" DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -42,8 +42,8 @@ void drawingOrder(const Pose* T_C_T, std::size_t n, std::size_t* order) {
 }
 
 // Fills the sub-exposure scenes of a frame from each target's trajectory sample and pose at the frame
-// time (T_C_T), in drawing order; appends the owner of every marker drawn when `owners` is not null.
-// Allocates only when a list outgrows its capacity.
+// time (T_C_T_frame), in drawing order (a nearer target drawn over a farther one); appends the owner of every
+// marker drawn when `owners` is not null. Allocates only when a list outgrows its capacity.
 void drawScenes(const SceneSpec& spec, const sim::TrajectorySample* samples, const Pose* T_C_T_frame,
                 const std::size_t* order, sim::Scene* scenes, int n_sub, std::vector<MarkerOwner>* owners) {
   const Pose T_C_B = inversePose(spec.camera.T_B_C);
@@ -147,9 +147,9 @@ Status FrameBuilder::init(const SceneSpec& spec) {
 }
 
 Status FrameBuilder::build(int frame) {
-  if (spec_ == nullptr) return Status::failure(StatusCode::kInvalidArgument, "sim frame built before init");
+  if (spec_ == nullptr) return Status::failure(StatusCode::kInvalidArgument, "scene frame built before init");
   if (frame < 0 || frame >= spec_->frames)
-    return Status::failure(StatusCode::kInvalidArgument, "sim frame out of the scene's range");
+    return Status::failure(StatusCode::kInvalidArgument, "frame out of the scene's range");
   const Pose T_C_B = inversePose(spec_->camera.T_B_C);
   for (std::size_t t = 0; t < spec_->targets.size(); ++t) {
     samples_[t] = targetSample(spec_->targets[t], frame);
