@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds and runs every test of fidpose:
 #   host-release  all tests
-#   sanitize      all tests under AddressSanitizer + UndefinedBehaviorSanitizer; any report fails the test
+#   sanitize      the tests under AddressSanitizer + UndefinedBehaviorSanitizer (at -O1), all but the
+#                 STATISTICAL accuracy runs (tests/CMakeLists.txt); any report fails the test
 #                 (ASAN_OPTIONS/UBSAN_OPTIONS are set by the sanitize test preset in CMakePresets.json)
 #   aarch64       the core and its unit tests, cross-compiled, run under qemu-aarch64-static
 #
