@@ -111,14 +111,7 @@ if ! cmake --preset host-release >build/host-release/build.log 2>&1; then
   exit 1
 fi
 targets=(fidpose)
-if [ "$mode" = node ]; then
-  if cmake --build --preset host-release --target help 2>/dev/null | grep -q 'fidpose-node'; then
-    targets+=(fidpose-node)
-  else
-    echo "demo.sh: this tree has no fidpose-node target: running the file-based bench instead"
-    mode=files
-  fi
-fi
+if [ "$mode" = node ]; then targets+=(fidpose-node); fi
 if ! cmake --build --preset host-release --target "${targets[@]}" -- -j "$jobs" >>build/host-release/build.log 2>&1; then
   tail -n 40 build/host-release/build.log
   echo "demo.sh: the build failed" >&2
