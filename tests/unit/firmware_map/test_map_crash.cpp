@@ -1,7 +1,9 @@
 // A node killed with SIGKILL at any moment of an upload restarts with either the old or the new map, never
 // a damaged or mixed one, and with the sequence that came with that map. The child program handles a
-// stream of uploads alternating two maps; it is killed at random moments (fixed seed), some of them while
-// the store is being written (the temporary file then exists), some during its start-up.
+// stream of uploads alternating two maps; it is killed at random moments (fixed seed), during its start-up,
+// and, aimed, while the store is being written: the test watches for the temporary file and kills the child
+// the moment it appears. How many of those land inside the write depends on the machine's speed, so the run
+// goes on (up to a bound) until enough of them have.
 #include <catch2/catch.hpp>
 
 #include <chrono>
@@ -49,6 +51,16 @@ pid_t spawnChild(const std::string& dir, int* out) {
   return pid;
 }
 
+/// Spins until `path` exists or the timeout passes; true when it exists.
+bool waitForFile(const std::string& path, int timeout_ms) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  struct stat info {};
+  while (std::chrono::steady_clock::now() < end) {
+    if (::stat(path.c_str(), &info) == 0) return true;
+  }
+  return false;
+}
+
 /// True when the child wrote its "R" within the timeout.
 bool waitReady(int fd, int timeout_ms) {
   pollfd p{fd, POLLIN, 0};
@@ -66,12 +78,17 @@ TEST_CASE("a node killed during uploads restarts with exactly one of the maps se
   std::mt19937 rng(20261212);
   std::uniform_int_distribution<int> late_us(0, 25000);
   std::uniform_int_distribution<int> early_us(0, 4000);
+  const std::string temporary = platform::temporaryPathFor(store);
   constexpr int kKills = 64;
+  constexpr int kMaxKills = 512;
+  constexpr int kWantedDuringWrite = 3;
   std::int64_t last_seq = 0;
+  int kills = 0;
   int kills_during_write = 0;
   int kills_before_ready = 0;
   int restarts_with_store = 0;
-  for (int k = 0; k < kKills; ++k) {
+  for (int k = 0; k < kMaxKills && (k < kKills || kills_during_write < kWantedDuringWrite); ++k) {
+    ++kills;
     int out = -1;
     const pid_t pid = spawnChild(dir, &out);
     if (k % 8 == 0) {
@@ -82,7 +99,13 @@ TEST_CASE("a node killed during uploads restarts with exactly one of the maps se
       const bool ready = waitReady(out, 20000);
       if (!ready) ::kill(pid, SIGKILL);
       REQUIRE(ready);
-      std::this_thread::sleep_for(std::chrono::microseconds(late_us(rng)));
+      if (k % 2 == 1) {
+        // Aimed at the write: the temporary file exists from its creation until the rename.
+        std::this_thread::sleep_for(std::chrono::microseconds(late_us(rng) / 8));
+        waitForFile(temporary, 2000);
+      } else {
+        std::this_thread::sleep_for(std::chrono::microseconds(late_us(rng)));
+      }
     }
     REQUIRE(::kill(pid, SIGKILL) == 0);
     int status = 0;
@@ -93,7 +116,7 @@ TEST_CASE("a node killed during uploads restarts with exactly one of the maps se
     REQUIRE(WIFSIGNALED(status));
     CHECK(WTERMSIG(status) == SIGKILL);
     struct stat info {};
-    if (::stat(platform::temporaryPathFor(store).c_str(), &info) == 0) ++kills_during_write;
+    if (::stat(temporary.c_str(), &info) == 0) ++kills_during_write;
 
     test::TestNode node(dir, kMarkers);
     const Status started = node.init();
@@ -107,6 +130,9 @@ TEST_CASE("a node killed during uploads restarts with exactly one of the maps se
     bool found = false;
     std::string error;
     REQUIRE(node::readMapStore(store, &stored, &scratch, &seq, &found, &error).ok());
+    // The restart above has met any temporary file the kill left; it goes now, so that the next child's
+    // kill is counted, and aimed, by a file of its own.
+    ::unlink(temporary.c_str());
     if (!found) {
       CHECK(last_seq == 0);
       CHECK(node.version == 0);
@@ -126,9 +152,9 @@ TEST_CASE("a node killed during uploads restarts with exactly one of the maps se
     CHECK(stored == expected);
     last_seq = seq;
   }
-  INFO("kills during the write " << kills_during_write << ", before ready " << kills_before_ready
-                                 << ", last sequence " << last_seq);
-  CHECK(kills_during_write >= 3);
-  CHECK(restarts_with_store >= kKills - 10);
+  INFO("kills " << kills << ", during the write " << kills_during_write << ", before ready "
+                << kills_before_ready << ", last sequence " << last_seq);
+  CHECK(kills_during_write >= kWantedDuringWrite);
+  CHECK(restarts_with_store >= kills - 10);
   CHECK(last_seq >= 8);
 }
