@@ -32,13 +32,14 @@ void readV4l2(ConfigFields f, platform::V4l2Config* c) {
 }
 
 void readLibcamera(ConfigFields f, platform::LibcameraConfig* c) {
-  f.allowKeys({"camera_id", "width", "height", "fps", "pixel_format", "buffers"});
+  f.allowKeys({"camera_id", "width", "height", "fps", "pixel_format", "buffers", "reopen_interval_ms"});
   f.text("camera_id", &c->camera_id);
   f.integer("width", kMinSide, kMaxSide, &c->width);
   f.integer("height", kMinSide, kMaxSide, &c->height);
   f.number("fps", 0.0, kMaxFps, &c->fps);
   f.choice("pixel_format", {"", "R8", "YUV420", "NV12", "YUYV"}, &c->pixel_format);
   f.integer("buffers", kMinBuffers, kMaxBuffers, &c->buffers);
+  f.integer("reopen_interval_ms", 10, 60'000, &c->reopen_interval_ms);
 }
 
 void readSim(ConfigFields f, const std::string& base_dir, platform::SimSourceConfig* c) {

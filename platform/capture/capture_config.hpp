@@ -33,6 +33,7 @@ struct LibcameraConfig {
   double fps = 30.0;
   std::string pixel_format;  ///< "R8", "YUV420", "NV12", "YUYV", or "" to choose
   int buffers = 4;
+  int reopen_interval_ms = 500;  ///< after a disconnect, how often to ask for the camera again
 };
 
 /// The synthetic camera: the core renderer on a scene file.

@@ -15,6 +15,8 @@ Status validateLibcameraConfig(const LibcameraConfig& config) {
     return Status::failure(StatusCode::kInvalidArgument, "libcamera: fps must be 0..1000");
   if (config.buffers < 2 || config.buffers > 32)
     return Status::failure(StatusCode::kInvalidArgument, "libcamera: buffers must be 2..32");
+  if (config.reopen_interval_ms < 0)
+    return Status::failure(StatusCode::kInvalidArgument, "libcamera: reopen_interval_ms must be >= 0");
   if (!config.pixel_format.empty()) {
     bool known = false;
     for (const GreyFormat& f : greyFormats()) known = known || config.pixel_format == f.name;

@@ -5,8 +5,16 @@
 // first plane mapped once, one request per buffer, and for packed 4:2:2 a Y plane per buffer.
 // start(): the camera started with the frame duration of `fps`, every request queued. Completed
 // requests are pushed by libcamera's thread into a fixed ring that acquire() waits on (condition
-// variable, timeout); release() reuses the request and queues it again. A disconnected camera turns the
-// source kFailed (acquire() returns kUnavailable); it is not reopened by this source.
+// variable, timeout); release() reuses the request and queues it again.
+//
+// A disconnected camera (libcamera's `disconnected` signal, an unplugged USB camera) turns the source
+// kReopening, and acquire() returns kUnavailable. Once no frame is held, the camera is given up (requests,
+// maps, buffers, the camera itself). Later acquire() calls, no more often than reopen_interval_ms, ask the
+// camera manager (which follows hot-plug) for the camera with the same id. When it is there, the same
+// stream is configured again and started (stats().reopens); the frame sequence keeps increasing across
+// reopens. A camera that comes back unable to give the same size, or refusing the stream, puts the source
+// in kFailed.
+// A reopen allocates (libcamera's requests and buffers); the frames between reopens do not.
 #include <sys/mman.h>
 
 #include <algorithm>
@@ -17,6 +25,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <libcamera/libcamera.h>
@@ -56,6 +65,36 @@ class LibcameraSource final : public FrameSource {
     camera_ = config.camera_id.empty() ? cameras.front() : manager_->get(config.camera_id);
     if (!camera_)
       return Status::failure(StatusCode::kNotFound, "libcamera: no camera with the configured camera_id");
+    camera_id_ = camera_->id();
+    const Status s = setUpCamera();
+    if (s.ok()) {
+      opened_width_ = width_;
+      opened_height_ = height_;
+    }
+    return s;
+  }
+
+  Status start() override {
+    if (state_ == CaptureState::kFailed) return Status::failure(StatusCode::kUnavailable, failure_);
+    if (state_ == CaptureState::kStreaming) return Status::success();
+    if (state_ == CaptureState::kReopening || !camera_) {
+      // The camera went away before or while stopped: try it now, then keep trying from acquire().
+      state_ = CaptureState::kReopening;
+      last_attempt_ns_ = monotonicNs() - reopenIntervalNs();
+      return reopenWhenDue(0);
+    }
+    if (buffers_.empty())
+      return Status::failure(StatusCode::kInvalidArgument, "libcamera source started before open");
+    stats_ = CaptureStats{};
+    const Status s = startCamera();
+    if (s.ok()) state_ = CaptureState::kStreaming;
+    return s;
+  }
+
+ private:
+  /// Acquires camera_ and configures its stream, buffers and requests (open() and every reopen).
+  Status setUpCamera() {
+    disconnected_ = false;
     if (camera_->acquire() != 0) {
       camera_.reset();
       return Status::failure(StatusCode::kUnavailable, "libcamera: the camera is in use by another process");
@@ -69,12 +108,12 @@ class LibcameraSource final : public FrameSource {
     std::vector<std::uint32_t> offered;
     for (const libcamera::PixelFormat& f : stream_config.formats().pixelformats())
       offered.push_back(f.fourcc());
-    Status s = chooseGreyFormat(offered, config.pixel_format, &format_);
+    Status s = chooseGreyFormat(offered, config_.pixel_format, &format_);
     if (!s.ok()) return s;
     stream_config.pixelFormat = libcamera::PixelFormat(format_.fourcc);
     stream_config.size =
-        libcamera::Size(static_cast<unsigned>(config.width), static_cast<unsigned>(config.height));
-    stream_config.bufferCount = static_cast<unsigned>(config.buffers);
+        libcamera::Size(static_cast<unsigned>(config_.width), static_cast<unsigned>(config_.height));
+    stream_config.bufferCount = static_cast<unsigned>(config_.buffers);
     if (camera_config_->validate() == libcamera::CameraConfiguration::Invalid)
       return Status::failure(StatusCode::kRefused, "libcamera: the camera refuses the stream configuration");
     // validate() may have adjusted format, size, stride or buffer count: the checks below use its values.
@@ -122,13 +161,12 @@ class LibcameraSource final : public FrameSource {
     }
     camera_->requestCompleted.connect(this, &LibcameraSource::onRequestCompleted);
     camera_->disconnected.connect(this, &LibcameraSource::onDisconnected);
+    signals_connected_ = true;
     return Status::success();
   }
 
-  Status start() override {
-    if (!camera_ || buffers_.empty())
-      return Status::failure(StatusCode::kInvalidArgument, "libcamera source started before open");
-    if (state_ == CaptureState::kStreaming) return Status::success();
+  /// Starts the configured camera and queues every request (start() and every reopen).
+  Status startCamera() {
     libcamera::ControlList controls(libcamera::controls::controls);
     const std::int64_t d_us = frameDurationUs(config_.fps);
     if (d_us > 0) controls.set(libcamera::controls::FrameDurationLimits, {d_us, d_us});
@@ -139,22 +177,21 @@ class LibcameraSource final : public FrameSource {
     }
     if (camera_->start(&controls) != 0)
       return Status::failure(StatusCode::kIoError, "libcamera: Camera::start failed");
-    stats_ = CaptureStats{};
     have_seq_ = false;
     running_ = true;
     for (MappedBuffer& b : buffers_) {
       b.held = false;
       b.request->reuse(libcamera::Request::ReuseBuffers);
       if (camera_->queueRequest(b.request.get()) != 0) {
-        stop();
+        stopCamera();
         return Status::failure(StatusCode::kIoError, "libcamera: cannot queue a request");
       }
     }
-    state_ = CaptureState::kStreaming;
     return Status::success();
   }
 
-  void stop() override {
+  /// Stops the camera (every queued request completes as cancelled) and empties the ring.
+  void stopCamera() {
     if (running_) {
       running_ = false;
       camera_->stop();  // completes every queued request as cancelled before returning
@@ -163,14 +200,85 @@ class LibcameraSource final : public FrameSource {
     ring_count_ = 0;
     ring_head_ = 0;
     for (MappedBuffer& b : buffers_) b.held = false;
+  }
+
+  std::int64_t reopenIntervalNs() const {
+    return static_cast<std::int64_t>(config_.reopen_interval_ms) * 1000000;
+  }
+
+  /// The camera went away: once no frame is held, gives it up and turns kReopening.
+  Status cameraLost(int timeout_ms) {
+    bool held = false;
+    for (const MappedBuffer& b : buffers_) held = held || b.held;
+    if (held) {
+      // Frames still point into the buffers' maps; wait as a frame wait would, so a caller does not spin.
+      if (timeout_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(timeout_ms));
+      return Status::failure(
+          StatusCode::kUnavailable,
+          "libcamera: the camera was disconnected; waiting for held frames before reopening");
+    }
+    tearDownCamera();
+    state_ = CaptureState::kReopening;
+    last_attempt_ns_ = monotonicNs();
+    return Status::failure(StatusCode::kUnavailable, "libcamera: the camera was disconnected; reopening");
+  }
+
+  /// Tries the camera again when an attempt is due; waits (up to the timeout) otherwise.
+  Status reopenWhenDue(int timeout_ms) {
+    const std::int64_t due_ns = last_attempt_ns_ + reopenIntervalNs();
+    std::int64_t now_ns = monotonicNs();
+    if (now_ns < due_ns) {
+      const std::int64_t until_due_ms = (due_ns - now_ns + 999999) / 1000000;
+      const std::int64_t wait_ms =
+          timeout_ms < 0 ? until_due_ms : std::min<std::int64_t>(timeout_ms, until_due_ms);
+      if (wait_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(wait_ms));
+      now_ns = monotonicNs();
+      if (now_ns < due_ns)
+        return Status::failure(StatusCode::kUnavailable,
+                               "libcamera: the camera was disconnected; waiting to reopen it");
+    }
+    last_attempt_ns_ = now_ns;
+    camera_ = manager_->get(camera_id_);
+    if (!camera_)
+      return Status::failure(StatusCode::kUnavailable,
+                             "libcamera: the camera was disconnected and is not back yet");
+    Status s = setUpCamera();
+    // The pipeline was sized for the frames first negotiated; the grey format may differ (the Y plane is
+    // what is handed out).
+    if (s.ok() && (width_ != opened_width_ || height_ != opened_height_)) {
+      s = Status::failure(StatusCode::kRefused,
+                          "libcamera: the camera came back unable to give the size it had");
+    }
+    if (s.ok()) s = startCamera();
+    if (!s.ok()) {
+      tearDownCamera();
+      if (s.code == StatusCode::kRefused) {
+        state_ = CaptureState::kFailed;
+        failure_ = s.detail;
+        return Status::failure(StatusCode::kUnavailable, failure_);
+      }
+      state_ = CaptureState::kReopening;
+      return Status::failure(StatusCode::kUnavailable, s.detail);
+    }
+    ++stats_.reopens;
+    sequence_base_ = next_sequence_;
+    state_ = CaptureState::kStreaming;
+    return Status::success();
+  }
+
+ public:
+  void stop() override {
+    if (camera_) stopCamera();
     if (state_ == CaptureState::kStreaming) state_ = CaptureState::kClosed;
   }
 
   Status acquire(int timeout_ms, CapturedFrame* frame) override {
     if (frame == nullptr) return Status::failure(StatusCode::kInvalidArgument, "acquire: null frame");
-    if (disconnected_) {
-      state_ = CaptureState::kFailed;
-      return Status::failure(StatusCode::kUnavailable, "libcamera: the camera was disconnected");
+    if (state_ == CaptureState::kFailed) return Status::failure(StatusCode::kUnavailable, failure_);
+    if (state_ == CaptureState::kStreaming && disconnected_) return cameraLost(timeout_ms);
+    if (state_ == CaptureState::kReopening) {
+      const Status s = reopenWhenDue(timeout_ms);
+      if (!s.ok()) return s;
     }
     if (state_ != CaptureState::kStreaming)
       return Status::failure(StatusCode::kUnavailable, "libcamera source not started");
@@ -189,8 +297,8 @@ class LibcameraSource final : public FrameSource {
         return Status::failure(StatusCode::kTimeout, "libcamera: no frame within the timeout");
       }
       if (ring_count_ == 0) {
-        state_ = CaptureState::kFailed;
-        return Status::failure(StatusCode::kUnavailable, "libcamera: the camera was disconnected");
+        lock.unlock();
+        return cameraLost(0);
       }
       index = ring_[ring_head_];
       ring_head_ = (ring_head_ + 1) % ring_.size();
@@ -216,7 +324,9 @@ class LibcameraSource final : public FrameSource {
     b.held = true;
     frame->t_capture_us = static_cast<std::int64_t>(meta.timestamp / 1000);
     frame->t_ready_ns = monotonicNs();
-    frame->sequence = meta.sequence;
+    // The camera's counter restarts after a reopen; sequence_base_ keeps ours increasing.
+    frame->sequence = sequence_base_ + meta.sequence;
+    next_sequence_ = frame->sequence + 1;
     frame->scene_frame = -1;
     frame->slot = static_cast<int>(index);
     ++stats_.frames;
@@ -228,7 +338,7 @@ class LibcameraSource final : public FrameSource {
     MappedBuffer& b = buffers_[static_cast<std::size_t>(slot)];
     if (!b.held) return;
     b.held = false;
-    if (running_) requeue(b);
+    if (running_ && !disconnected_) requeue(b);
   }
 
   [[nodiscard]] CaptureState state() const override { return state_; }
@@ -262,12 +372,14 @@ class LibcameraSource final : public FrameSource {
     cv_.notify_one();
   }
 
-  void close() {
-    if (running_) stop();
-    if (camera_) {
+  /// Gives the camera up: stopped, requests, maps and buffers freed, released (close() and a disconnect).
+  void tearDownCamera() {
+    if (camera_) stopCamera();
+    if (camera_ && signals_connected_) {
       camera_->requestCompleted.disconnect(this);
       camera_->disconnected.disconnect(this);
     }
+    signals_connected_ = false;
     for (MappedBuffer& b : buffers_) {
       b.request.reset();
       if (b.map != nullptr) munmap(b.map, b.map_bytes);
@@ -280,6 +392,11 @@ class LibcameraSource final : public FrameSource {
     if (camera_ && acquired_) camera_->release();
     acquired_ = false;
     camera_.reset();
+    stream_ = nullptr;
+  }
+
+  void close() {
+    tearDownCamera();
     if (manager_ && manager_started_) manager_->stop();
     manager_started_ = false;
     manager_.reset();
@@ -289,7 +406,9 @@ class LibcameraSource final : public FrameSource {
   std::unique_ptr<libcamera::CameraManager> manager_;
   bool manager_started_ = false;
   std::shared_ptr<libcamera::Camera> camera_;
+  std::string camera_id_;  ///< the camera opened first, asked for again on every reopen
   bool acquired_ = false;
+  bool signals_connected_ = false;
   std::unique_ptr<libcamera::CameraConfiguration> camera_config_;
   libcamera::Stream* stream_ = nullptr;
   std::unique_ptr<libcamera::FrameBufferAllocator> allocator_;
@@ -304,6 +423,13 @@ class LibcameraSource final : public FrameSource {
   CaptureStats stats_;
   bool have_seq_ = false;
   unsigned int last_seq_ = 0;
+  std::uint64_t sequence_base_ = 0;  ///< added to the camera's counter (which restarts after a reopen)
+  std::uint64_t next_sequence_ = 0;
+  std::int64_t last_attempt_ns_ = 0;  ///< CLOCK_MONOTONIC of the last reopen attempt
+  const char* failure_ = nullptr;     ///< why the source is kFailed (static storage)
+  // The size open() negotiated; a reopen must give the same.
+  int opened_width_ = 0;
+  int opened_height_ = 0;
 
   std::mutex mutex_;
   std::condition_variable cv_;

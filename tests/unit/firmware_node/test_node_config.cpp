@@ -48,6 +48,7 @@ TEST_CASE("every example config parses", "[firmware_node][config]") {
   REQUIRE(loadNodeConfig(dir + "/node-libcamera.yaml", &libcamera, &error));
   CHECK(libcamera.camera.backend == CameraBackend::kLibcamera);
   CHECK(libcamera.lcm.prefix == "CAM1");
+  CHECK(libcamera.camera.libcamera.reopen_interval_ms == 500);
   CHECK(libcamera.detector.params.dictionaries[0] == DictionaryId::DICT_APRILTAG_36h11);
 }
 
@@ -107,6 +108,10 @@ TEST_CASE("bad values are errors naming the key and the range", "[firmware_node]
   CHECK(e.rfind("camera.v4l2.width: must be an integer in [16, 8192], not '9000'", 0) == 0);
   CHECK(e.find("line 3") != std::string::npos);
   CHECK(parseError("camera: {backend: usb}\n").rfind("camera.backend: must be one of v4l2", 0) == 0);
+  CHECK(parseError("camera: {backend: libcamera, libcamera: {reopen_interval_ms: 5}}\ncalibration: c\nmap: "
+                   "{initial: m}\n")
+            .rfind("camera.libcamera.reopen_interval_ms: must be an integer in [10, 60000], not '5'", 0) ==
+        0);
   CHECK(parseError("camera: {backend: sim, sim: {paced: yes}}\n")
             .rfind("camera.sim.paced: must be true or false", 0) == 0);
   CHECK(parseError("camera: {backend: sim}\ntracking: {window_frames: 0}\n")

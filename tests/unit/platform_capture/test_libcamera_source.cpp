@@ -113,6 +113,9 @@ TEST_CASE("libcamera configurations are checked before any camera is opened",
   c.buffers = 1;
   CHECK_THAT(validateLibcameraConfig(c).detail, Catch::Contains("buffers"));
   c = good;
+  c.reopen_interval_ms = -1;
+  CHECK_THAT(validateLibcameraConfig(c).detail, Catch::Contains("reopen_interval_ms"));
+  c = good;
   c.pixel_format = "MJPEG";
   CHECK_THAT(validateLibcameraConfig(c).detail, Catch::Contains("pixel_format"));
   c = good;
