@@ -122,6 +122,16 @@ int NodeProcess::stop(std::chrono::milliseconds grace) {
   return status_;
 }
 
+int NodeProcess::kill() {
+  if (!running()) return status_;
+  ::kill(pid_, SIGKILL);
+  int status = 0;
+  ::waitpid(pid_, &status, 0);
+  pid_ = -1;
+  status_ = exitCode(status);
+  return status_;
+}
+
 std::string NodeProcess::log() const {
   std::ifstream in(log_path_);
   std::stringstream s;

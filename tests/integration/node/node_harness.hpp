@@ -49,6 +49,11 @@ class NodeProcess {
   /// Sends SIGINT and waits up to `grace`; SIGKILL after it. Returns the exit status (128 + signal when
   /// killed by one).
   int stop(std::chrono::milliseconds grace = std::chrono::milliseconds(5000));
+  /// Kills the node with SIGKILL at once and reaps it; returns 128 + the signal that ended it (or its exit
+  /// status when it had already exited).
+  int kill();
+  /// The child's process id (-1 once reaped).
+  [[nodiscard]] pid_t pid() const { return pid_; }
   /// The node's output so far.
   [[nodiscard]] std::string log() const;
 

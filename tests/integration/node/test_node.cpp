@@ -1,10 +1,14 @@
 // The real fidpose-node end to end, each test in a private network namespace: the sim camera's poses
 // against the scene's truth, a signed map upload with `fidpose map upload`, hostile uploads refused while
-// the node keeps tracking, and bench frames published on FIDPOSE_IMAGE tracked.
+// the node keeps tracking, the node killed with SIGKILL during uploads, and bench frames published on
+// FIDPOSE_IMAGE tracked.
 #include <catch2/catch.hpp>
 
+#include <signal.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -12,13 +16,17 @@
 #include <thread>
 
 #include "fidpose/image_t.hpp"
+#include "firmware/map/map_store.hpp"
+#include "firmware/map/upload_map.hpp"
 #include "metrology/pose_errors.hpp"
 #include "node_harness.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
+#include "platform/store/atomic_file.hpp"
 #include "scenario/scenario_renderer.hpp"
 #include "tools/eval/lcm_log_poses.hpp"
 #include "tools/eval/lcm_log_truth.hpp"
 #include "tools/sim/scene_output.hpp"
+#include "upload_fixture.hpp"
 
 namespace fidpose::test {
 namespace {
@@ -178,6 +186,123 @@ TEST_CASE("a signed map upload is taken and hostile uploads are refused while th
         [&] { return !listener.health.empty() && listener.health.back().map_uploads_rejected >= 5; }, 5s));
   }
   CHECK(node.stop() == 0);
+}
+
+TEST_CASE("the node killed with SIGKILL during uploads restarts with the map it last acked or the next",
+          "[node][crash]") {
+  // Uploads of 300 markers alternating two maps (sender_seq n, version 1000 + n), each sent once the
+  // previous one is acked. A watcher kills the node at a random moment or, every other life, the moment
+  // the store's temporary file appears (inside the write). After each kill the store holds the map of the
+  // last acked upload or of the one in flight, whole; the restarted node reports that map's version in its
+  // first health message and refuses that upload again as a replay. The lives go on (up to a bound) until
+  // three kills have landed inside a write.
+  const fs::path dir = nodeScratchDir("crash");
+  const fs::path scene = writeFastScene(dir);
+  writeKeyFile(dir.string(), "map.key", 0x42);
+  platform::HmacKey key;
+  makeKey(0x42, &key);
+  std::string config = simConfig(dir, scene);
+  const std::string period = "health_period_s: 1.0";
+  config.replace(config.find(period), period.size(), "health_period_s: 0.2");
+  const std::string store = (dir / "map.store").string();
+  const std::string temporary = platform::temporaryPathFor(store);
+  constexpr int kMarkers = 300;
+  const auto versionOf = [](std::int64_t seq) { return static_cast<std::int32_t>(1000 + seq); };
+  const auto uploadOf = [&](std::int64_t seq) {
+    return signUpload(makeUpload(kMarkers, static_cast<int>(seq % 2), seq, versionOf(seq)), key);
+  };
+
+  NodeListener listener;
+  std::mt19937 rng(20261213);
+  std::uniform_int_distribution<int> delay_ms(0, 400);
+  std::int64_t acked = 0;  // the store's sequence as last verified, then every accepted upload's
+  int lives = 0;
+  int kills_during_write = 0;
+  int uploads_accepted = 0;
+  for (int life = 0; life < 40 && (life < 10 || kills_during_write < 3); ++life) {
+    ++lives;
+    listener.health.clear();
+    listener.acks.clear();
+    NodeProcess node(dir, config);
+    REQUIRE(listener.waitFor([&] { return !listener.health.empty(); }, 30s));
+    INFO("life " << life << "\n" << node.log());
+    if (acked > 0) {
+      // It runs the map the store holds, and the store's sequence came back with it.
+      CHECK(listener.health.front().map_version == versionOf(acked));
+      listener.acks.clear();
+      listener.publish(listener.channels().map_upload, uploadOf(acked));
+      REQUIRE(listener.waitFor([&] { return !listener.acks.empty(); }, 10s));
+      CHECK(listener.acks.back().reason == fidpose::map_ack_t::REASON_STALE_SEQUENCE);
+      CHECK(listener.acks.back().active_version == versionOf(acked));
+    }
+    // The kill the last life left inside a write has been met by this start; the file goes now so that
+    // this life's kill is aimed, and counted, by a file of its own.
+    ::unlink(temporary.c_str());
+
+    const bool aimed = life % 2 == 1;
+    const int wait_ms = aimed ? delay_ms(rng) / 4 : delay_ms(rng);
+    std::atomic<bool> killed{false};
+    std::thread watcher([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(wait_ms));
+      if (aimed) {
+        struct stat info {};
+        const auto end = std::chrono::steady_clock::now() + 10s;
+        while (std::chrono::steady_clock::now() < end && ::stat(temporary.c_str(), &info) != 0) {}
+      }
+      ::kill(node.pid(), SIGKILL);
+      killed = true;
+    });
+    while (!killed) {
+      const std::int64_t seq = acked + 1;
+      listener.acks.clear();
+      listener.publish(listener.channels().map_upload, uploadOf(seq));
+      if (!listener.waitFor([&] { return killed || !listener.acks.empty(); }, 5s) || listener.acks.empty())
+        continue;
+      const fidpose::map_ack_t& ack = listener.acks.back();
+      if (ack.reason == fidpose::map_ack_t::REASON_BUSY) continue;
+      CHECK(ack.accepted);
+      CHECK(ack.sender_seq == seq);
+      if (!ack.accepted) break;
+      acked = seq;
+      ++uploads_accepted;
+    }
+    watcher.join();
+    CHECK(node.kill() == 128 + SIGKILL);
+    struct stat info {};
+    if (::stat(temporary.c_str(), &info) == 0) ++kills_during_write;
+    listener.waitFor([] { return false; }, 100ms);  // what the killed node had sent
+
+    // The store: the last acked map or the one in flight, whole.
+    MarkerMap stored;
+    MarkerMap scratch;
+    REQUIRE(stored.init(1024).ok());
+    REQUIRE(scratch.init(1024).ok());
+    std::int64_t seq = -1;
+    bool found = false;
+    std::string error;
+    REQUIRE(node::readMapStore(store, &stored, &scratch, &seq, &found, &error).ok());
+    if (!found) {
+      CHECK(acked == 0);
+      continue;
+    }
+    CHECK((seq == acked || seq == acked + 1));
+    MarkerMap expected;
+    REQUIRE(expected.init(1024).ok());
+    REQUIRE(node::markerMapFromUpload(makeUpload(kMarkers, static_cast<int>(seq % 2), seq, versionOf(seq)),
+                                      &expected)
+                .accepted());
+    CHECK(stored == expected);
+    acked = seq;
+  }
+  INFO("lives " << lives << ", kills inside a write " << kills_during_write << ", uploads accepted "
+                << uploads_accepted << ", last sequence " << acked);
+  CHECK(kills_during_write >= 3);
+  CHECK(acked >= 10);
+  NodeProcess last(dir, config);
+  listener.health.clear();
+  REQUIRE(listener.waitFor([&] { return !listener.health.empty(); }, 30s));
+  CHECK(listener.health.front().map_version == versionOf(acked));
+  CHECK(last.stop() == 0);
 }
 
 TEST_CASE("frames published on the image channel are tracked", "[node]") {
