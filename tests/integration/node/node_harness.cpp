@@ -106,9 +106,9 @@ bool NodeProcess::running() {
   return true;
 }
 
-int NodeProcess::stop(std::chrono::milliseconds grace) {
+int NodeProcess::stop(std::chrono::milliseconds grace, int sig) {
   if (!running()) return status_;
-  ::kill(pid_, SIGINT);
+  ::kill(pid_, sig);
   const auto deadline = std::chrono::steady_clock::now() + grace;
   while (std::chrono::steady_clock::now() < deadline) {
     if (!running()) return status_;

@@ -1,13 +1,15 @@
 #pragma once
 
 // Runs the real fidpose-node for the integration tests: writes its config, starts it as a child process
-// (stdout and stderr to a log file), and stops it with SIGINT (then SIGKILL after a grace period). A
+// (stdout and stderr to a log file), and stops it with SIGINT or SIGTERM (then SIGKILL after a grace
+// period), or kills it. A
 // subscriber collects what it publishes over LCM. Every test runs inside a private network namespace
 // (tests/support/netns_run.sh) and uses a ttl=0 LCM URL besides, so nothing leaves the machine.
 
 #include <sys/types.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -46,9 +48,9 @@ class NodeProcess {
 
   /// True while the child has not exited.
   bool running();
-  /// Sends SIGINT and waits up to `grace`; SIGKILL after it. Returns the exit status (128 + signal when
-  /// killed by one).
-  int stop(std::chrono::milliseconds grace = std::chrono::milliseconds(5000));
+  /// Sends `sig` (SIGINT by default) and waits up to `grace`; SIGKILL after it. Returns the exit status
+  /// (128 + signal when killed by one).
+  int stop(std::chrono::milliseconds grace = std::chrono::milliseconds(5000), int sig = SIGINT);
   /// Kills the node with SIGKILL at once and reaps it; returns 128 + the signal that ended it (or its exit
   /// status when it had already exited).
   int kill();

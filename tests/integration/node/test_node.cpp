@@ -106,7 +106,9 @@ TEST_CASE("the node with the sim camera publishes decodable poses that match the
   CHECK(a.worst_rotation_deg < 1.0);
   CHECK(listener.health.back().frames_processed > 0);
   CHECK(listener.health.back().capture_state == fidpose::health_t::CAPTURE_STREAMING);
-  CHECK(node.stop() == 0);
+  // SIGTERM (systemd's stop) ends it cleanly: exit status 0 and its summary line.
+  CHECK(node.stop(5000ms, SIGTERM) == 0);
+  CHECK(node.log().find("fidpose-node summary: frames ") != std::string::npos);
 }
 
 TEST_CASE("a signed map upload is taken and hostile uploads are refused while the node tracks", "[node]") {
