@@ -2,9 +2,9 @@
 
 // Runs the real fidpose-node for the integration tests: writes its config, starts it as a child process
 // (stdout and stderr to a log file), and stops it with SIGINT or SIGTERM (then SIGKILL after a grace
-// period), or kills it. A
-// subscriber collects what it publishes over LCM. Every test runs inside a private network namespace
-// (tests/support/netns_run.sh) and uses a ttl=0 LCM URL besides, so nothing leaves the machine.
+// period), or kills it. A subscriber collects what it publishes over LCM. Every test runs inside a private
+// network namespace (tests/support/netns_run.sh) and uses a ttl=0 LCM URL besides, so nothing leaves the
+// machine.
 
 #include <sys/types.h>
 
