@@ -77,8 +77,9 @@ class LibcameraSource final : public FrameSource {
   Status start() override {
     if (state_ == CaptureState::kFailed) return Status::failure(StatusCode::kUnavailable, failure_);
     if (state_ == CaptureState::kStreaming) return Status::success();
-    if (state_ == CaptureState::kReopening || !camera_) {
+    if (state_ == CaptureState::kReopening || !camera_ || disconnected_) {
       // The camera went away before or while stopped: try it now, then keep trying from acquire().
+      if (camera_) tearDownCamera();
       state_ = CaptureState::kReopening;
       last_attempt_ns_ = monotonicNs() - reopenIntervalNs();
       return reopenWhenDue(0);
