@@ -92,6 +92,88 @@ class LibcameraSource final : public FrameSource {
     return s;
   }
 
+  void stop() override {
+    if (camera_) stopCamera();
+    if (state_ == CaptureState::kStreaming) state_ = CaptureState::kClosed;
+  }
+
+  Status acquire(int timeout_ms, CapturedFrame* frame) override {
+    if (frame == nullptr) return Status::failure(StatusCode::kInvalidArgument, "acquire: null frame");
+    if (state_ == CaptureState::kFailed) return Status::failure(StatusCode::kUnavailable, failure_);
+    if (state_ == CaptureState::kStreaming && disconnected_) return cameraLost(timeout_ms);
+    if (state_ == CaptureState::kReopening) {
+      const Status s = reopenWhenDue(timeout_ms);
+      if (!s.ok()) return s;
+    }
+    if (state_ != CaptureState::kStreaming)
+      return Status::failure(StatusCode::kUnavailable, "libcamera source not started");
+    int held = 0;
+    for (const MappedBuffer& b : buffers_) held += b.held ? 1 : 0;
+    if (held >= static_cast<int>(buffers_.size()) - 1)
+      return Status::failure(StatusCode::kCapacityExceeded, "libcamera source: every free buffer is held");
+    std::size_t index = 0;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      const auto ready = [this] { return ring_count_ > 0 || disconnected_; };
+      if (timeout_ms < 0) {
+        cv_.wait(lock, ready);
+      } else if (!cv_.wait_for(lock, std::chrono::milliseconds(timeout_ms), ready)) {
+        ++stats_.timeouts;
+        return Status::failure(StatusCode::kTimeout, "libcamera: no frame within the timeout");
+      }
+      if (ring_count_ == 0) {
+        lock.unlock();
+        return cameraLost(0);
+      }
+      index = ring_[ring_head_];
+      ring_head_ = (ring_head_ + 1) % ring_.size();
+      --ring_count_;
+    }
+    MappedBuffer& b = buffers_[index];
+    const libcamera::FrameMetadata& meta = b.buffer->metadata();
+    if (b.request->status() != libcamera::Request::RequestComplete ||
+        meta.status != libcamera::FrameMetadata::FrameSuccess) {
+      ++stats_.errors;
+      requeue(b);
+      return Status::failure(StatusCode::kIoError, "libcamera: a frame completed with an error (skipped)");
+    }
+    if (have_seq_ && meta.sequence > last_seq_ + 1) stats_.source_lost += meta.sequence - last_seq_ - 1;
+    have_seq_ = true;
+    last_seq_ = meta.sequence;
+    if (format_.layout == GreyLayout::kPlane) {
+      frame->image = ImageView{b.plane, width_, height_, stride_};
+    } else {
+      extractPackedY(b.plane, width_, height_, stride_, format_.layout, b.y.data());
+      frame->image = ImageView{b.y.data(), width_, height_, width_};
+    }
+    b.held = true;
+    frame->t_capture_us = static_cast<std::int64_t>(meta.timestamp / 1000);
+    frame->t_ready_ns = monotonicNs();
+    // The camera's counter restarts after a reopen; sequence_base_ keeps ours increasing.
+    frame->sequence = sequence_base_ + meta.sequence;
+    next_sequence_ = frame->sequence + 1;
+    frame->scene_frame = -1;
+    frame->slot = static_cast<int>(index);
+    ++stats_.frames;
+    return Status::success();
+  }
+
+  void release(int slot) override {
+    if (slot < 0 || slot >= static_cast<int>(buffers_.size())) return;
+    MappedBuffer& b = buffers_[static_cast<std::size_t>(slot)];
+    if (!b.held) return;
+    b.held = false;
+    if (running_ && !disconnected_) requeue(b);
+  }
+
+  [[nodiscard]] CaptureState state() const override { return state_; }
+  [[nodiscard]] const CaptureStats& stats() const override { return stats_; }
+  [[nodiscard]] int width() const override { return width_; }
+  [[nodiscard]] int height() const override { return height_; }
+  [[nodiscard]] int bufferCount() const override { return static_cast<int>(buffers_.size()); }
+  [[nodiscard]] double frameRate() const override { return config_.fps; }
+  [[nodiscard]] const char* name() const override { return "libcamera"; }
+
  private:
   /// Acquires camera_ and configures its stream, buffers and requests (open() and every reopen).
   Status setUpCamera() {
@@ -267,90 +349,6 @@ class LibcameraSource final : public FrameSource {
     return Status::success();
   }
 
- public:
-  void stop() override {
-    if (camera_) stopCamera();
-    if (state_ == CaptureState::kStreaming) state_ = CaptureState::kClosed;
-  }
-
-  Status acquire(int timeout_ms, CapturedFrame* frame) override {
-    if (frame == nullptr) return Status::failure(StatusCode::kInvalidArgument, "acquire: null frame");
-    if (state_ == CaptureState::kFailed) return Status::failure(StatusCode::kUnavailable, failure_);
-    if (state_ == CaptureState::kStreaming && disconnected_) return cameraLost(timeout_ms);
-    if (state_ == CaptureState::kReopening) {
-      const Status s = reopenWhenDue(timeout_ms);
-      if (!s.ok()) return s;
-    }
-    if (state_ != CaptureState::kStreaming)
-      return Status::failure(StatusCode::kUnavailable, "libcamera source not started");
-    int held = 0;
-    for (const MappedBuffer& b : buffers_) held += b.held ? 1 : 0;
-    if (held >= static_cast<int>(buffers_.size()) - 1)
-      return Status::failure(StatusCode::kCapacityExceeded, "libcamera source: every free buffer is held");
-    std::size_t index = 0;
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      const auto ready = [this] { return ring_count_ > 0 || disconnected_; };
-      if (timeout_ms < 0) {
-        cv_.wait(lock, ready);
-      } else if (!cv_.wait_for(lock, std::chrono::milliseconds(timeout_ms), ready)) {
-        ++stats_.timeouts;
-        return Status::failure(StatusCode::kTimeout, "libcamera: no frame within the timeout");
-      }
-      if (ring_count_ == 0) {
-        lock.unlock();
-        return cameraLost(0);
-      }
-      index = ring_[ring_head_];
-      ring_head_ = (ring_head_ + 1) % ring_.size();
-      --ring_count_;
-    }
-    MappedBuffer& b = buffers_[index];
-    const libcamera::FrameMetadata& meta = b.buffer->metadata();
-    if (b.request->status() != libcamera::Request::RequestComplete ||
-        meta.status != libcamera::FrameMetadata::FrameSuccess) {
-      ++stats_.errors;
-      requeue(b);
-      return Status::failure(StatusCode::kIoError, "libcamera: a frame completed with an error (skipped)");
-    }
-    if (have_seq_ && meta.sequence > last_seq_ + 1) stats_.source_lost += meta.sequence - last_seq_ - 1;
-    have_seq_ = true;
-    last_seq_ = meta.sequence;
-    if (format_.layout == GreyLayout::kPlane) {
-      frame->image = ImageView{b.plane, width_, height_, stride_};
-    } else {
-      extractPackedY(b.plane, width_, height_, stride_, format_.layout, b.y.data());
-      frame->image = ImageView{b.y.data(), width_, height_, width_};
-    }
-    b.held = true;
-    frame->t_capture_us = static_cast<std::int64_t>(meta.timestamp / 1000);
-    frame->t_ready_ns = monotonicNs();
-    // The camera's counter restarts after a reopen; sequence_base_ keeps ours increasing.
-    frame->sequence = sequence_base_ + meta.sequence;
-    next_sequence_ = frame->sequence + 1;
-    frame->scene_frame = -1;
-    frame->slot = static_cast<int>(index);
-    ++stats_.frames;
-    return Status::success();
-  }
-
-  void release(int slot) override {
-    if (slot < 0 || slot >= static_cast<int>(buffers_.size())) return;
-    MappedBuffer& b = buffers_[static_cast<std::size_t>(slot)];
-    if (!b.held) return;
-    b.held = false;
-    if (running_ && !disconnected_) requeue(b);
-  }
-
-  [[nodiscard]] CaptureState state() const override { return state_; }
-  [[nodiscard]] const CaptureStats& stats() const override { return stats_; }
-  [[nodiscard]] int width() const override { return width_; }
-  [[nodiscard]] int height() const override { return height_; }
-  [[nodiscard]] int bufferCount() const override { return static_cast<int>(buffers_.size()); }
-  [[nodiscard]] double frameRate() const override { return config_.fps; }
-  [[nodiscard]] const char* name() const override { return "libcamera"; }
-
- private:
   void requeue(MappedBuffer& b) {
     b.request->reuse(libcamera::Request::ReuseBuffers);
     if (camera_->queueRequest(b.request.get()) != 0) ++stats_.errors;
