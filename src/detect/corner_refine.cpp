@@ -6,6 +6,7 @@
 #include "detect/edge_refine.hpp"
 #include "detect/homography.hpp"
 #include "detect/side_frame.hpp"
+#include "dict/dictionary.hpp"
 
 namespace fidpose {
 namespace {
@@ -47,6 +48,23 @@ constexpr double kClearanceSpreads = 2.5;
 // their pixel counts and plateau coverage for a well-posed fit).
 constexpr double kMaxOffsetInflation = 20.0;
 constexpr double kNarrowVarianceRatio = 4.0;
+// Cells per side of the largest grid (an 8 x 8 code with its border).
+constexpr int kMaxGrid = 10;
+
+// The cells next to the border along side i (clockwise from the printed top, a -> b = corner i -> i + 1)
+// of a printed grid (markerCells' layout), in the order along the side, the border's corner cells included.
+void innerRow(const std::uint8_t* cells, int grid, int i, std::uint8_t* out) {
+  for (int k = 0; k < grid; ++k) {
+    int row = 0, col = 0;
+    switch (i) {
+      case 0: row = 1, col = k; break;
+      case 1: row = k, col = grid - 2; break;
+      case 2: row = grid - 2, col = grid - 1 - k; break;
+      default: row = grid - 1 - k, col = 1; break;
+    }
+    out[k] = cells[row * grid + col];
+  }
+}
 
 // The sampling of side i of quad q with a band reaching `band` pixels either side (held to 1..3).
 EdgeFitParams sideParams(const Point2 q[4], int i, double band, int max_columns, int iterations) {
@@ -65,10 +83,14 @@ EdgeFitParams sideParams(const Point2 q[4], int i, double band, int max_columns,
 
 // Fits the four sides of quad `q` (clockwise on screen); band and corner gaps per side from the depth of
 // one cell of the marker's grid measured at the side's middle. With `undistortion`, each side is fitted as
-// a straight line of its frame (frames[i], placed at the side's middle) instead of the image. Returns the
-// number of sides fitted.
-int fitSides(const ImageView& image, const Point2 q[4], int grid, int max_columns, int iterations,
-             const UndistortionMap* undistortion, SideFrame frames[4], EdgeLine lines[4], bool ok[4]) {
+// a straight line of its frame (frames[i], placed at the side's middle) instead of the image. With the
+// marker's printed `cells` (grid x grid, or null), a side whose cells are too shallow for a band clear of
+// the border's inner edge is fitted with that edge in the model (where the cells beyond it are bright, the
+// blurred rise towards them is predicted rather than read as the outer edge). Returns the number of sides
+// fitted.
+int fitSides(const ImageView& image, const Point2 q[4], int grid, const std::uint8_t* cells, int max_columns,
+             int iterations, const UndistortionMap* undistortion, SideFrame frames[4], EdgeLine lines[4],
+             bool ok[4]) {
   bool framed[4] = {false, false, false, false};
   if (undistortion != nullptr) {
     for (int i = 0; i < 4; ++i)
@@ -87,6 +109,8 @@ int fitSides(const ImageView& image, const Point2 q[4], int grid, int max_column
   constexpr double kIn[4][2] = {{0.0, 1.0}, {-1.0, 0.0}, {0.0, -1.0}, {1.0, 0.0}};
   EdgeFitParams side_params[4];
   double wide_band[4];
+  std::uint8_t inner[4][kMaxGrid];
+  const bool know_cells = cells != nullptr && grid >= 3 && grid <= kMaxGrid;
   for (int i = 0; i < 4; ++i) {
     const Point2 a = q[i];
     const Point2 b = q[(i + 1) % 4];
@@ -97,15 +121,26 @@ int fitSides(const ImageView& image, const Point2 q[4], int grid, int max_column
       cell = length(in - mid);
     }
     const bool held_short = cell - kClearanceSpreads * kAssumedSpreadPx < 3.0;
-    EdgeFitParams params =
-        sideParams(q, i, cell - kClearanceSpreads * kAssumedSpreadPx, max_columns, iterations);
+    // Where the band is held short, the inner edge is within a few spreads of it: with the cells known,
+    // every fit of this side models that edge.
+    const bool modelled = held_short && know_cells;
+    if (modelled) innerRow(cells, grid, i, inner[i]);
+    const auto sampling = [&](double band) {
+      EdgeFitParams p = sideParams(q, i, band, max_columns, iterations);
+      if (modelled) {
+        p.inner_edge_px = cell;
+        p.inner_cells = inner[i];
+        p.inner_cell_count = grid;
+      }
+      return p;
+    };
+    EdgeFitParams params = sampling(cell - kClearanceSpreads * kAssumedSpreadPx);
     ok[i] = fit(i, params, &lines[i]);
     // A blurrier image than assumed needs more room where the band was held short by the clearance.
     const double spread = ok[i] ? lines[i].blur_sigma_px : 0.0;
     if (held_short && spread > 1.15 * kAssumedSpreadPx) {
       EdgeLine line;
-      const EdgeFitParams wider =
-          sideParams(q, i, cell - kClearanceSpreads * spread, max_columns, iterations);
+      const EdgeFitParams wider = sampling(cell - kClearanceSpreads * spread);
       if (fit(i, wider, &line)) {
         lines[i] = line;
         params = wider;
@@ -116,7 +151,7 @@ int fitSides(const ImageView& image, const Point2 q[4], int grid, int max_column
     // from the offset (the fit's offset variance then explodes), or fail outright (cells of a pixel or two,
     // a blurred or compressed image): then the border cell less a pixel is fitted as well and kept
     // instead, a slightly biased line being better than an undetermined one.
-    const EdgeFitParams wide = sideParams(q, i, wide_band[i], max_columns, iterations);
+    const EdgeFitParams wide = sampling(wide_band[i]);
     if (held_short && wide.band_px > params.band_px &&
         (!ok[i] || lines[i].offset_inflation > kMaxOffsetInflation)) {
       EdgeLine wide_line;
@@ -143,7 +178,10 @@ int fitSides(const ImageView& image, const Point2 q[4], int grid, int max_column
     // A band held short that fitted suspectly is widened to the border cell less a pixel.
     if ((!ok[i] || suspect(lines[i], typical)) && wide_band[i] > params.band_px) {
       EdgeLine line;
-      const EdgeFitParams wider = sideParams(q, i, wide_band[i], max_columns, iterations);
+      EdgeFitParams wider = sideParams(q, i, wide_band[i], max_columns, iterations);
+      wider.inner_edge_px = params.inner_edge_px;
+      wider.inner_cells = params.inner_cells;
+      wider.inner_cell_count = params.inner_cell_count;
       if (fit(i, wider, &line) && !suspect(line, typical)) {
         lines[i] = line;
         params = wider;
@@ -232,11 +270,17 @@ void refineCorners(const ImageView& image, int grid, MarkerDetection* det,
   double cov[4][3];
   double jac[4][2][2][2];  // corner c: d(corner) / d(line prev, line c)
   bool have[4] = {false, false, false, false};
+  // A coded marker's printed cells: the sides of shallow cells are fitted with the border's inner edge.
+  std::uint8_t cells[kMaxGrid * kMaxGrid];
+  const bool have_cells = det->kind == MarkerKind::kDictionary && grid <= kMaxGrid &&
+                          dictionary(det->dictionary).marker_size + 2 == grid;
+  if (have_cells) markerCells(dictionary(det->dictionary), det->id, cells);
   // The bands and corner gaps are placed from the current corners. When the fit moves a corner by more
   // than kReplaceShiftPx they were placed from a poor estimate (pixels near a corner in the band, the band
   // off the edge): the sides are fitted again from the refined corners.
   for (int pass = 0; pass < 2; ++pass) {
-    if (fitSides(image, q, grid, 32, 6, undistortion, frames, lines, ok) == 0) break;
+    if (fitSides(image, q, grid, have_cells ? cells : nullptr, 32, 6, undistortion, frames, lines, ok) == 0)
+      break;
     for (int c = 0; c < 4; ++c) {
       const int prev = (c + 3) % 4;
       Point2 p;

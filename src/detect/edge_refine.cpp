@@ -65,6 +65,41 @@ struct Model {
   double s = 0.8;
 };
 
+// The border's inner edge of EdgeFitParams: its distance inside the line and the brightness of the cells
+// beyond it along the edge (none when w is 0).
+struct InnerEdge {
+  double w = 0.0;
+  const std::uint8_t* cells = nullptr;
+  int count = 0;
+  double length = 0.0;  // of the edge a -> b, in the band's coordinates
+
+  InnerEdge(const EdgeFitParams& p, double edge_length) : length(edge_length) {
+    if (p.inner_edge_px > 0.0 && p.inner_cells != nullptr && p.inner_cell_count > 0) {
+      w = p.inner_edge_px;
+      cells = p.inner_cells;
+      count = p.inner_cell_count;
+    }
+  }
+  [[nodiscard]] bool active() const { return w > 0.0; }
+  // g at the band point q (relative to the edge's middle), dir the current line's direction: the cells'
+  // brightness blurred along the edge by the spread s, from the cell the point is in and its neighbours.
+  [[nodiscard]] double brightness(Point2 q, Point2 dir, double s) const {
+    const double cell = length / count;
+    const double along = dot(dir, q) + 0.5 * length;
+    const int k = std::clamp(static_cast<int>(std::floor(along / cell)), 0, count - 1);
+    const double here = cells[k] != 0 ? 1.0 : 0.0;
+    const double before = k > 0 && cells[k - 1] != 0 ? 1.0 : 0.0;
+    const double after = k + 1 < count && cells[k + 1] != 0 ? 1.0 : 0.0;
+    double cdf, pdf;
+    double g = here;
+    normal(-(along - k * cell) / s, &cdf, &pdf);
+    g += (before - here) * cdf;
+    normal((along - (k + 1) * cell) / s, &cdf, &pdf);
+    g += (after - here) * cdf;
+    return g;
+  }
+};
+
 // The pixel band of an edge: columns (or rows) along the edge's main axis, a range across it.
 struct Band {
   bool horizontal;  // iterate over x columns
@@ -221,7 +256,8 @@ struct FrameBand {
 
 // Normal equations of the model at the current parameters. Returns the number of pixels.
 template <typename Band>
-int accumulate(const Band& band, const Model& model, Mat5* jtj, Vec5* jtr, double* ssr) {
+int accumulate(const Band& band, const InnerEdge& inner, const Model& model, Mat5* jtj, Vec5* jtr,
+               double* ssr) {
   // Upper triangle of J^T J, row by row, and J^T r, in plain accumulators.
   double h[15] = {};
   double g5[5] = {};
@@ -233,10 +269,26 @@ int accumulate(const Band& band, const Model& model, Mat5* jtj, Vec5* jtr, doubl
     const double z = u * inv_s;
     double cdf, pdf;
     normal(z, &cdf, &pdf);
-    const double r = value - (model.dark + model.contrast * cdf);
-    const double g = model.contrast * pdf * inv_s;  // d(prediction)/du
+    // The step's shape (in units of the contrast), its derivatives by u and by s.
+    double shape = cdf;
+    double d_u = pdf * inv_s;
+    double d_s = -pdf * z * inv_s;
+    if (inner.active()) {
+      const double b = inner.brightness(q, dir, model.s);
+      if (b > 0.0) {
+        // The step back up at u = -w: b Phi(-z2), z2 = (u + w) / s.
+        const double z2 = (u + inner.w) * inv_s;
+        double cdf2, pdf2;
+        normal(-z2, &cdf2, &pdf2);
+        shape += b * cdf2;
+        d_u -= b * pdf2 * inv_s;
+        d_s += b * pdf2 * z2 * inv_s;
+      }
+    }
+    const double r = value - (model.dark + model.contrast * shape);
+    const double g = model.contrast * d_u;  // d(prediction)/du
     // du/dtheta = dir . q (rotating n by +theta moves it towards dir); du/drho = -1.
-    const double j[5] = {g * dot(dir, q), -g, 1.0, cdf, -g * z};
+    const double j[5] = {g * dot(dir, q), -g, 1.0, shape, model.contrast * d_s};
     int k = 0;
     for (int row = 0; row < 5; ++row) {
       for (int col = row; col < 5; ++col) h[k++] += j[row] * j[col];
@@ -260,14 +312,17 @@ int accumulate(const Band& band, const Model& model, Mat5* jtj, Vec5* jtr, doubl
 // The fit of the edge model to the pixels of `band`, its initial line through m with normal n0.
 template <typename Band>
 bool fitLine(const Band& band, Point2 n0, Point2 m, double length, const EdgeFitParams& p, EdgeLine* line) {
-  // Initial levels from the two sides of the initial line.
+  const InnerEdge inner(p, length);
+  // Initial levels from the two sides of the initial line (the dark side short of the inner edge).
   Model model;
   {
+    const double dark_from = inner.active() ? -std::max(0.75, inner.w - 0.5) : -1e9;
+    const double dark_to = inner.active() ? -0.5 : -0.75;
     double dark_sum = 0, bright_sum = 0;
     int dark_n = 0, bright_n = 0;
     band(model, [&](Point2 q, double v, Point2 n, Point2) {
       const double u = dot(n, q);
-      if (u < -0.75) {
+      if (u < dark_to && u >= dark_from) {
         dark_sum += v;
         ++dark_n;
       } else if (u > 0.75) {
@@ -284,7 +339,7 @@ bool fitLine(const Band& band, Point2 n0, Point2 m, double length, const EdgeFit
   Mat5 jtj;
   Vec5 jtr;
   double ssr = 0.0;
-  int count = accumulate(band, model, &jtj, &jtr, &ssr);
+  int count = accumulate(band, inner, model, &jtj, &jtr, &ssr);
   double lambda = 1e-3;
   for (int it = 0; it < p.iterations && count >= 8; ++it) {
     Mat5 damped = jtj;
@@ -302,7 +357,7 @@ bool fitLine(const Band& band, Point2 n0, Point2 m, double length, const EdgeFit
     Mat5 jtj2;
     Vec5 jtr2;
     double ssr2 = 0.0;
-    const int count2 = accumulate(band, trial, &jtj2, &jtr2, &ssr2);
+    const int count2 = accumulate(band, inner, trial, &jtj2, &jtr2, &ssr2);
     // The pixel set follows the line, so compare mean squared residuals.
     if (count2 >= 8 && ssr2 / count2 <= ssr / count * (1.0 + 1e-9)) {
       // Converged when the line moves by less than a thousandth of a pixel.

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstdint>
+
 #include "core/geometry2d.hpp"
 #include "image/image_view.hpp"
 
@@ -30,9 +32,21 @@ struct EdgeFitParams {
   double corner_gap_px = 3;  ///< pixels this close (along the edge) to either end are left out
   int max_columns = 48;      ///< at most this many pixel columns (or rows) along the edge
   int iterations = 8;        ///< Gauss-Newton/Levenberg-Marquardt iteration cap
+  /// The other edge of the dark side, when it is within the band's reach: a marker's black border is one
+  /// cell deep, and the cells beyond it are bright or dark. With inner_edge_px > 0 the model has a second
+  /// step that far inside the fitted line, parallel to it and with its spread, back up to the bright level
+  /// where the cell beyond is bright:
+  ///     I(u, t) = dark + contrast * (Phi(u / s) + g(t) * Phi(-(u + inner_edge_px) / s)),
+  /// g(t) the brightness of inner_cells (1 bright, 0 dark; the k-th cell on the k-th of inner_cell_count
+  /// equal parts of a -> b) at position t along the edge, blurred along it by the spread s. The pixels
+  /// beyond the cells are the caller's to keep out of the band.
+  double inner_edge_px = 0.0;
+  const std::uint8_t* inner_cells = nullptr;
+  int inner_cell_count = 0;
 };
 
-/// Fits a blurred step edge I = dark + contrast * Phi(u / s), u the signed distance to the line, to the
+/// Fits a blurred step edge I = dark + contrast * Phi(u / s), u the signed distance to the line (with the
+/// inner edge of EdgeFitParams when it is given), to the
 /// pixels of a band around the segment a -> b (the bright side to the left of a -> b on screen, i.e. the
 /// outside of a clockwise quad). Least squares over (angle, offset, dark, contrast, s); the covariance is
 /// the residual variance times the inverse normal matrix. Allocation-free. False when the fit fails.

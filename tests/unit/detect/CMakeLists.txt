@@ -10,3 +10,4 @@ if(TARGET test_detect_images)
   # GCC 12 at -O1 warns falsely inside libstdc++'s <regex> (std::function in its automaton's states).
   target_compile_options(test_detect_images PRIVATE -Wno-maybe-uninitialized)
 endif()
+fidpose_add_test(NAME test_detect_steep NATIVE SOURCES test_steep_markers.cpp LIBS fidpose::detect fidpose::scenario)

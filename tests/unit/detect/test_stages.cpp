@@ -197,6 +197,81 @@ TEST_CASE("edge fit: an exactly rendered edge is found to a hundredth of a pixel
   CHECK(std::sqrt(line.cov[1][1]) < 0.01);
 }
 
+TEST_CASE("edge fit: a shallow border's inner edge, modelled with the cells beyond it, leaves no bias",
+          "[detect]") {
+  // The outer edge of a black border 1.8 px deep (a marker's cells foreshortened to that), the cells
+  // beyond it bright or dark along the edge, blurred by 0.6 px: the band (1 px either side, as the corner
+  // refinement holds it) sees the blurred rise of the bright cells beyond the border. A single step is
+  // pulled towards them by several hundredths of a pixel; with the inner edge in the model the line is
+  // where it is drawn to a few thousandths (the model's Gaussian stands in for blur and pixel box).
+  const PinholeRadtan cam = PinholeRadtan::ideal(200, 160, 300.0);
+  sim::Renderer r;
+  sim::RendererLimits limits{200, 160, 4};
+  limits.max_supersample = 4;
+  REQUIRE(r.init(limits).ok());
+  const Eigen::Vector2d a{30.3, 60.0};
+  const Eigen::Vector2d b{170.0, 71.7};
+  const Eigen::Vector2d d = (b - a).normalized();
+  const Eigen::Vector2d inward{-d.y(), d.x()};  // the dark side of a -> b
+  constexpr double kDepth = 1.8;
+  constexpr int kCells = 8;
+  const std::uint8_t cells[kCells] = {0, 1, 1, 0, 1, 0, 1, 0};  // the border's corner cells are dark
+  sim::Scene scene;
+  scene.background.a = 1.0;
+  const auto addQuad = [&](const Eigen::Vector2d(&v)[4]) {
+    sim::PolygonItem poly;
+    poly.image_space = true;
+    poly.first_vertex = static_cast<int>(scene.polygon_vertices.size());
+    poly.vertex_count = 4;
+    poly.reflectance = 0.0;
+    for (const auto& x : v) scene.polygon_vertices.push_back(x);
+    scene.polygons.push_back(poly);
+  };
+  // The border strip, then the dark cells beyond it (one cell deep; the band does not reach past them).
+  addQuad({a, b, b + kDepth * inward, a + kDepth * inward});
+  const double cell = (b - a).norm() / kCells;
+  for (int k = 0; k < kCells; ++k) {
+    if (cells[k] != 0) continue;
+    const Eigen::Vector2d c0 = a + k * cell * d + kDepth * inward;
+    const Eigen::Vector2d c1 = a + (k + 1) * cell * d + kDepth * inward;
+    addQuad({c0, c1, c1 + kDepth * inward, c0 + kDepth * inward});
+  }
+  sim::SensorParams sensor;
+  sensor.blur_sigma_px = 0.6;
+  ImageBuffer img(200, 160);
+  sim::RenderParams supersampled;  // so that the profile does not depend on the edge's sub-pixel phase
+  supersampled.supersample = 4;
+  REQUIRE(r.render(scene, cam, sensor, 1, img.mut(), supersampled).ok());
+  prepareEdgeModel();
+  EdgeFitParams p;
+  p.band_px = 1.0;
+  p.corner_gap_px = 4.0;
+  const Point2 pa{a.x() + 0.2, a.y() - 0.3};
+  const Point2 pb{b.x() - 0.2, b.y() + 0.3};
+  // The largest distance of the drawn edge's points to the fitted line, over the fitted stretch.
+  const auto worstOffset = [&](const EdgeLine& line) {
+    double worst = 0.0;
+    for (double t = 0.1; t <= 0.9; t += 0.1) {
+      const Eigen::Vector2d x = a + t * (b - a);
+      worst = std::max(worst, std::fabs(dot(line.n, Point2{x.x(), x.y()} - line.m)));
+    }
+    return worst;
+  };
+  EdgeLine single;
+  REQUIRE(fitEdge(img.view(), pa, pb, p, &single));
+  EdgeFitParams modelled = p;
+  modelled.inner_edge_px = kDepth;
+  modelled.inner_cells = cells;
+  modelled.inner_cell_count = kCells;
+  EdgeLine two_steps;
+  REQUIRE(fitEdge(img.view(), pa, pb, modelled, &two_steps));
+  CAPTURE(worstOffset(single), worstOffset(two_steps), two_steps.blur_sigma_px);
+  CHECK(worstOffset(single) > 0.03);
+  CHECK(worstOffset(two_steps) < 0.01);
+  CHECK(worstOffset(two_steps) < 0.2 * worstOffset(single));
+  CHECK(two_steps.blur_sigma_px == Approx(std::sqrt(0.6 * 0.6 + 1.0 / 12.0)).margin(0.05));
+}
+
 TEST_CASE("cell grid reading and the Otsu split", "[detect]") {
   ImageBuffer img = filled(100, 100, 200);
   fillRect(&img, 10, 10, 90, 90, 20);   // 8 x 8 cells of 10 px
