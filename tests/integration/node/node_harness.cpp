@@ -114,12 +114,7 @@ int NodeProcess::stop(std::chrono::milliseconds grace, int sig) {
     if (!running()) return status_;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  ::kill(pid_, SIGKILL);
-  int status = 0;
-  ::waitpid(pid_, &status, 0);
-  pid_ = -1;
-  status_ = exitCode(status);
-  return status_;
+  return kill();
 }
 
 int NodeProcess::kill() {
