@@ -85,12 +85,12 @@ EdgeFitParams sideParams(const Point2 q[4], int i, double band, int max_columns,
 // one cell of the marker's grid measured at the side's middle. With `undistortion`, each side is fitted as
 // a straight line of its frame (frames[i], placed at the side's middle) instead of the image. With the
 // marker's printed `cells` (grid x grid, or null), a side whose cells are too shallow for a band clear of
-// the border's inner edge is fitted with that edge in the model (where the cells beyond it are bright, the
-// blurred rise towards them is predicted rather than read as the outer edge). Returns the number of sides
-// fitted.
-int fitSides(const ImageView& image, const Point2 q[4], int grid, const std::uint8_t* cells, int max_columns,
-             int iterations, const UndistortionMap* undistortion, SideFrame frames[4], EdgeLine lines[4],
-             bool ok[4]) {
+// the border's inner edge is fitted with that edge in the model (where the cells beyond it are white, the
+// blurred rise towards them, `white_level` times the outer edge's, is predicted rather than read as the
+// outer edge). Returns the number of sides fitted.
+int fitSides(const ImageView& image, const Point2 q[4], int grid, const std::uint8_t* cells,
+             double white_level, int max_columns, int iterations, const UndistortionMap* undistortion,
+             SideFrame frames[4], EdgeLine lines[4], bool ok[4]) {
   bool framed[4] = {false, false, false, false};
   if (undistortion != nullptr) {
     for (int i = 0; i < 4; ++i)
@@ -131,6 +131,7 @@ int fitSides(const ImageView& image, const Point2 q[4], int grid, const std::uin
         p.inner_edge_px = cell;
         p.inner_cells = inner[i];
         p.inner_cell_count = grid;
+        p.inner_level = white_level;
       }
       return p;
     };
@@ -182,6 +183,7 @@ int fitSides(const ImageView& image, const Point2 q[4], int grid, const std::uin
       wider.inner_edge_px = params.inner_edge_px;
       wider.inner_cells = params.inner_cells;
       wider.inner_cell_count = params.inner_cell_count;
+      wider.inner_level = params.inner_level;
       if (fit(i, wider, &line) && !suspect(line, typical)) {
         lines[i] = line;
         params = wider;
@@ -258,7 +260,7 @@ void setCoarseCornerSigma(MarkerDetection* det, int c) {
 }
 
 void refineCorners(const ImageView& image, int grid, MarkerDetection* det,
-                   const UndistortionMap* undistortion) {
+                   const UndistortionMap* undistortion, double white_level) {
   // The detection's corners are in printed order, which keeps the quad's clockwise cyclic order.
   Point2 q[4];
   for (int i = 0; i < 4; ++i) q[i] = det->corners[i];
@@ -279,7 +281,8 @@ void refineCorners(const ImageView& image, int grid, MarkerDetection* det,
   // than kReplaceShiftPx they were placed from a poor estimate (pixels near a corner in the band, the band
   // off the edge): the sides are fitted again from the refined corners.
   for (int pass = 0; pass < 2; ++pass) {
-    if (fitSides(image, q, grid, have_cells ? cells : nullptr, 32, 6, undistortion, frames, lines, ok) == 0)
+    if (fitSides(image, q, grid, have_cells ? cells : nullptr, white_level, 32, 6, undistortion, frames,
+                 lines, ok) == 0)
       break;
     for (int c = 0; c < 4; ++c) {
       const int prev = (c + 3) % 4;

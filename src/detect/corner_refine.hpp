@@ -20,8 +20,13 @@ inline constexpr double kCoarseCornerSigmaPx = 0.5;
 /// of the undistorted normalised plane (side_frame.hpp) in a band that follows its curve in the image, the
 /// sides are intersected there, and the corners and their covariances are mapped back to pixels through the
 /// camera's projection and its Jacobian. Without it, the sides are straight lines of the image.
+///
+/// A coded marker's sides whose cells are too shallow for the band to keep clear of the border's inner edge
+/// are fitted with that edge in the model (the printed cells beyond it from the dictionary), rising by
+/// `white_level` times the outer edge's contrast where a cell is white (the white cells' level over the
+/// surround's, above the border's: 1 on white paper, more for a marker printed straight onto grey).
 void refineCorners(const ImageView& image, int grid, MarkerDetection* det,
-                   const UndistortionMap* undistortion = nullptr);
+                   const UndistortionMap* undistortion = nullptr, double white_level = 1.0);
 
 /// Sets corner `c` of `det` to the pixel-level uncertainty.
 void setCoarseCornerSigma(MarkerDetection* det, int c);

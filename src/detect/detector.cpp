@@ -51,8 +51,10 @@ class DetectorImpl {
   static bool onContour(void* self, const ContourPoint* points, int count);
   bool reachesCutEdge(const ContourPoint* points, int count) const;
   bool decodeQuad(const Quad& quad, MarkerDetection* out);
+  /// `white_level` (optional) receives the matched marker's white cells over its surround
+  /// (inksConsistent).
   bool decodeCoded(const Point2 corners[4], MarkerDetection* out, int* grid_used,
-                   GridCode* code_used = nullptr);
+                   GridCode* code_used = nullptr, double* white_level = nullptr);
 };
 
 namespace {
@@ -98,10 +100,15 @@ double smallestCellPx(const Point2 q[4], int grid) {
 // the border to the surround (a dark shape partly covered by a grey one, read as a code, fails).
 constexpr double kMinWhiteLevel = 0.5;
 
+// `white_over_surround` receives the white cells' level over the surround's, both above the border's: the
+// height of the border's inner edge in units of its outer edge, for the corner refinement (a marker
+// printed straight onto a grey surface has its white cells brighter than what is outside its border).
 bool inksConsistent(const ImageView& image, const Point2 q[4], int grid, const double* cells,
-                    const GridCode& code) {
+                    const GridCode& code, double* white_over_surround) {
   const double surround = surroundMean(image, q, grid);
   const double border = borderMean(cells, grid);
+  const double ratio = (code.bright - border) / (surround - border);
+  *white_over_surround = std::isfinite(ratio) ? std::clamp(ratio, 0.5, 2.5) : 1.0;
   return surround - border >= 0.5 * code.contrast &&
          code.bright - border >= kMinWhiteLevel * (surround - border);
 }
@@ -246,9 +253,10 @@ bool DetectorImpl::onContour(void* self, const ContourPoint* points, int count) 
 }
 
 bool DetectorImpl::decodeCoded(const Point2 corners[4], MarkerDetection* out, int* grid_used,
-                               GridCode* code_used) {
+                               GridCode* code_used, double* white_level_used) {
   double cells[kMaxGrid * kMaxGrid];
   int read_grid = -1;
+  double white_level = 1.0;
   GridCode code;
   bool have_code = false;
   bool found = false;
@@ -263,7 +271,7 @@ bool DetectorImpl::decodeCoded(const Point2 corners[4], MarkerDetection* out, in
       const int border_cells = 4 * (grid - 1);
       const int max_border_errors = static_cast<int>(params_.max_border_error_frac * border_cells);
       have_code = readGridCode(cells, grid, params_.min_contrast, max_border_errors, &code) &&
-                  inksConsistent(image_, corners, grid, cells, code);
+                  inksConsistent(image_, corners, grid, cells, code, &white_level);
     }
     if (!have_code) continue;
     const std::optional<CodeMatch> m = matchers_[i].match(code.bits);
@@ -286,13 +294,15 @@ bool DetectorImpl::decodeCoded(const Point2 corners[4], MarkerDetection* out, in
     for (int c = 0; c < 4; ++c) out->corners[c] = corners[(c - m->rotation + 4) % 4];
     *grid_used = grid;
     if (code_used) *code_used = code;
+    if (white_level_used) *white_level_used = white_level;
   }
   return found;
 }
 
 bool DetectorImpl::decodeQuad(const Quad& quad, MarkerDetection* out) {
   int grid = 0;
-  bool ok = params_.dictionary_count > 0 && decodeCoded(quad.corners, out, &grid);
+  double white_level = 1.0;
+  bool ok = params_.dictionary_count > 0 && decodeCoded(quad.corners, out, &grid, nullptr, &white_level);
   if (!ok && params_.detect_dots) {
     DotReading dots;
     if (readDotMarker(image_, quad.corners, params_.min_contrast, params_.max_dots, &dots)) {
@@ -308,7 +318,7 @@ bool DetectorImpl::decodeQuad(const Quad& quad, MarkerDetection* out) {
   if (!ok) return false;
   if (params_.refine_corners) {
     const std::int64_t t0 = now();
-    refineCorners(image_, grid, out, undistortion_.active() ? &undistortion_ : nullptr);
+    refineCorners(image_, grid, out, undistortion_.active() ? &undistortion_ : nullptr, white_level);
     timings_.refine_ns += now() - t0;
     // A code that needed corrections when read through the pixel-level corners is read again through
     // the refined ones, which place the cells better; it is kept only when it reads as the same marker

@@ -71,6 +71,7 @@ struct InnerEdge {
   double w = 0.0;
   const std::uint8_t* cells = nullptr;
   int count = 0;
+  double level = 1.0;
   double length = 0.0;  // of the edge a -> b, in the band's coordinates
 
   InnerEdge(const EdgeFitParams& p, double edge_length) : length(edge_length) {
@@ -78,6 +79,7 @@ struct InnerEdge {
       w = p.inner_edge_px;
       cells = p.inner_cells;
       count = p.inner_cell_count;
+      level = p.inner_level;
     }
   }
   [[nodiscard]] bool active() const { return w > 0.0; }
@@ -274,7 +276,7 @@ int accumulate(const Band& band, const InnerEdge& inner, const Model& model, Mat
     double d_u = pdf * inv_s;
     double d_s = -pdf * z * inv_s;
     if (inner.active()) {
-      const double b = inner.brightness(q, dir, model.s);
+      const double b = inner.level * inner.brightness(q, dir, model.s);
       if (b > 0.0) {
         // The step back up at u = -w: b Phi(-z2), z2 = (u + w) / s.
         const double z2 = (u + inner.w) * inv_s;

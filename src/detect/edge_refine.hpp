@@ -43,6 +43,8 @@ struct EdgeFitParams {
   double inner_edge_px = 0.0;
   const std::uint8_t* inner_cells = nullptr;
   int inner_cell_count = 0;
+  /// The bright cells' level over the bright side's, both above the dark (g is scaled by it).
+  double inner_level = 1.0;
 };
 
 /// Fits a blurred step edge I = dark + contrast * Phi(u / s), u the signed distance to the line (with the
