@@ -30,6 +30,17 @@ set(FIDPOSE_TESTDATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/testdata" CACHE 
 
 include(GNUInstallDirs)
 
+# A compiler cache when there is one (Debian's ccache): CI and every clone share one cache outside the
+# tree (ccache's default folder), and CCACHE_BASEDIR makes the paths it hashes relative to the source tree,
+# so that a fresh clone in another folder hits what an earlier one compiled. FIDPOSE_CCACHE=OFF turns it off.
+option(FIDPOSE_CCACHE "Compile through ccache when it is installed" ON)
+find_program(FIDPOSE_CCACHE_PROGRAM ccache)
+if(FIDPOSE_CCACHE AND FIDPOSE_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR}
+    CCACHE_NOHASHDIR=true CCACHE_MAXSIZE=8G ${FIDPOSE_CCACHE_PROGRAM})
+endif()
+
+
 set(FIDPOSE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(FIDPOSE_SANITIZE)
   add_compile_options(-fsanitize=${FIDPOSE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)

@@ -15,6 +15,8 @@ packages=(
   # calls explicitly (with -L /usr/aarch64-linux-gnu), so no binfmt_misc registration is needed.
   g++-aarch64-linux-gnu qemu-user-static
   iproute2 util-linux
+  # A compiler cache shared by every clone (CMakeLists.txt), and the fuzzers' compiler and runtime.
+  ccache clang-15 libfuzzer-15-dev nlohmann-json3-dev
 )
 
 missing=()
