@@ -8,6 +8,8 @@ if(NOT TARGET apriltag::apriltag)
   add_library(apriltag::apriltag ALIAS PkgConfig::APRILTAG)
 endif()
 
+find_package(nlohmann_json 3 REQUIRED)  # Debian's nlohmann-json3-dev: the JSON lexer under tools/common
+
 # fidpose_tool_library(NAME name DIR folder [LIBS ...]): the .cpp files of a folder as one static library.
 function(fidpose_tool_library)
   cmake_parse_arguments(L "" "NAME;DIR" "LIBS" ${ARGN})
@@ -21,7 +23,8 @@ endfunction()
 # Shared host helpers (image I/O, JSON, overlays, the detector wrapper, truth matching); also used by the
 # CLI tests.
 fidpose_tool_library(NAME fidpose_tools_common DIR common
-  LIBS fidpose::core fidpose::platform_clock fidpose::platform_files ${OpenCV_LIBS})
+  LIBS fidpose::core fidpose::platform_clock fidpose::platform_files ${OpenCV_LIBS}
+  nlohmann_json::nlohmann_json)
 fidpose_tool_library(NAME fidpose_tool_detect DIR detect LIBS fidpose_tools_common)
 fidpose_tool_library(NAME fidpose_tool_bench DIR bench
   LIBS fidpose_tools_common fidpose_tool_eval apriltag::apriltag opencv_calib3d)

@@ -1,200 +1,126 @@
 #include "tools/common/json_value.hpp"
 
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "tools/common/tool_error.hpp"
 
 namespace fidpose::tools {
 
-/// Recursive-descent parser over the document text.
+/// Builds a JsonValue from nlohmann's SAX events. nlohmann does the lexing (numbers, escapes, UTF-8 and
+/// surrogate pairs, and refuses a number that overflows a double, e.g. 1e999); this adds what JSON leaves
+/// to the reader: a repeated member name in one object is an error (RFC 8259 says such an object's
+/// meaning is unpredictable), and nesting is bounded.
 class JsonParser {
  public:
-  explicit JsonParser(std::string_view text) : text_(text) {}
+  using Json = nlohmann::json;
 
-  JsonValue document() {
-    JsonValue v = value(0);
-    skipSpace();
-    if (pos_ != text_.size()) fail("end of document");
-    return v;
+  static JsonValue document(std::string_view text) {
+    JsonParser parser;
+    const bool ok = Json::sax_parse(text.begin(), text.end(), &parser, Json::input_format_t::json, true);
+    if (!ok || !parser.error_.empty()) {
+      throw ToolError(parser.error_.empty() ? std::string("invalid JSON") : parser.error_);
+    }
+    return std::move(parser.root_);
+  }
+
+  // The SAX interface (nlohmann::json_sax). Each returns false to stop at the first problem.
+  bool null() { return put(JsonValue{}); }
+  bool boolean(bool b) {
+    JsonValue v;
+    v.type_ = JsonValue::Type::kBool;
+    v.bool_ = b;
+    return put(std::move(v));
+  }
+  bool number_integer(Json::number_integer_t n) { return number(static_cast<double>(n)); }
+  bool number_unsigned(Json::number_unsigned_t n) { return number(static_cast<double>(n)); }
+  bool number_float(Json::number_float_t n, const Json::string_t& /*text*/) { return number(n); }
+  bool string(Json::string_t& s) {
+    JsonValue v;
+    v.type_ = JsonValue::Type::kString;
+    v.string_ = std::move(s);
+    return put(std::move(v));
+  }
+  bool binary(Json::binary_t& /*b*/) { return fail("binary values are not JSON"); }
+  bool start_object(std::size_t /*elements*/) { return open(JsonValue::Type::kObject); }
+  bool key(Json::string_t& name) {
+    JsonValue& object = *open_.back();
+    if (object.object_.count(name) != 0) return fail("member \"" + name + "\" appears twice in one object");
+    key_ = std::move(name);
+    return true;
+  }
+  bool end_object() { return close(); }
+  bool start_array(std::size_t /*elements*/) { return open(JsonValue::Type::kArray); }
+  bool end_array() { return close(); }
+  bool parse_error(std::size_t position, const std::string& /*token*/, const nlohmann::detail::exception& e) {
+    // nlohmann's message carries its own "[json.exception...]" prefix and position; keep ours uniform.
+    std::string what = e.what();
+    const std::size_t colon = what.find("error: ");
+    if (colon != std::string::npos) what = what.substr(colon + 7);
+    error_ = "invalid JSON at byte " + std::to_string(position > 0 ? position - 1 : 0) + ": " + what;
+    return false;
   }
 
  private:
-  static constexpr int kMaxDepth = 200;
+  static constexpr std::size_t kMaxDepth = 200;
 
-  [[noreturn]] void fail(const char* expected) const {
-    throw ToolError("invalid JSON at byte " + std::to_string(pos_) + ": expected " + expected);
-  }
-
-  void skipSpace() {
-    while (pos_ < text_.size() &&
-           (text_[pos_] == ' ' || text_[pos_] == '\n' || text_[pos_] == '\t' || text_[pos_] == '\r')) {
-      ++pos_;
-    }
-  }
-
-  bool consume(char c) {
-    skipSpace();
-    if (pos_ < text_.size() && text_[pos_] == c) {
-      ++pos_;
-      return true;
-    }
+  bool fail(const std::string& what) {
+    if (error_.empty()) error_ = "invalid JSON: " + what;
     return false;
   }
 
-  bool literal(std::string_view word) {
-    if (text_.substr(pos_, word.size()) == word) {
-      pos_ += word.size();
-      return true;
-    }
-    return false;
-  }
-
-  JsonValue value(int depth) {
-    if (depth > kMaxDepth) fail("less nesting");
-    skipSpace();
-    if (pos_ >= text_.size()) fail("a value");
+  bool number(double n) {
+    if (!std::isfinite(n)) return fail("number out of range");
     JsonValue v;
-    const char c = text_[pos_];
-    if (c == '{') {
-      ++pos_;
-      v.type_ = JsonValue::Type::kObject;
-      if (consume('}')) return v;
-      do {
-        skipSpace();
-        if (pos_ >= text_.size() || text_[pos_] != '"') fail("a member name");
-        std::string name = stringBody();
-        if (!consume(':')) fail("':'");
-        v.object_[name] = value(depth + 1);
-      } while (consume(','));
-      if (!consume('}')) fail("',' or '}'");
-    } else if (c == '[') {
-      ++pos_;
-      v.type_ = JsonValue::Type::kArray;
-      if (consume(']')) return v;
-      do {
-        v.array_.push_back(value(depth + 1));
-      } while (consume(','));
-      if (!consume(']')) fail("',' or ']'");
-    } else if (c == '"') {
-      v.type_ = JsonValue::Type::kString;
-      v.string_ = stringBody();
-    } else if (literal("true")) {
-      v.type_ = JsonValue::Type::kBool;
-      v.bool_ = true;
-    } else if (literal("false")) {
-      v.type_ = JsonValue::Type::kBool;
-    } else if (literal("null")) {
-      v.type_ = JsonValue::Type::kNull;
-    } else {
-      v.type_ = JsonValue::Type::kNumber;
-      v.number_ = number();
-    }
-    return v;
+    v.type_ = JsonValue::Type::kNumber;
+    v.number_ = n;
+    return put(std::move(v));
   }
 
-  double number() {
-    const std::size_t start = pos_;
-    auto digits = [&] {
-      const std::size_t from = pos_;
-      while (pos_ < text_.size() && text_[pos_] >= '0' && text_[pos_] <= '9') ++pos_;
-      return pos_ > from;
-    };
-    if (pos_ < text_.size() && text_[pos_] == '-') ++pos_;
-    if (!digits()) fail("a value");
-    if (pos_ < text_.size() && text_[pos_] == '.') {
-      ++pos_;
-      if (!digits()) fail("digits after '.'");
+  /// Places a value at the current position: the document, the next array element or the member named by
+  /// the last key. Returns where it now lives (stable: map nodes do not move, and an array is only appended
+  /// to while it is the innermost open container).
+  JsonValue* place(JsonValue v) {
+    if (open_.empty()) {
+      root_ = std::move(v);
+      return &root_;
     }
-    if (pos_ < text_.size() && (text_[pos_] == 'e' || text_[pos_] == 'E')) {
-      ++pos_;
-      if (pos_ < text_.size() && (text_[pos_] == '+' || text_[pos_] == '-')) ++pos_;
-      if (!digits()) fail("exponent digits");
+    JsonValue& parent = *open_.back();
+    if (parent.type_ == JsonValue::Type::kArray) {
+      parent.array_.push_back(std::move(v));
+      return &parent.array_.back();
     }
-    const std::string token(text_.substr(start, pos_ - start));
-    return std::strtod(token.c_str(), nullptr);
+    return &(parent.object_[key_] = std::move(v));
   }
 
-  static void appendUtf8(std::string& out, unsigned cp) {
-    if (cp < 0x80) {
-      out += static_cast<char>(cp);
-    } else if (cp < 0x800) {
-      out += static_cast<char>(0xC0 | (cp >> 6));
-      out += static_cast<char>(0x80 | (cp & 0x3F));
-    } else if (cp < 0x10000) {
-      out += static_cast<char>(0xE0 | (cp >> 12));
-      out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-      out += static_cast<char>(0x80 | (cp & 0x3F));
-    } else {
-      out += static_cast<char>(0xF0 | (cp >> 18));
-      out += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
-      out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-      out += static_cast<char>(0x80 | (cp & 0x3F));
-    }
+  bool put(JsonValue v) {
+    place(std::move(v));
+    return true;
   }
 
-  unsigned hex4() {
-    if (pos_ + 4 > text_.size()) fail("four hex digits");
-    unsigned cp = 0;
-    for (int i = 0; i < 4; ++i) {
-      const char h = text_[pos_++];
-      cp <<= 4;
-      if (h >= '0' && h <= '9')
-        cp |= static_cast<unsigned>(h - '0');
-      else if (h >= 'a' && h <= 'f')
-        cp |= static_cast<unsigned>(h - 'a' + 10);
-      else if (h >= 'A' && h <= 'F')
-        cp |= static_cast<unsigned>(h - 'A' + 10);
-      else
-        fail("a hex digit");
-    }
-    return cp;
+  bool open(JsonValue::Type type) {
+    if (open_.size() >= kMaxDepth) return fail("nested deeper than " + std::to_string(kMaxDepth));
+    JsonValue v;
+    v.type_ = type;
+    open_.push_back(place(std::move(v)));
+    return true;
   }
 
-  std::string stringBody() {
-    ++pos_;  // opening quote
-    std::string out;
-    while (true) {
-      if (pos_ >= text_.size()) fail("closing '\"'");
-      const char c = text_[pos_++];
-      if (c == '"') return out;
-      if (static_cast<unsigned char>(c) < 0x20) fail("no control character in a string");
-      if (c != '\\') {
-        out += c;
-        continue;
-      }
-      if (pos_ >= text_.size()) fail("an escape");
-      const char e = text_[pos_++];
-      switch (e) {
-        case '"': out += '"'; break;
-        case '\\': out += '\\'; break;
-        case '/': out += '/'; break;
-        case 'b': out += '\b'; break;
-        case 'f': out += '\f'; break;
-        case 'n': out += '\n'; break;
-        case 'r': out += '\r'; break;
-        case 't': out += '\t'; break;
-        case 'u': {
-          unsigned cp = hex4();
-          if (cp >= 0xD800 && cp < 0xDC00 && literal("\\u")) {
-            const unsigned low = hex4();
-            cp = 0x10000 + ((cp - 0xD800) << 10) + (low - 0xDC00);
-          }
-          appendUtf8(out, cp);
-          break;
-        }
-        default: fail("a valid escape");
-      }
-    }
+  bool close() {
+    open_.pop_back();
+    return true;
   }
 
-  std::string_view text_;
-  std::size_t pos_ = 0;
+  JsonValue root_;
+  std::vector<JsonValue*> open_;
+  std::string key_;
+  std::string error_;
 };
 
-JsonValue JsonValue::parse(std::string_view text) { return JsonParser(text).document(); }
+JsonValue JsonValue::parse(std::string_view text) { return JsonParser::document(text); }
 
 namespace {
 [[noreturn]] void wrongType(const char* wanted) {

@@ -8,7 +8,9 @@
 
 namespace fidpose::tools {
 
-/// A parsed JSON value (a small reader for the tools' own inputs and the CLI tests, not a general library).
+/// A parsed JSON value, for the tools' own inputs and the CLI tests (lexed by nlohmann-json). Stricter than
+/// JSON itself: a number that does not fit a double (1e999), a member name repeated in one object, an
+/// unpaired UTF-16 surrogate and nesting past 200 levels are errors.
 class JsonValue {
  public:
   enum class Type { kNull, kBool, kNumber, kString, kArray, kObject };
