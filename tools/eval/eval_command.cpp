@@ -137,7 +137,9 @@ int runLcmLog(const ParsedArgs& parsed, int realisations, int jobs) {
   MarkerMap map;
   loadMarkerMapFile(map_path, &map);
 
-  const std::vector<NodePose> poses = readNodePoses(log_path, channels.pose);
+  std::string log_warning;
+  const std::vector<NodePose> poses = readNodePoses(log_path, channels.pose, &log_warning);
+  if (!log_warning.empty()) std::fprintf(stderr, "fidpose eval: %s\n", log_warning.c_str());
   const PairedPoses paired = pairWithTruth(poses, truth, loop_frames);
   if (paired.skipped > 0) {
     std::fprintf(stderr, "fidpose eval: %d pose(s) of frames past the truth left out\n", paired.skipped);

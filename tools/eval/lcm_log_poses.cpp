@@ -52,7 +52,7 @@ Matrix6d covarianceOf(const fidpose::pose_t& msg) {
   return cov;
 }
 
-std::vector<NodePose> readNodePoses(const std::string& path, const std::string& channel) {
+std::vector<NodePose> readNodePoses(const std::string& path, const std::string& channel, std::string* warning) {
   std::vector<NodePose> out;
   std::map<std::string, int> others;
   readLcmLog(path, "", [&](const LcmLogEvent& e) {
@@ -70,7 +70,7 @@ std::vector<NodePose> readNodePoses(const std::string& path, const std::string& 
                       "': not a valid pose_t: " + (s.detail ? s.detail : "decode failed"));
     }
     out.push_back(p);
-  });
+  }, warning);
   if (out.empty()) {
     std::string names;
     for (const auto& [name, count] : others)

@@ -1,5 +1,6 @@
 #include "tools/eval/lcm_log_reader.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <memory>
@@ -25,22 +26,34 @@ struct FileCloser {
 }  // namespace
 
 std::int64_t readLcmLog(const std::string& path, const std::string& channel,
-                        const std::function<void(const LcmLogEvent&)>& on_event) {
+                        const std::function<void(const LcmLogEvent&)>& on_event, std::string* warning) {
+  warning->clear();
   std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "rb"));
   if (!file) throw ToolError(path + ": cannot open the LCM log");
   std::int64_t offset = 0;
   std::int64_t events = 0;
   LcmLogEvent event;
   std::array<std::uint8_t, kHeaderBytes> header{};
+  std::string where;
+  // The file ended inside the event at `offset`: `what` of it is there, the rest is missing.
+  const auto cutShort = [&](const std::string& what) {
+    *warning = "warning: " + where + ": the last event is cut short (" + what +
+               "): the log ends there, the event is left out";
+    return events;
+  };
   for (;;) {
     const std::size_t got = std::fread(header.data(), 1, header.size(), file.get());
     if (got == 0) break;
-    const std::string where =
+    where =
         path + ": byte " + std::to_string(offset) + " (event " + std::to_string(events + 1) + " of the file)";
-    if (got < 4 || static_cast<std::uint32_t>(bigEndian(header.data(), 4)) != kSyncWord) {
-      throw ToolError(where + ": no LCM log sync word: not an LCM log, or the log is corrupt");
+    const std::uint64_t sync_prefix = bigEndian(header.data(), static_cast<int>(std::min<std::size_t>(got, 4)));
+    const bool sync = got >= 4 ? static_cast<std::uint32_t>(sync_prefix) == kSyncWord
+                               : sync_prefix == (kSyncWord >> (8 * (4 - got)));
+    if (!sync) throw ToolError(where + ": no LCM log sync word: not an LCM log, or the log is corrupt");
+    if (got < header.size()) {
+      if (std::ferror(file.get())) break;
+      return cutShort("header: " + std::to_string(got) + " of " + std::to_string(kHeaderBytes) + " bytes");
     }
-    if (got < header.size()) throw ToolError(where + ": event header cut short: the log is truncated");
     event.event_number = static_cast<std::int64_t>(bigEndian(header.data() + 4, 8));
     event.utime = static_cast<std::int64_t>(bigEndian(header.data() + 12, 8));
     event.offset = offset;
@@ -56,18 +69,24 @@ std::int64_t readLcmLog(const std::string& path, const std::string& channel,
     }
     event.channel.resize(static_cast<std::size_t>(channel_bytes));
     if (std::fread(event.channel.data(), 1, event.channel.size(), file.get()) != event.channel.size()) {
-      throw ToolError(where + ": channel name cut short: the log is truncated");
+      if (std::ferror(file.get())) break;
+      return cutShort("channel name of " + std::to_string(channel_bytes) + " bytes");
     }
     const bool wanted = channel.empty() || event.channel == channel;
+    const std::string message_cut =
+        "message on '" + event.channel + "' of " + std::to_string(data_bytes) + " bytes";
     if (wanted) {
       event.data.resize(static_cast<std::size_t>(data_bytes));
-      if (std::fread(event.data.data(), 1, event.data.size(), file.get()) != event.data.size()) {
-        throw ToolError(where + ": message on '" + event.channel + "' cut short: the log is truncated");
+      const std::size_t read = std::fread(event.data.data(), 1, event.data.size(), file.get());
+      if (read != event.data.size()) {
+        if (std::ferror(file.get())) break;
+        return cutShort(message_cut + ", " + std::to_string(read) + " there");
       }
     } else if (data_bytes > 0) {
-      // Skip, but check the bytes are there: a log truncated inside another channel's message is damaged.
+      // Skip, but check the bytes are there: the file may end inside another channel's message.
       if (std::fseek(file.get(), data_bytes - 1, SEEK_CUR) != 0 || std::fgetc(file.get()) == EOF) {
-        throw ToolError(where + ": message on '" + event.channel + "' cut short: the log is truncated");
+        if (std::ferror(file.get())) break;
+        return cutShort(message_cut);
       }
     }
     ++events;

@@ -183,13 +183,15 @@ TEST_CASE("poses of an LCM log are paired with the truth of their scene frame an
   const SyntheticRun run = writeRun(dir / "run.lcmlog", truth);
 
   int health = 0;
+  std::string warning;
   const std::int64_t events =
       readLcmLog((dir / "run.lcmlog").string(), "FIDPOSE_HEALTH",
-                 [&](const LcmLogEvent& e) { health += e.channel == "FIDPOSE_HEALTH"; });
+                 [&](const LcmLogEvent& e) { health += e.channel == "FIDPOSE_HEALTH"; }, &warning);
+  CHECK(warning.empty());
   CHECK(health == (run.poses + 9) / 10);
   CHECK(events == run.poses + health);
 
-  const std::vector<NodePose> poses = readNodePoses((dir / "run.lcmlog").string(), "FIDPOSE_POSE");
+  const std::vector<NodePose> poses = readNodePoses((dir / "run.lcmlog").string(), "FIDPOSE_POSE", &warning);
   REQUIRE(static_cast<int>(poses.size()) == run.poses);
   CHECK(poses[61].msg.frame_seq == 61);
   CHECK(poses[61].event_number > poses[60].event_number);
@@ -230,31 +232,66 @@ TEST_CASE("poses of an LCM log are paired with the truth of their scene frame an
   CHECK(s.position_mm[2]->rms == Approx(3.0).margin(0.5));
 }
 
-TEST_CASE("a truncated or corrupt LCM log is refused with the place of the damage", "[tools][lcm_log]") {
+TEST_CASE("an LCM log cut inside its last event is read up to it with a warning; corruption is refused",
+          "[tools][lcm_log]") {
   const fs::path dir = tempDir("damage");
   const LoopTruth truth = LoopTruth::fromScene(kScene);
   const fs::path good = dir / "good.lcmlog";
   writeRun(good, truth);
   const auto size = fs::file_size(good);
   const auto noop = [](const LcmLogEvent&) {};
+  std::string warning;
+  const std::int64_t whole = readLcmLog(good.string(), "", noop, &warning);
+  CHECK(warning.empty());
+  REQUIRE(whole > 2);
+  std::int64_t last_offset = 0;
+  std::string last_channel;
+  readLcmLog(good.string(), "", [&](const LcmLogEvent& e) {
+    last_offset = e.offset;
+    last_channel = e.channel;
+  }, &warning);
 
-  SECTION("cut inside the last message") {
+  SECTION("cut inside the last message, at every length of it") {
     const fs::path cut = dir / "cut.lcmlog";
+    // Every length from just past the last event's start to one byte short of the whole file.
+    for (auto length = static_cast<std::uintmax_t>(last_offset) + 1; length < size; length += 3) {
+      fs::remove(cut);
+      fs::copy_file(good, cut);
+      fs::resize_file(cut, length);
+      std::int64_t seen = 0;
+      const std::int64_t events = readLcmLog(cut.string(), "", [&](const LcmLogEvent&) { ++seen; }, &warning);
+      INFO("cut at " << length << " of " << size << " bytes");
+      CHECK(events == whole - 1);
+      CHECK(seen == whole - 1);
+      CHECK_THAT(warning, Catch::Contains("cut.lcmlog") && Catch::Contains("last event is cut short") &&
+                              Catch::Contains("byte " + std::to_string(last_offset)));
+    }
+    fs::remove(cut);
     fs::copy_file(good, cut);
     fs::resize_file(cut, size - 7);
-    try {
-      readLcmLog(cut.string(), "", noop);
-      FAIL("a truncated log was read");
-    } catch (const ToolError& e) {
-      CHECK_THAT(e.what(), Catch::Contains("truncated") && Catch::Contains("cut.lcmlog"));
-    }
-    CHECK_THROWS_WITH(readNodePoses(cut.string(), "FIDPOSE_POSE"), Catch::Contains("truncated"));
+    const std::vector<NodePose> poses = readNodePoses(cut.string(), "FIDPOSE_POSE", &warning);
+    CHECK_THAT(warning, Catch::Contains("cut short"));
+    std::string full_warning;
+    const std::size_t all_poses = readNodePoses(good.string(), "FIDPOSE_POSE", &full_warning).size();
+    CHECK(full_warning.empty());
+    CHECK(poses.size() == all_poses - (last_channel == "FIDPOSE_POSE" ? 1 : 0));
   }
   SECTION("cut inside an event header") {
     const fs::path cut = dir / "cut_header.lcmlog";
     fs::copy_file(good, cut);
     std::ofstream(cut, std::ios::binary | std::ios::app).write("\xED\xA1\xDA\x01\x00\x00", 6);
-    CHECK_THROWS_WITH(readLcmLog(cut.string(), "", noop), Catch::Contains("header cut short"));
+    CHECK(readLcmLog(cut.string(), "", noop, &warning) == whole);
+    CHECK_THAT(warning, Catch::Contains("header: 6 of 28 bytes"));
+    // Two bytes of a sync word are a cut header too; two other bytes are garbage.
+    const fs::path two = dir / "two.lcmlog";
+    fs::copy_file(good, two);
+    std::ofstream(two, std::ios::binary | std::ios::app).write("\xED\xA1", 2);
+    CHECK(readLcmLog(two.string(), "", noop, &warning) == whole);
+    CHECK_THAT(warning, Catch::Contains("cut short"));
+    const fs::path junk = dir / "junk.lcmlog";
+    fs::copy_file(good, junk);
+    std::ofstream(junk, std::ios::binary | std::ios::app).write("ab", 2);
+    CHECK_THROWS_WITH(readLcmLog(junk.string(), "", noop, &warning), Catch::Contains("corrupt"));
   }
   SECTION("garbage in the middle") {
     const fs::path bad = dir / "bad.lcmlog";
@@ -262,7 +299,7 @@ TEST_CASE("a truncated or corrupt LCM log is refused with the place of the damag
     std::int64_t tenth = 0;
     readLcmLog(good.string(), "", [&](const LcmLogEvent& e) {
       if (e.event_number == 10) tenth = e.offset;
-    });
+    }, &warning);
     REQUIRE(tenth > 0);
     {
       // Over the 10th event's header: garbage where its sync word should be.
@@ -271,14 +308,14 @@ TEST_CASE("a truncated or corrupt LCM log is refused with the place of the damag
       const std::string junk(64, 'x');
       f.write(junk.data(), static_cast<std::streamsize>(junk.size()));
     }
-    CHECK_THROWS_WITH(readLcmLog(bad.string(), "", noop),
+    CHECK_THROWS_WITH(readLcmLog(bad.string(), "", noop, &warning),
                       Catch::Contains("corrupt") && Catch::Contains("byte " + std::to_string(tenth)));
   }
   SECTION("not a log at all") {
     const fs::path text = dir / "text.lcmlog";
     std::ofstream(text) << "hello\n";
-    CHECK_THROWS_WITH(readLcmLog(text.string(), "", noop), Catch::Contains("not an LCM log"));
-    CHECK_THROWS_WITH(readLcmLog((dir / "missing").string(), "", noop), Catch::Contains("cannot open"));
+    CHECK_THROWS_WITH(readLcmLog(text.string(), "", noop, &warning), Catch::Contains("not an LCM log"));
+    CHECK_THROWS_WITH(readLcmLog((dir / "missing").string(), "", noop, &warning), Catch::Contains("cannot open"));
   }
   SECTION("a message on the pose channel that is not a pose") {
     const fs::path wrong = dir / "wrong.lcmlog";
@@ -288,7 +325,7 @@ TEST_CASE("a truncated or corrupt LCM log is refused with the place of the damag
       fidpose::health_t h{};
       log.write("FIDPOSE_POSE", encoded(h));
     }
-    CHECK_THROWS_WITH(readNodePoses(wrong.string(), "FIDPOSE_POSE"),
+    CHECK_THROWS_WITH(readNodePoses(wrong.string(), "FIDPOSE_POSE", &warning),
                       Catch::Contains("event 1") && Catch::Contains("not a valid pose_t"));
   }
   SECTION("no pose channel in the log") {
@@ -299,7 +336,7 @@ TEST_CASE("a truncated or corrupt LCM log is refused with the place of the damag
       log.write("FIDPOSE_HEALTH", encoded(h));
     }
     CHECK_THROWS_WITH(
-        readNodePoses(other.string(), "FIDPOSE_POSE"),
+        readNodePoses(other.string(), "FIDPOSE_POSE", &warning),
         Catch::Contains("no event on the pose channel") && Catch::Contains("FIDPOSE_HEALTH (1)"));
   }
 }
