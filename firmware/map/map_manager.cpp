@@ -1,5 +1,6 @@
 #include "firmware/map/map_manager.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <climits>
@@ -8,7 +9,7 @@
 #include <mutex>
 
 #include "fidpose/map_upload_t.hpp"
-#include "firmware/map/map_store.hpp"
+#include "firmware/map/map_store_files.hpp"
 #include "firmware/map/upload_map.hpp"
 #include "map/map_yaml.hpp"
 #include "platform/clock/monotonic_clock.hpp"
@@ -30,6 +31,13 @@ constexpr std::size_t kKeyIdOffset = 24;
 constexpr std::size_t kVersionOffset = 28;
 constexpr std::size_t kHeaderBytes = 36;
 
+/// Appends one line to the warnings (which may already hold a line without its newline).
+void addWarning(std::string* warnings, const std::string& line) {
+  if (!warnings->empty() && warnings->back() != '\n') warnings->push_back('\n');
+  *warnings += line;
+  warnings->push_back('\n');
+}
+
 }  // namespace
 
 class MapManagerImpl {
@@ -41,8 +49,15 @@ class MapManagerImpl {
 
   std::string last_error_;
   std::string warning_;
+  std::atomic<bool> store_fell_back_{false};
+  std::atomic<bool> store_in_doubt_{false};
 
  private:
+  Status loadStore(MarkerMap* active, std::string* error);
+  Status loadInitialMap(MarkerMap* active, std::string* error);
+  bool storedUploadUsable(std::span<const std::uint8_t> bytes, MarkerMap* map);
+  void writeStore(std::span<const std::uint8_t> bytes, UploadVerdict* verdict);
+
   Status fail(Status status, std::string text) {
     last_error_ = std::move(text);
     return status;
@@ -55,7 +70,7 @@ class MapManagerImpl {
   std::mutex handle_mutex_;               ///< one upload at a time (held by handle only)
   map_upload_t message_;                  ///< decode scratch
   MarkerMap candidate_;                   ///< the upload being checked
-  std::string store_text_;                ///< the store file being written
+  MapStore store_;                        ///< two generations on disk, the replay floors
   std::int64_t last_seq_ = 0;             ///< sender_seq of the last accepted upload (or the store's)
   std::atomic<std::int32_t> version_{0};  ///< version of the newest accepted map (in use or pending)
 
@@ -96,38 +111,18 @@ Status MapManagerImpl::init(const MapManagerConfig& config, MarkerMap* active, s
                 "map manager: cannot allocate the maps");
   }
   message_.markers.reserve(config.max_markers);
-  store_text_.reserve(4096);
 
   std::string error;
   const Status key = platform::loadKeyFile(config.key_path, &key_, &error, &warning_);
   if (!key.ok()) return fail(key, "map manager: " + error);
 
-  bool found = false;
-  std::int64_t seq = 0;
-  const Status stored = readMapStore(config.store_path, active, &candidate_, &seq, &found, &error);
+  const Status stored = loadStore(active, &error);
   if (!stored.ok()) return fail(stored, error);
-  if (!found) {
-    seq = 0;
-    if (config.initial_map_path.empty()) {
-      active->clear();
-    } else {
-      std::string text;
-      if (!platform::readTextFile(config.initial_map_path, &text, &error)) {
-        return fail(Status::failure(StatusCode::kIoError, "initial map cannot be read"),
-                    "initial map: " + error);
-      }
-      const MapParseError parsed = parseMarkerMap(text, active, &candidate_);
-      if (!parsed.ok()) {
-        return fail(Status::failure(parsed.code, "initial map does not read"),
-                    "initial map '" + config.initial_map_path + "': " + parsed.message);
-      }
-    }
-  }
   if (active->version() > INT32_MAX) {
     return fail(Status::failure(StatusCode::kInvalidArgument, "map version over INT32_MAX"),
                 "map manager: the map's version is over 2147483647");
   }
-  last_seq_ = seq;
+  last_seq_ = store_.floors().floorOf(config_.key_id);
   version_.store(static_cast<std::int32_t>(active->version()));
   *version = version_.load();
   {
@@ -136,6 +131,78 @@ Status MapManagerImpl::init(const MapManagerConfig& config, MarkerMap* active, s
   }
   initialised_ = true;
   return Status::success();
+}
+
+Status MapManagerImpl::loadStore(MarkerMap* active, std::string* error) {
+  store_.init(config_.store_path, config_.store_syscalls);
+  const StoredUploadCheck check = [](void* user, std::span<const std::uint8_t> bytes) {
+    MapManagerImpl* self = static_cast<MapManagerImpl*>(user);
+    return self->storedUploadUsable(bytes, &self->candidate_);
+  };
+  MapStoreLoad load;
+  Status s = store_.load(check, this, &load, error);
+  if (s.code == StatusCode::kNotFound && config_.store_provision_auto) {
+    // A bench's explicit choice (map.store_provision: auto): an absent store starts empty, floor 0.
+    s = store_.provision(SequenceFloors{}, false, nullptr, error);
+    if (!s.ok()) return s;
+    addWarning(&warning_, "map store '" + config_.store_path + "' provisioned empty (map.store_provision: auto)");
+    s = store_.load(check, this, &load, error);
+  }
+  if (!s.ok()) return s;
+  store_fell_back_.store(load.fell_back);
+  if (load.fell_back) {
+    addWarning(&warning_, "map store: " + load.note + "; started from generation " +
+                              std::to_string(load.in_use.generation));
+  }
+  if (load.in_use.upload.empty()) return loadInitialMap(active, error);
+  const std::span<const std::uint8_t> bytes(reinterpret_cast<const std::uint8_t*>(load.in_use.upload.data()),
+                                            load.in_use.upload.size());
+  if (!storedUploadUsable(bytes, &candidate_) || message_.sender_seq != load.in_use.upload_seq ||
+      message_.key_id != load.in_use.upload_key_id) {
+    *error = "map store '" + config_.store_path + "': generation " + std::to_string(load.in_use.generation) +
+             ": its header disagrees with its upload";
+    return Status::failure(StatusCode::kParseError, "map store header disagrees with its upload");
+  }
+  active->swap(candidate_);
+  return Status::success();
+}
+
+Status MapManagerImpl::loadInitialMap(MarkerMap* active, std::string* error) {
+  if (config_.initial_map_path.empty()) {
+    active->clear();
+    return Status::success();
+  }
+  std::string text;
+  if (!platform::readTextFile(config_.initial_map_path, &text, error)) {
+    *error = "initial map: " + *error;
+    return Status::failure(StatusCode::kIoError, "initial map cannot be read");
+  }
+  const MapParseError parsed = parseMarkerMap(text, active, &candidate_);
+  if (!parsed.ok()) {
+    *error = "initial map '" + config_.initial_map_path + "': " + parsed.message;
+    return Status::failure(parsed.code, "initial map does not read");
+  }
+  return Status::success();
+}
+
+bool MapManagerImpl::storedUploadUsable(std::span<const std::uint8_t> bytes, MarkerMap* map) {
+  // An upload's checks but its sequence and version: the store's floors stand for its sequence, and its
+  // version is the one it had when accepted. Its signature is checked again: the file proves nothing.
+  if (bytes.size() > config_.max_upload_bytes || bytes.size() < kHeaderBytes ||
+      platform::lcmWireInt64(bytes.data()) != map_upload_t::getHash() ||
+      platform::lcmWireInt32(bytes.data() + kKeyIdOffset) != config_.key_id ||
+      !platform::verifyMapUpload(key_, bytes) ||
+      !platform::decodeChecked(bytes, config_.max_upload_bytes, &message_).ok() || message_.version <= 0) {
+    return false;
+  }
+  return markerMapFromUpload(message_, map).accepted();
+}
+
+void MapManagerImpl::writeStore(std::span<const std::uint8_t> bytes, UploadVerdict* verdict) {
+  *verdict = store_.write(bytes, message_.key_id, message_.sender_seq);
+  // A refused write may have raised the floor on the disk already (MapStore::write): it holds here too.
+  last_seq_ = std::max(last_seq_, store_.floors().floorOf(config_.key_id));
+  store_in_doubt_.store(store_.inDoubt());
 }
 
 UploadVerdict MapManagerImpl::verify(std::span<const std::uint8_t> bytes) {
@@ -198,18 +265,7 @@ void MapManagerImpl::handle(std::span<const std::uint8_t> bytes, map_ack_t* ack)
     verdict = verify(bytes);
   }
   if (verdict.accepted()) {
-    store_text_ = encodeMapStore(candidate_, message_.sender_seq);
-    const platform::FileWriteResult written =
-        store_text_.empty()
-            ? platform::FileWriteResult{platform::FileStep::kWrite, EINVAL}
-            : platform::replaceFileAtomically(
-                  config_.store_path,
-                  {reinterpret_cast<const std::uint8_t*>(store_text_.data()), store_text_.size()});
-    if (!written.ok()) {
-      const char* name = strerrorname_np(written.error_number);
-      verdict = UploadVerdict::refuse(map_ack_t::REASON_STORAGE_FAILED, "store: %s the file failed: %s",
-                                      platform::fileStepName(written.failed_step), name ? name : "?");
-    }
+    writeStore(bytes, &verdict);
   }
   if (verdict.accepted()) {
     last_seq_ = message_.sender_seq;
@@ -253,5 +309,9 @@ bool MapManager::takePending(MarkerMap* active, std::int32_t* version) {
 std::string_view MapManager::lastError() const { return impl_->last_error_; }
 
 std::string_view MapManager::warning() const { return impl_->warning_; }
+
+bool MapManager::storeFellBack() const { return impl_->store_fell_back_.load(); }
+
+bool MapManager::storeInDoubt() const { return impl_->store_in_doubt_.load(); }
 
 }  // namespace fidpose::node

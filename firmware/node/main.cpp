@@ -1,10 +1,15 @@
 // fidpose-node: the onboard program. See firmware/README.md for the command line and the config.
 #include <algorithm>
+#include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
 
+#include <time.h>
+
+#include "firmware/map/map_store_files.hpp"
 #include "firmware/node/node_app.hpp"
 #include "firmware/node/node_config.hpp"
 #include "firmware/node/stop_signals.hpp"
@@ -14,9 +19,15 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: fidpose-node --config FILE [--frames N] [--check-config] [--help]\n"
+    "       fidpose-node --config FILE --provision --seq-floor N|now [--force]\n"
     "  --config FILE    the node's YAML config (firmware/README.md; examples in firmware/config/)\n"
     "  --frames N       stop after N processed frames (default: run until SIGTERM or SIGINT)\n"
     "  --check-config   parse and check the config, print the result and exit\n"
+    "  --provision      write an empty map store (map.store) and exit; the node refuses to start without\n"
+    "                   one. --seq-floor: every upload must carry a sender_seq above it (0 for a node that\n"
+    "                   never accepted one; after a store loss, above every sequence ever signed for it,\n"
+    "                   'now' = wall-clock microseconds, above all that fidpose map upload signed before)\n"
+    "  --force          replace an existing store (keeping the highest floors it can still read)\n"
     "  --help           this text\n";
 
 void printLines(const std::string& text) {
@@ -25,12 +36,56 @@ void printLines(const std::string& text) {
   if (text.back() != '\n') std::fputc('\n', stderr);
 }
 
+/// Parses --seq-floor's value: a non-negative integer, or "now" (CLOCK_REALTIME in microseconds, the clock
+/// `fidpose map upload` takes its default sequences from). False when it is neither.
+bool parseSeqFloor(const char* text, std::int64_t* floor) {
+  if (std::strcmp(text, "now") == 0) {
+    timespec now{};
+    if (::clock_gettime(CLOCK_REALTIME, &now) != 0) return false;
+    *floor = static_cast<std::int64_t>(now.tv_sec) * 1000000 + now.tv_nsec / 1000;
+    return true;
+  }
+  char* end = nullptr;
+  errno = 0;
+  const long long value = std::strtoll(text, &end, 10);
+  if (end == text || *end != '\0' || value < 0 || errno == ERANGE) return false;
+  *floor = value;
+  return true;
+}
+
+/// --provision: writes the empty store of `config`. The exit status.
+int provisionStore(const std::string& config_path, const fidpose::node::NodeConfig& config,
+                   std::int64_t seq_floor, bool force) {
+  fidpose::node::MapStore store;
+  store.init(config.map.store_path, nullptr);
+  fidpose::node::SequenceFloors floors;
+  floors.raiseAll(seq_floor);
+  fidpose::node::SequenceFloors written;
+  std::string error;
+  if (!store.provision(floors, force, &written, &error).ok()) {
+    std::fprintf(stderr, "fidpose-node: config '%s': %s\n", config_path.c_str(), error.c_str());
+    return 1;
+  }
+  std::fprintf(stdout, "fidpose-node: map store '%s' provisioned: no upload yet, sequence floor %lld for every key",
+               config.map.store_path.c_str(), static_cast<long long>(written.allKeys()));
+  for (std::size_t i = 0; i < written.size(); ++i) {
+    std::fprintf(stdout, ", %lld for key id %d", static_cast<long long>(written.ownFloor(i)),
+                 static_cast<int>(written.keyId(i)));
+  }
+  std::fputc('\n', stdout);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string config_path;
   unsigned long long max_frames = 0;
   bool check_only = false;
+  bool provision = false;
+  bool force = false;
+  bool have_floor = false;
+  std::int64_t seq_floor = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {
@@ -39,6 +94,18 @@ int main(int argc, char** argv) {
     }
     if (arg == "--check-config") {
       check_only = true;
+    } else if (arg == "--provision") {
+      provision = true;
+    } else if (arg == "--force") {
+      force = true;
+    } else if (arg == "--seq-floor" && i + 1 < argc) {
+      const char* text = argv[++i];
+      if (!parseSeqFloor(text, &seq_floor)) {
+        std::fprintf(stderr, "fidpose-node: --seq-floor: expected a non-negative integer or 'now', not '%s'\n",
+                     text);
+        return 2;
+      }
+      have_floor = true;
     } else if (arg == "--config" && i + 1 < argc) {
       config_path = argv[++i];
     } else if (arg == "--frames" && i + 1 < argc) {
@@ -59,12 +126,19 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  if (provision != have_floor || (force && !provision)) {
+    std::fprintf(stderr, "fidpose-node: --provision needs --seq-floor N|now (and --seq-floor and --force go "
+                         "with --provision)\n%s", kUsage);
+    return 2;
+  }
+
   fidpose::node::NodeConfig config;
   std::string error;
   if (!fidpose::node::loadNodeConfig(config_path, &config, &error)) {
     std::fprintf(stderr, "fidpose-node: config %s\n", error.c_str());
     return 1;
   }
+  if (provision) return provisionStore(config_path, config, seq_floor, force);
   if (check_only) {
     std::fprintf(stdout, "fidpose-node: config '%s' is valid (backend %s)\n", config_path.c_str(),
                  fidpose::node::cameraBackendName(config.camera.backend));

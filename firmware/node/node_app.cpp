@@ -129,13 +129,20 @@ bool NodeApp::openMap(std::string* error) {
   std::int32_t version = 0;
   const Status s = map_manager_->init(config_.map, &loaded, &version);
   if (!s.ok()) {
+    const std::string why = map_manager_->lastError().empty() ? statusText(s)
+                                                              : std::string(map_manager_->lastError());
     if (!scene_map) {
-      *error = "map: " + statusText(s);
+      *error = "map: " + why;
       return false;
     }
-    init_warnings_ += "warning: map: " + statusText(s) + "; the scene's map is used\n";
+    init_warnings_ += "warning: map: " + why + "; the scene's map is used and uploads are refused\n";
     map_version_ = static_cast<std::int32_t>(map_.version());
     return true;
+  }
+  for (std::string_view rest = map_manager_->warning(); !rest.empty();) {
+    const std::size_t end = rest.find('\n');
+    init_warnings_ += "warning: " + std::string(rest.substr(0, end)) + "\n";
+    rest = end == std::string_view::npos ? std::string_view() : rest.substr(end + 1);
   }
   if (scene_map && loaded.empty()) {
     // Nothing stored yet: the scene's map until an upload is accepted.
@@ -304,6 +311,8 @@ void NodeApp::publishHealth(std::int64_t now_ns) {
   h.map_markers = stats_.map_markers.load();
   h.map_uploads_accepted = static_cast<std::int32_t>(stats_.map_uploads_accepted.load());
   h.map_uploads_rejected = static_cast<std::int32_t>(stats_.map_uploads_rejected.load());
+  h.map_store_fallback = map_manager_ != nullptr && map_manager_->storeFellBack();
+  h.map_store_in_doubt = map_manager_ != nullptr && map_manager_->storeInDoubt();
   h.heap_init_bytes = -1;
   h.rss_bytes = residentBytes();
   h.frame_path_allocations = -1;  // counted by the tests (tests/unit/firmware_node), not by this build

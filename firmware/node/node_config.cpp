@@ -112,9 +112,12 @@ void readDetector(ConfigFields f, DetectorSection* d) {
 }
 
 void readMap(ConfigFields f, const std::string& base_dir, MapManagerConfig* m) {
-  f.allowKeys({"initial", "store", "key", "key_id", "max_markers"});
+  f.allowKeys({"initial", "store", "store_provision", "key", "key_id", "max_markers"});
   f.path("initial", base_dir, &m->initial_map_path);
   f.path("store", base_dir, &m->store_path, true);
+  std::string provision = m->store_provision_auto ? "auto" : "off";
+  f.choice("store_provision", {"off", "auto"}, &provision);
+  m->store_provision_auto = provision == "auto";
   f.path("key", base_dir, &m->key_path);
   int key_id = m->key_id;
   f.integer("key_id", 0, 2'147'483'647, &key_id);

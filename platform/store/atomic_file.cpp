@@ -5,8 +5,6 @@
 #include <cstring>
 
 #include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 namespace fidpose::platform {
 
@@ -25,8 +23,6 @@ const char* fileStepName(FileStep step) {
   return "?";
 }
 
-namespace {
-
 std::string directoryOf(const std::string& path) {
   const std::size_t slash = path.find_last_of('/');
   if (slash == std::string::npos) return ".";
@@ -34,28 +30,44 @@ std::string directoryOf(const std::string& path) {
   return path.substr(0, slash);
 }
 
+namespace {
+
 FileWriteResult failure(FileStep step, int error_number) { return {step, error_number}; }
 
+int openRetrying(StoreSyscalls& sys, const char* path, int flags, unsigned mode) {
+  int fd = -EINTR;
+  while (fd == -EINTR) fd = sys.open(path, flags, mode);
+  return fd;
+}
+
 /// Writes all of `bytes` to `fd`, retrying on EINTR and short writes; errno of the failure, 0 on success.
-int writeAll(int fd, std::span<const std::uint8_t> bytes) {
+int writeAll(StoreSyscalls& sys, int fd, std::span<const std::uint8_t> bytes) {
   std::size_t done = 0;
   while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return errno;
-    }
+    const long n = sys.write(fd, bytes.data() + done, bytes.size() - done);
+    if (n == -EINTR) continue;
+    if (n < 0) return static_cast<int>(-n);
     if (n == 0) return EIO;
     done += static_cast<std::size_t>(n);
   }
   return 0;
 }
 
-int fsyncRetrying(int fd) {
-  while (::fsync(fd) != 0) {
-    if (errno != EINTR) return errno;
-  }
-  return 0;
+int fsyncRetrying(StoreSyscalls& sys, int fd) {
+  int rc = -EINTR;
+  while (rc == -EINTR) rc = sys.fsync(fd);
+  return -rc;
+}
+
+/// Opens the directory of `path` and fsyncs it (making a rename or unlink in it durable).
+FileWriteResult syncDirectoryOf(StoreSyscalls& sys, const std::string& path) {
+  const std::string dir = directoryOf(path);
+  const int dir_fd = openRetrying(sys, dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC, 0);
+  if (dir_fd < 0) return failure(FileStep::kOpenDir, -dir_fd);
+  const int error_number = fsyncRetrying(sys, dir_fd);
+  sys.close(dir_fd);
+  if (error_number != 0) return failure(FileStep::kSyncDir, error_number);
+  return {};
 }
 
 }  // namespace
@@ -80,45 +92,73 @@ std::string temporaryPathFor(const std::string& path) { return path + ".tmp"; }
 
 FileWriteResult replaceFileAtomically(const std::string& path, std::span<const std::uint8_t> bytes,
                                       unsigned mode) {
+  return replaceFileAtomically(realStoreSyscalls(), path, bytes, mode);
+}
+
+FileWriteResult replaceFileAtomically(StoreSyscalls& sys, const std::string& path,
+                                      std::span<const std::uint8_t> bytes, unsigned mode) {
   if (path.empty() || path.back() == '/') return failure(FileStep::kPath, EINVAL);
   const std::string temp = temporaryPathFor(path);
-  int fd = -1;
-  do {
-    fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, static_cast<mode_t>(mode));
-  } while (fd < 0 && errno == EINTR);
-  if (fd < 0) return failure(FileStep::kOpenTemp, errno);
+  const int fd = openRetrying(sys, temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, mode);
+  if (fd < 0) return failure(FileStep::kOpenTemp, -fd);
 
   FileStep step = FileStep::kNone;
-  int error_number = writeAll(fd, bytes);
+  int error_number = writeAll(sys, fd, bytes);
   if (error_number != 0) {
     step = FileStep::kWrite;
-  } else if ((error_number = fsyncRetrying(fd)) != 0) {
+  } else if ((error_number = fsyncRetrying(sys, fd)) != 0) {
     step = FileStep::kSyncTemp;
   }
   // close() is not retried on EINTR: on Linux the descriptor is released either way.
-  if (::close(fd) != 0 && step == FileStep::kNone) {
+  const int closed = sys.close(fd);
+  if (closed != 0 && step == FileStep::kNone) {
     step = FileStep::kCloseTemp;
-    error_number = errno;
+    error_number = -closed;
   }
-  if (step == FileStep::kNone && ::rename(temp.c_str(), path.c_str()) != 0) {
-    step = FileStep::kRename;
-    error_number = errno;
+  if (step == FileStep::kNone) {
+    const int renamed = sys.rename(temp.c_str(), path.c_str());
+    if (renamed != 0) {
+      step = FileStep::kRename;
+      error_number = -renamed;
+    }
   }
   if (step != FileStep::kNone) {
-    ::unlink(temp.c_str());
+    sys.unlink(temp.c_str());
     return failure(step, error_number);
   }
+  return syncDirectoryOf(sys, path);
+}
 
-  const std::string dir = directoryOf(path);
-  int dir_fd = -1;
-  do {
-    dir_fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  } while (dir_fd < 0 && errno == EINTR);
-  if (dir_fd < 0) return failure(FileStep::kOpenDir, errno);
-  error_number = fsyncRetrying(dir_fd);
-  ::close(dir_fd);
-  if (error_number != 0) return failure(FileStep::kSyncDir, error_number);
-  return {};
+FileWriteResult removeFileDurably(StoreSyscalls& sys, const std::string& path) {
+  const int removed = sys.unlink(path.c_str());
+  if (removed != 0 && removed != -ENOENT) return failure(FileStep::kRename, -removed);
+  return syncDirectoryOf(sys, path);
+}
+
+FileReadResult readFileBytes(StoreSyscalls& sys, const std::string& path, std::size_t max_bytes,
+                             std::string* bytes) {
+  bytes->clear();
+  const int fd = openRetrying(sys, path.c_str(), O_RDONLY | O_CLOEXEC, 0);
+  if (fd < 0) return {-fd};
+  int error_number = 0;
+  char chunk[65536];
+  for (;;) {
+    const long n = sys.read(fd, chunk, sizeof chunk);
+    if (n == -EINTR) continue;
+    if (n < 0) {
+      error_number = static_cast<int>(-n);
+      break;
+    }
+    if (n == 0) break;
+    if (bytes->size() + static_cast<std::size_t>(n) > max_bytes) {
+      error_number = EFBIG;
+      break;
+    }
+    bytes->append(chunk, static_cast<std::size_t>(n));
+  }
+  sys.close(fd);
+  if (error_number != 0) bytes->clear();
+  return {error_number};
 }
 
 }  // namespace fidpose::platform

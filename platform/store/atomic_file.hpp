@@ -4,6 +4,8 @@
 #include <span>
 #include <string>
 
+#include "platform/store/store_syscalls.hpp"
+
 namespace fidpose::platform {
 
 /// The step of an atomic file replacement.
@@ -48,5 +50,27 @@ std::string temporaryPathFor(const std::string& path);
 /// Retries on EINTR and short writes. Off the frame path: it blocks on the disk.
 FileWriteResult replaceFileAtomically(const std::string& path, std::span<const std::uint8_t> bytes,
                                       unsigned mode = 0600);
+/// As above, every file system call made through `sys` (tests inject faults there).
+FileWriteResult replaceFileAtomically(StoreSyscalls& sys, const std::string& path,
+                                      std::span<const std::uint8_t> bytes, unsigned mode = 0600);
+
+/// Removes the file `path` and fsyncs its directory (kRename names a failed unlink, kOpenDir/kSyncDir the
+/// directory steps). Used to undo a rename whose directory fsync failed.
+FileWriteResult removeFileDurably(StoreSyscalls& sys, const std::string& path);
+
+/// The outcome of readFileBytes: 0, or the errno of the failed call (ENOENT: no such file; EFBIG: longer
+/// than the limit).
+struct FileReadResult {
+  int error_number = 0;
+  [[nodiscard]] bool ok() const { return error_number == 0; }
+};
+
+/// Reads the whole file `path` (at most `max_bytes`) into `bytes` through `sys`, retrying EINTR. On failure
+/// `bytes` is left empty. Off the frame path (allocates, blocks on the disk).
+FileReadResult readFileBytes(StoreSyscalls& sys, const std::string& path, std::size_t max_bytes,
+                             std::string* bytes);
+
+/// The folder part of `path` ("." for a bare name, "/" for a file in the root).
+std::string directoryOf(const std::string& path);
 
 }  // namespace fidpose::platform

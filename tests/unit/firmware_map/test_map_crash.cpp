@@ -1,11 +1,13 @@
 // A node killed with SIGKILL at any moment of an upload restarts with either the old or the new map, never
-// a damaged or mixed one, and with the sequence that came with that map. The child program handles a
+// a damaged or mixed one, and with a replay floor no lower than that map's sequence (at most the next
+// upload's: the store raises the floor before it writes the map). The child program handles a
 // stream of uploads alternating two maps; it is killed at random moments (fixed seed), during its start-up,
 // and, aimed, while the store is being written: the test watches for the temporary file and kills the child
 // the moment it appears. How many of those land inside the write depends on the machine's speed, so the run
 // goes on (up to a bound) until enough of them have.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <random>
 #include <string>
@@ -18,7 +20,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "firmware/map/map_store.hpp"
 #include "firmware/map/upload_map.hpp"
 #include "platform/store/atomic_file.hpp"
 #include "upload_fixture.hpp"
@@ -51,14 +52,21 @@ pid_t spawnChild(const std::string& dir, int* out) {
   return pid;
 }
 
-/// Spins until `path` exists or the timeout passes; true when it exists.
-bool waitForFile(const std::string& path, int timeout_ms) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+bool exists(const std::string& path) {
   struct stat info {};
-  while (std::chrono::steady_clock::now() < end) {
-    if (::stat(path.c_str(), &info) == 0) return true;
+  return ::stat(path.c_str(), &info) == 0;
+}
+
+/// Spins until a temporary file (`a` or `b`) has appeared `count` times (each upload makes two: the floor's
+/// and the map's) or the timeout passes; returns with the last one still there, unless it was too quick.
+void waitForWrites(const std::string& a, const std::string& b, int count, int timeout_ms) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  bool present = false;
+  while (count > 0 && std::chrono::steady_clock::now() < end) {
+    const bool now = exists(a) || exists(b);
+    if (now && !present) --count;
+    present = now;
   }
-  return false;
 }
 
 /// True when the child wrote its "R" within the timeout.
@@ -78,11 +86,16 @@ TEST_CASE("a node killed during uploads restarts with exactly one of the maps se
   std::mt19937 rng(20261212);
   std::uniform_int_distribution<int> late_us(0, 25000);
   std::uniform_int_distribution<int> early_us(0, 4000);
-  const std::string temporary = platform::temporaryPathFor(store);
+  std::uniform_int_distribution<int> write_count(0, 5);
+  // Each upload writes both generation files in turn (the floor, then the map): either temporary file
+  // means a write was under way.
+  const std::string temporary_a = platform::temporaryPathFor(store + ".a");
+  const std::string temporary_b = platform::temporaryPathFor(store + ".b");
   constexpr int kKills = 64;
   constexpr int kMaxKills = 512;
   constexpr int kWantedDuringWrite = 3;
   std::int64_t last_seq = 0;
+  std::int64_t last_floor = 0;
   int kills = 0;
   int kills_during_write = 0;
   int kills_before_ready = 0;
@@ -100,9 +113,10 @@ TEST_CASE("a node killed during uploads restarts with exactly one of the maps se
       if (!ready) ::kill(pid, SIGKILL);
       REQUIRE(ready);
       if (k % 2 == 1) {
-        // Aimed at the write: the temporary file exists from its creation until the rename.
+        // Aimed at the write: a temporary file exists from its creation until the rename.
         std::this_thread::sleep_for(std::chrono::microseconds(late_us(rng) / 8));
-        waitForFile(temporary, 2000);
+        // The first to sixth file write of this life: odd ones raise the floor, even ones write the map.
+        waitForWrites(temporary_a, temporary_b, 1 + write_count(rng), 2000);
       } else {
         std::this_thread::sleep_for(std::chrono::microseconds(late_us(rng)));
       }
@@ -115,25 +129,26 @@ TEST_CASE("a node killed during uploads restarts with exactly one of the maps se
     // Killed, not exited: the child never saw a refusal (it exits with 2 on one).
     REQUIRE(WIFSIGNALED(status));
     CHECK(WTERMSIG(status) == SIGKILL);
-    struct stat info {};
-    if (::stat(temporary.c_str(), &info) == 0) ++kills_during_write;
+    if (exists(temporary_a) || exists(temporary_b)) ++kills_during_write;
 
     test::TestNode node(dir, kMarkers);
     const Status started = node.init();
     INFO(std::string(node.manager.lastError()));
     REQUIRE(started.ok());
-    MarkerMap stored;
-    MarkerMap scratch;
-    REQUIRE(stored.init(kMarkers).ok());
-    REQUIRE(scratch.init(kMarkers).ok());
-    std::int64_t seq = -1;
-    bool found = false;
-    std::string error;
-    REQUIRE(node::readMapStore(store, &stored, &scratch, &seq, &found, &error).ok());
+    const test::StoredState stored = test::loadStoredState(store);
+    REQUIRE(stored.found);
     // The restart above has met any temporary file the kill left; it goes now, so that the next child's
     // kill is counted, and aimed, by a file of its own.
-    ::unlink(temporary.c_str());
-    if (!found) {
+    ::unlink(temporary_a.c_str());
+    ::unlink(temporary_b.c_str());
+    const std::int64_t seq = stored.upload_seq;
+    // The floor covers the map's upload and at most the one in flight, which came right after the newer of
+    // the map and the floor the child started above.
+    CHECK(stored.floor >= seq);
+    CHECK(stored.floor >= last_floor);
+    CHECK(stored.floor <= std::max(seq, last_floor) + 1);
+    last_floor = stored.floor;
+    if (seq == 0) {
       CHECK(last_seq == 0);
       CHECK(node.version == 0);
       CHECK(node.active.empty());
@@ -149,7 +164,7 @@ TEST_CASE("a node killed during uploads restarts with exactly one of the maps se
             test::makeUpload(kMarkers, seq % 2 == 1 ? 0 : 1, seq, static_cast<std::int32_t>(seq)), &expected)
             .accepted());
     CHECK(node.active == expected);
-    CHECK(stored == expected);
+    CHECK(stored.map == expected);
     last_seq = seq;
   }
   INFO("kills " << kills << ", during the write " << kills_during_write << ", before ready "

@@ -60,17 +60,14 @@ TEST_CASE("an accepted upload is acked persisted and taken at a frame boundary",
   CHECK(node.active.size() == 20);
   CHECK_FALSE(node.manager.takePending(&node.active, &node.version));
 
-  MarkerMap stored;
-  MarkerMap scratch;
-  REQUIRE(stored.init(64).ok());
-  REQUIRE(scratch.init(64).ok());
-  std::int64_t seq = 0;
-  bool found = false;
-  std::string error;
-  REQUIRE(node::readMapStore(node.config.store_path, &stored, &scratch, &seq, &found, &error).ok());
-  CHECK(found);
-  CHECK(seq == 100);
-  CHECK(stored == expected);
+  const StoredState stored = loadStoredState(node.config.store_path);
+  REQUIRE(stored.found);
+  CHECK(stored.upload_seq == 100);
+  CHECK(stored.floor == 100);
+  CHECK_FALSE(stored.fell_back);
+  MarkerMap expected_1024;
+  expectedMap(upload, 1024, &expected_1024);
+  CHECK(stored.map == expected_1024);
 }
 
 TEST_CASE("the uploaded map keeps every field of the message", "[firmware_map]") {
@@ -136,7 +133,7 @@ TEST_CASE("a restarted node uses the stored map and refuses the replayed upload"
   CHECK(next.accepted);
 }
 
-TEST_CASE("without a store the node starts with the initial map or with none", "[firmware_map]") {
+TEST_CASE("a provisioned store without an upload starts with the initial map or with none", "[firmware_map]") {
   const std::string dir = makeTempDir("initial");
   SECTION("initial map file") {
     std::ofstream(dir + "/initial.yml") << kInitialMap;
@@ -168,42 +165,45 @@ TEST_CASE("without a store the node starts with the initial map or with none", "
   }
 }
 
-TEST_CASE("a damaged store fails init and is never used", "[firmware_map]") {
-  const std::string dir = makeTempDir("damaged");
-  platform::HmacKey key;
-  makeKey(0x42, &key);
-  {
+TEST_CASE("a store that is not provisioned fails init and nothing is replayed", "[firmware_map]") {
+  const std::string dir = makeTempDir("unprovisioned");
+  std::ofstream(dir + "/initial.yml") << kInitialMap;
+  SECTION("no store files") {
     TestNode node(dir);
-    REQUIRE(node.init().ok());
-    REQUIRE(node.upload(signUpload(makeUpload(5, 0, 10, 2), key)).accepted);
-  }
-  const std::string good = readFile(dir + "/map.store");
-  auto check_refused = [&](const std::string& text, const char* expect) {
-    std::ofstream(dir + "/map.store", std::ios::binary | std::ios::trunc) << text;
-    std::ofstream(dir + "/initial.yml") << kInitialMap;
-    TestNode node(dir);
+    node.config.store_provision_auto = false;
     node.config.initial_map_path = dir + "/initial.yml";
-    const Status s = node.init();
-    CHECK_FALSE(s.ok());
+    CHECK(node.init().code == StatusCode::kNotFound);
     const std::string error(node.manager.lastError());
     INFO(error);
-    CHECK(error.find(expect) != std::string::npos);
-    CHECK(error.find("map.store") != std::string::npos);
-    CHECK(node.active.empty());  // neither the damaged store nor the initial map
-  };
-  SECTION("a flipped byte in the map") {
-    std::string text = good;
-    text[text.size() - 20] ^= 0x01;
-    check_refused(text, "map_sha256 does not match");
+    CHECK(error.find("is not provisioned") != std::string::npos);
+    CHECK(error.find("--provision") != std::string::npos);
+    CHECK(node.active.empty());  // not the initial map either
   }
-  SECTION("cut short") { check_refused(good.substr(0, good.size() - 100), "header says"); }
-  SECTION("empty") { check_refused("", "first line"); }
-  SECTION("another header version") {
-    std::string text = good;
-    const std::size_t at = text.find("version 2");
-    REQUIRE(at != std::string::npos);
-    text[at + 8] = '3';
-    check_refused(text, "disagree");
+  SECTION("the store's directory vanished") {
+    TestNode node(dir);
+    node.config.store_provision_auto = false;
+    node.config.store_path = dir + "/gone/map.store";
+    CHECK(node.init().code == StatusCode::kNotFound);
+    const std::string error(node.manager.lastError());
+    INFO(error);
+    CHECK(error.find("gone' cannot be opened: ENOENT") != std::string::npos);
+  }
+  SECTION("both generation files deleted after uploads: a replay of the old uploads is impossible") {
+    platform::HmacKey key;
+    makeKey(0x42, &key);
+    const std::vector<std::uint8_t> old_upload = signUpload(makeUpload(5, 0, 10, 2), key);
+    {
+      TestNode node(dir);
+      REQUIRE(node.init().ok());
+      REQUIRE(node.upload(old_upload).accepted);
+    }
+    std::remove((dir + "/map.store.a").c_str());
+    std::remove((dir + "/map.store.b").c_str());
+    TestNode restarted(dir);
+    restarted.config.store_provision_auto = false;  // a flying node's config
+    CHECK(restarted.init().code == StatusCode::kNotFound);
+    // Uploads are refused until the node is provisioned (not silently accepted from sequence 0).
+    CHECK(restarted.upload(old_upload).reason == map_ack_t::REASON_BUSY);
   }
 }
 

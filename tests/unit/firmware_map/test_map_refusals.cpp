@@ -29,7 +29,7 @@ struct Refusals {
     REQUIRE(node.upload(signUpload(makeUpload(8, 0, 100, 5), key)).accepted);
     REQUIRE(node.manager.takePending(&node.active, &node.version));
     REQUIRE(node.upload(signUpload(makeUpload(9, 1, 110, 6), key)).accepted);
-    store_before = readFile(node.config.store_path);
+    store_before = storeFiles();
     active_size = node.active.size();
   }
 
@@ -40,10 +40,15 @@ struct Refusals {
     CHECK(static_cast<int>(ack.reason) == static_cast<int>(reason));
     CHECK(ack.active_version == 6);
     CHECK_FALSE(platform::mapAckReasonText(ack).empty());
-    CHECK(readFile(node.config.store_path) == store_before);
+    CHECK(storeFiles() == store_before);
     CHECK(node.version == 5);
     CHECK(node.active.size() == active_size);
     return ack;
+  }
+
+  /// Both generation files of the store, one after the other.
+  std::string storeFiles() const {
+    return readFile(node.config.store_path + ".a") + "|" + readFile(node.config.store_path + ".b");
   }
 
   /// After the refusals: the pending map is still the seq 110 one and a newer upload is accepted.
@@ -196,20 +201,24 @@ TEST_CASE("duplicate marker ids are refused", "[firmware_map]") {
   CHECK(r.node.upload(signUpload(upload, r.key)).accepted);
 }
 
-TEST_CASE("a store that cannot be written refuses the upload and keeps the old map", "[firmware_map]") {
+TEST_CASE("a store whose directory vanished refuses the upload and keeps the old map", "[firmware_map]") {
   const std::string dir = makeTempDir("storage");
   TestNode node(dir, 16);
-  node.config.store_path = dir + "/missing/map.store";
-  REQUIRE(node.init().ok());
+  node.config.store_path = dir + "/state/map.store";
+  REQUIRE(node.init().ok());  // map.store_provision: auto created state/
   platform::HmacKey key;
   makeKey(0x42, &key);
+  REQUIRE(system(("rm -rf " + dir + "/state").c_str()) == 0);
   const map_ack_t ack = node.upload(signUpload(makeUpload(3, 0, 5, 2), key));
   CHECK_FALSE(ack.accepted);
   CHECK(ack.reason == map_ack_t::REASON_STORAGE_FAILED);
-  CHECK(platform::mapAckReasonText(ack).find("ENOENT") != std::string_view::npos);
+  INFO(platform::mapAckReasonText(ack));
+  CHECK(platform::mapAckReasonText(ack).find("creating gen 2 (floor) failed: ENOENT") != std::string_view::npos);
   CHECK(ack.active_version == 0);
   CHECK_FALSE(node.manager.takePending(&node.active, &node.version));
-  // The refused upload consumed no sequence: it is accepted once the store can be written.
-  REQUIRE(system(("mkdir -p " + dir + "/missing").c_str()) == 0);
+  CHECK_FALSE(node.manager.storeInDoubt());
+  // Nothing reached the disk, so the refused upload consumed no sequence: it is accepted once the store
+  // can be written again.
+  REQUIRE(system(("mkdir -p " + dir + "/state").c_str()) == 0);
   CHECK(node.upload(signUpload(makeUpload(3, 0, 5, 2), key)).accepted);
 }

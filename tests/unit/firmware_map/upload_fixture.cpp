@@ -9,6 +9,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "firmware/map/map_store_files.hpp"
+#include "firmware/map/upload_map.hpp"
 #include "platform/crypto/map_upload_signature.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
 #include "platform/lcm/message_rules.hpp"
@@ -88,8 +90,38 @@ std::string readFile(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+StoredState loadStoredState(const std::string& store_path) {
+  StoredState state;
+  if (!state.map.init(1024).ok()) throw std::runtime_error("map init failed");
+  node::MapStore store;
+  store.init(store_path, nullptr);
+  const node::StoredUploadCheck check = [](void*, std::span<const std::uint8_t> bytes) {
+    platform::HmacKey key;
+    makeKey(0x42, &key);
+    return platform::verifyMapUpload(key, bytes);
+  };
+  node::MapStoreLoad load;
+  std::string error;
+  if (!store.load(check, nullptr, &load, &error).ok()) return state;
+  state.found = true;
+  state.generation = load.in_use.generation;
+  state.upload_seq = load.in_use.upload_seq;
+  state.floor = load.floors.floorOf(1);
+  state.fell_back = load.fell_back;
+  if (load.in_use.upload.empty()) return state;
+  const std::span<const std::uint8_t> bytes(reinterpret_cast<const std::uint8_t*>(load.in_use.upload.data()),
+                                            load.in_use.upload.size());
+  map_upload_t upload;
+  if (!platform::decodeChecked(bytes, bytes.size(), &upload).ok() ||
+      !node::markerMapFromUpload(upload, &state.map).accepted()) {
+    throw std::runtime_error("stored upload does not decode");
+  }
+  return state;
+}
+
 TestNode::TestNode(const std::string& dir, std::size_t max_markers) {
   config.store_path = dir + "/map.store";
+  config.store_provision_auto = true;
   config.key_path = writeKeyFile(dir, "key.hex", 0x42);
   config.key_id = 1;
   config.max_markers = max_markers;

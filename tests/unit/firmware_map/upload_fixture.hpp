@@ -37,8 +37,21 @@ std::vector<std::uint8_t> encodeUnsigned(const map_upload_t& upload);
 /// Reads the whole file (empty when missing).
 std::string readFile(const std::string& path);
 
-/// A map manager as a node holds it: store `dir`/map.store, key file `dir`/key.hex (makeKey(0x42)), key id
-/// 1, its active map and version.
+/// What a node with the key makeKey(0x42) finds in the store `store_path` (node::MapStore::load).
+struct StoredState {
+  bool found = false;           ///< a usable store (false: not provisioned or no usable generation)
+  std::uint64_t generation = 0; ///< of the generation in use
+  std::int64_t upload_seq = 0;  ///< its upload's sender_seq (0: no upload)
+  std::int64_t floor = 0;       ///< the replay floor of key id 1
+  bool fell_back = false;
+  MarkerMap map;                ///< the map of its upload (capacity 1024; empty when none)
+};
+
+/// Loads the store as a node would (every generation's signature checked with makeKey(0x42)).
+StoredState loadStoredState(const std::string& store_path);
+
+/// A map manager as a node holds it: store `dir`/map.store (provisioned at init: map.store_provision
+/// auto), key file `dir`/key.hex (makeKey(0x42)), key id 1, its active map and version.
 struct TestNode {
   explicit TestNode(const std::string& dir, std::size_t max_markers = 64);
   /// MapManager::init on the config.
