@@ -14,7 +14,7 @@ namespace fidpose::test {
 
 class FaultyStoreSyscalls final : public platform::StoreSyscalls {
  public:
-  enum class Op { kOpenWrite, kWrite, kRead, kFsyncFile, kFsyncDir, kRename, kUnlink, kMkdir };
+  enum class Op { kOpenWrite, kOpenDir, kWrite, kRead, kFsyncFile, kFsyncDir, kRename, kUnlink, kMkdir };
 
   /// From the `skip`+1-th call of `op` on, `times` calls (-1: all) fail with `error_number`.
   void failOn(Op op, int error_number, int skip = 0, int times = -1) {
@@ -36,6 +36,7 @@ class FaultyStoreSyscalls final : public platform::StoreSyscalls {
   int open(const char* path, int flags, unsigned mode) override {
     const bool writing = (flags & (O_WRONLY | O_RDWR | O_CREAT | O_TRUNC)) != 0;
     if (writing && (read_only_ || fault(Op::kOpenWrite))) return fail(read_only_ ? EROFS : error_);
+    if ((flags & O_DIRECTORY) != 0 && fault(Op::kOpenDir)) return fail(error_);
     const int fd = real().open(path, flags, mode);
     if (fd >= 0 && (flags & O_DIRECTORY) != 0) directories_.insert(fd);
     return fd;
