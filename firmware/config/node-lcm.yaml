@@ -16,6 +16,7 @@ detector:
 map:
   initial: map.yaml         # required
   store: /tmp/fidpose-bench/map.store
+  store_provision: auto     # a bench: an absent store starts empty
   key: ""                   # uploads refused on the bench
   max_markers: 1024
 lcm:

@@ -18,7 +18,7 @@ detector:
   max_markers: 64
 map:
   initial: map.yaml         # required
-  store: /var/lib/fidpose/map.store
+  store: /var/lib/fidpose/map.store   # provision it once: fidpose-node --provision
   key: /etc/fidpose/map.key
   max_markers: 1024
 lcm:

@@ -16,7 +16,8 @@ detector:
   max_candidates: 1024           # quadrilateral candidates per frame (more are dropped, counted)
   max_markers: 64                # decoded markers per frame (more are dropped, counted)
 map:
-  store: /tmp/fidpose-sim/map.store   # where an accepted upload is persisted (atomically)
+  store: /tmp/fidpose-sim/map.store   # the map store: files map.store.a and map.store.b
+  store_provision: auto               # a bench: an absent store starts empty (off: fidpose-node --provision)
   key: ""                             # "" = map uploads refused (warned at start)
   max_markers: 1024                   # map capacity, 1..1024
 lcm:

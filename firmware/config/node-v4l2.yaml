@@ -20,7 +20,8 @@ detector:
   max_markers: 64
 map:
   initial: map.yaml                    # the map used until an upload is accepted; required
-  store: /var/lib/fidpose/map.store    # the accepted upload, persisted atomically
+  store: /var/lib/fidpose/map.store    # the map store (.a/.b); provision it: fidpose-node --provision
+  store_provision: off                 # off: a missing store stops the start (no replay after a loss)
   key: /etc/fidpose/map.key            # HMAC-SHA256 key of map uploads ("" = uploads refused)
   max_markers: 1024
 lcm:

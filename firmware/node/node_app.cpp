@@ -131,13 +131,10 @@ bool NodeApp::openMap(std::string* error) {
   if (!s.ok()) {
     const std::string why = map_manager_->lastError().empty() ? statusText(s)
                                                               : std::string(map_manager_->lastError());
-    if (!scene_map) {
-      *error = "map: " + why;
-      return false;
-    }
-    init_warnings_ += "warning: map: " + why + "; the scene's map is used and uploads are refused\n";
-    map_version_ = static_cast<std::int32_t>(map_.version());
-    return true;
+    // With uploads on, a store that is missing or unusable stops every backend's start (sim too): a node
+    // must not take uploads, or run a map, without its replay floors.
+    *error = "map: " + why;
+    return false;
   }
   for (std::string_view rest = map_manager_->warning(); !rest.empty();) {
     const std::size_t end = rest.find('\n');

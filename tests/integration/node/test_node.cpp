@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <fstream>
@@ -16,7 +17,6 @@
 #include <thread>
 
 #include "fidpose/image_t.hpp"
-#include "firmware/map/map_store.hpp"
 #include "firmware/map/upload_map.hpp"
 #include "metrology/pose_errors.hpp"
 #include "node_harness.hpp"
@@ -37,8 +37,9 @@ using namespace std::chrono_literals;
 constexpr double kRadToDeg = 180.0 / M_PI;
 
 // The sim camera on `scene`, uploads enabled. The scene's nominal map is given as map.initial: with a key
-// and no initial map the node starts from the map manager's empty map instead of the scene's.
-std::string simConfig(const fs::path& dir, const fs::path& scene) {
+// and no initial map the node starts from the map manager's empty map instead of the scene's. The store is
+// provisioned at the first start (a bench) unless `store_provision` is "off".
+std::string simConfig(const fs::path& dir, const fs::path& scene, const std::string& store_provision = "auto") {
   const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
   std::ofstream(dir / "initial.map.yaml") << tools::targetMapText(truth.scene()->targets[0]);
   return "camera:\n"
@@ -49,7 +50,7 @@ std::string simConfig(const fs::path& dir, const fs::path& scene) {
          "detector: {dictionaries: [DICT_6X6_250], dots: false, max_candidates: 1024, max_markers: 64}\n"
          "map: {initial: \"" +
          (dir / "initial.map.yaml").string() + "\", store: \"" + (dir / "map.store").string() +
-         "\", key: \"" + (dir / "map.key").string() +
+         "\", store_provision: " + store_provision + ", key: \"" + (dir / "map.key").string() +
          "\", max_markers: 1024}\n"
          "lcm: {url: \"" +
          std::string(kTestLcmUrl) +
@@ -197,17 +198,32 @@ TEST_CASE("the node killed with SIGKILL during uploads restarts with the map it 
   // the store's temporary file appears (inside the write). After each kill the store holds the map of the
   // last acked upload or of the one in flight, whole; the restarted node reports that map's version in its
   // first health message and refuses that upload again as a replay. The lives go on (up to a bound) until
-  // three kills have landed inside a write.
+  // three kills have landed inside a write. The store is provisioned with fidpose-node --provision, and
+  // before that the node refuses to start.
   const fs::path dir = nodeScratchDir("crash");
   const fs::path scene = writeFastScene(dir);
   writeKeyFile(dir.string(), "map.key", 0x42);
   platform::HmacKey key;
   makeKey(0x42, &key);
-  std::string config = simConfig(dir, scene);
+  std::string config = simConfig(dir, scene, "off");
   const std::string period = "health_period_s: 1.0";
   config.replace(config.find(period), period.size(), "health_period_s: 0.2");
   const std::string store = (dir / "map.store").string();
-  const std::string temporary = platform::temporaryPathFor(store);
+  const std::string temporary_a = platform::temporaryPathFor(store + ".a");
+  const std::string temporary_b = platform::temporaryPathFor(store + ".b");
+  const auto writing = [&] {
+    struct stat info {};
+    return ::stat(temporary_a.c_str(), &info) == 0 || ::stat(temporary_b.c_str(), &info) == 0;
+  };
+  {
+    std::ofstream(dir / "node.yaml") << config;
+    const std::string node_yaml = (dir / "node.yaml").string();
+    CHECK(runProgram({FIDPOSE_NODE_BINARY, "--config", node_yaml, "--frames", "1"}, dir / "refused.log") == 1);
+    INFO(readFile((dir / "refused.log").string()));
+    CHECK(readFile((dir / "refused.log").string()).find("is not provisioned") != std::string::npos);
+    REQUIRE(runProgram({FIDPOSE_NODE_BINARY, "--config", node_yaml, "--provision", "--seq-floor", "0"},
+                       dir / "provision.log") == 0);
+  }
   constexpr int kMarkers = 300;
   const auto versionOf = [](std::int64_t seq) { return static_cast<std::int32_t>(1000 + seq); };
   const auto uploadOf = [&](std::int64_t seq) {
@@ -217,7 +233,9 @@ TEST_CASE("the node killed with SIGKILL during uploads restarts with the map it 
   NodeListener listener;
   std::mt19937 rng(20261213);
   std::uniform_int_distribution<int> delay_ms(0, 400);
-  std::int64_t acked = 0;  // the store's sequence as last verified, then every accepted upload's
+  std::int64_t acked = 0;   // the store's sequence as last verified, then every accepted upload's
+  std::int64_t floor = 0;   // the store's replay floor as last verified
+  std::int64_t in_flight = 0;  // the sequence last sent
   int lives = 0;
   int kills_during_write = 0;
   int uploads_accepted = 0;
@@ -239,7 +257,8 @@ TEST_CASE("the node killed with SIGKILL during uploads restarts with the map it 
     }
     // The kill the last life left inside a write has been met by this start; the file goes now so that
     // this life's kill is aimed, and counted, by a file of its own.
-    ::unlink(temporary.c_str());
+    ::unlink(temporary_a.c_str());
+    ::unlink(temporary_b.c_str());
 
     const bool aimed = life % 2 == 1;
     const int wait_ms = aimed ? delay_ms(rng) / 4 : delay_ms(rng);
@@ -247,15 +266,16 @@ TEST_CASE("the node killed with SIGKILL during uploads restarts with the map it 
     std::thread watcher([&] {
       std::this_thread::sleep_for(std::chrono::milliseconds(wait_ms));
       if (aimed) {
-        struct stat info {};
         const auto end = std::chrono::steady_clock::now() + 10s;
-        while (std::chrono::steady_clock::now() < end && ::stat(temporary.c_str(), &info) != 0) {}
+        while (std::chrono::steady_clock::now() < end && !writing()) {}
       }
       ::kill(node.pid(), SIGKILL);
       killed = true;
     });
     while (!killed) {
-      const std::int64_t seq = acked + 1;
+      // Above the floor, which a kill between the floor's write and the map's leaves one above `acked`.
+      const std::int64_t seq = std::max(acked, floor) + 1;
+      in_flight = seq;
       listener.acks.clear();
       listener.publish(listener.channels().map_upload, uploadOf(seq));
       if (!listener.waitFor([&] { return killed || !listener.acks.empty(); }, 5s) || listener.acks.empty())
@@ -270,30 +290,27 @@ TEST_CASE("the node killed with SIGKILL during uploads restarts with the map it 
     }
     watcher.join();
     CHECK(node.kill() == 128 + SIGKILL);
-    struct stat info {};
-    if (::stat(temporary.c_str(), &info) == 0) ++kills_during_write;
+    if (writing()) ++kills_during_write;
     listener.waitFor([] { return false; }, 100ms);  // what the killed node had sent
 
-    // The store: the last acked map or the one in flight, whole.
-    MarkerMap stored;
-    MarkerMap scratch;
-    REQUIRE(stored.init(1024).ok());
-    REQUIRE(scratch.init(1024).ok());
-    std::int64_t seq = -1;
-    bool found = false;
-    std::string error;
-    REQUIRE(node::readMapStore(store, &stored, &scratch, &seq, &found, &error).ok());
-    if (!found) {
+    // The store: the last acked map or the one in flight, whole, and a floor no lower than either.
+    const StoredState stored = loadStoredState(store);
+    REQUIRE(stored.found);
+    const std::int64_t seq = stored.upload_seq;
+    CHECK(stored.floor >= std::max(seq, floor));
+    CHECK(stored.floor <= std::max(in_flight, floor));
+    floor = stored.floor;
+    if (seq == 0) {
       CHECK(acked == 0);
       continue;
     }
-    CHECK((seq == acked || seq == acked + 1));
+    CHECK((seq == acked || seq == in_flight));
     MarkerMap expected;
     REQUIRE(expected.init(1024).ok());
     REQUIRE(node::markerMapFromUpload(makeUpload(kMarkers, static_cast<int>(seq % 2), seq, versionOf(seq)),
                                       &expected)
                 .accepted());
-    CHECK(stored == expected);
+    CHECK(stored.map == expected);
     acked = seq;
   }
   INFO("lives " << lives << ", kills inside a write " << kills_during_write << ", uploads accepted "
@@ -324,7 +341,8 @@ TEST_CASE("frames published on the image channel are tracked", "[node]") {
       "\"\n"
       "detector: {dictionaries: [DICT_6X6_250], dots: false, max_candidates: 1024, max_markers: 64}\n"
       "map: {initial: \"" +
-      (dir / "mockup.map.yaml").string() + "\", store: \"" + (dir / "map.store").string() + "\", key: \"" +
+      (dir / "mockup.map.yaml").string() + "\", store: \"" + (dir / "map.store").string() +
+      "\", store_provision: auto, key: \"" +
       (dir / "map.key").string() +
       "\", max_markers: 1024}\n"
       "lcm: {url: \"" +

@@ -40,6 +40,7 @@ TEST_CASE("every example config parses", "[firmware_node][config]") {
   CHECK(v4l2.calibration_path == dir + "/camera.yaml");  // relative to the file's folder
   CHECK(v4l2.map.initial_map_path == dir + "/map.yaml");
   CHECK(v4l2.map.store_path == "/var/lib/fidpose/map.store");  // absolute stays
+  CHECK_FALSE(v4l2.map.store_provision_auto);  // a flying node is provisioned with --provision
   CHECK(v4l2.pipeline.rt_priority == 50);
   CHECK(v4l2.pipeline.mlockall);
   CHECK(v4l2.pipeline.thumbnail_period_s == 2.0);
@@ -62,6 +63,7 @@ TEST_CASE("a minimal sim config takes the defaults", "[firmware_node][config]") 
   CHECK(config.detector.params.dictionary_count == 1);
   CHECK(config.lcm.url == "udpm://239.255.76.67:7667?ttl=0");
   CHECK(config.captureBuffers() == 4);
+  CHECK_FALSE(config.map.store_provision_auto);
 }
 
 TEST_CASE("values are read into the config", "[firmware_node][config]") {
@@ -136,6 +138,8 @@ TEST_CASE("bad values are errors naming the key and the range", "[firmware_node]
   CHECK(parseError("camera: {backend: sim}\nmap: {store: \"\"}\n").rfind("map.store: must not be empty", 0) ==
         0);
   CHECK(parseError("camera: {backend: sim}\nmap: {max_markers: 5000}\n").rfind("map.max_markers:", 0) == 0);
+  CHECK(parseError("camera: {backend: sim}\nmap: {store_provision: yes}\n").rfind("map.store_provision:", 0) ==
+        0);
   CHECK(parseError("camera: {backend: sim}\npipeline: [1, 2]\n").rfind("pipeline: must be a mapping", 0) ==
         0);
   CHECK(parseError("camera: {backend: sim}\npipeline: {ring_frames: 3}\n")

@@ -66,7 +66,7 @@ TEST_CASE("a signed upload over LCM is accepted and swapped in", "[firmware_node
   const std::string text =
       "camera:\n  backend: sim\n  sim: {paced: false, prerender_frames: 8}\n"
       "map: {store: " +
-      dir + "/map.store, key: " + key_path +
+      dir + "/map.store, store_provision: auto, key: " + key_path +
       ", max_markers: 64}\n"
       "lcm: {url: \"udpm://239.255.76.67:7667?ttl=0\", prefix: UPTEST}\n";
   NodeConfig config;
