@@ -191,6 +191,76 @@ TEST_CASE("a signed map upload is taken and hostile uploads are refused while th
   CHECK(node.stop() == 0);
 }
 
+TEST_CASE("a lost store refuses uploads while the node tracks, and no restart replays", "[node][store]") {
+  // The store lives in its own folder, which vanishes under the running node (a lost disk): the next upload
+  // is refused with STORAGE_FAILED while poses go on with the map in use (uploads run on the receive thread;
+  // the frame path only takes a map already persisted). A restart is refused until the store is provisioned
+  // again; with a floor at the last sequence, the captured upload is refused as a replay.
+  const fs::path dir = nodeScratchDir("store_lost");
+  const fs::path scene = writeFastScene(dir);
+  writeKey(dir / "map.key");
+  std::string config = simConfig(dir, scene, "off");
+  const std::string store = (dir / "map.store").string();
+  config.replace(config.find(store), store.size(), (dir / "state" / "map.store").string());
+  std::ofstream(dir / "node.yaml") << config;
+  const std::string node_yaml = (dir / "node.yaml").string();
+  REQUIRE(runProgram({FIDPOSE_NODE_BINARY, "--config", node_yaml, "--provision", "--seq-floor", "0"},
+                     dir / "provision.log") == 0);
+  const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
+  const fs::path map = dir / "mockup.map.yaml";
+  std::ofstream(map) << tools::targetMapText(truth.scene()->targets[0]);
+  const auto upload = [&](const char* version, const char* seq) {
+    return runProgram({FIDPOSE_CLI_BINARY, "map", "upload", map.string(), "--key", (dir / "map.key").string(),
+                       "--url", kTestLcmUrl, "--map-version", version, "--seq", seq, "--timeout", "10"},
+                      dir / "upload.log");
+  };
+  NodeListener listener;
+  std::vector<std::uint8_t> accepted_bytes;
+  {
+    NodeProcess node(dir, config);
+    REQUIRE(listener.waitFor([&] { return countOk(listener.poses) >= 3; }, 90s));
+    INFO(node.log());
+    REQUIRE(upload("2", "10") == 0);
+    REQUIRE(listener.waitFor([&] { return !listener.acks.empty() && !listener.uploads.empty(); }, 10s));
+    REQUIRE(listener.acks.back().accepted);
+    accepted_bytes = listener.uploads.back();
+
+    fs::remove_all(dir / "state");
+    listener.acks.clear();
+    CHECK(upload("3", "11") != 0);
+    REQUIRE(listener.waitFor([&] { return !listener.acks.empty(); }, 10s));
+    const fidpose::map_ack_t ack = listener.acks.back();
+    CHECK(ack.reason == fidpose::map_ack_t::REASON_STORAGE_FAILED);
+    CHECK(ack.active_version == 2);
+    const std::string text(reinterpret_cast<const char*>(ack.reason_text));
+    INFO(text);
+    CHECK(text.find("ENOENT") != std::string::npos);
+    listener.poses.clear();
+    REQUIRE(listener.waitFor([&] { return countOk(listener.poses) >= 5; }, 30s));
+    CHECK(listener.poses.back().map_version == 2);
+    listener.health.clear();
+    REQUIRE(listener.waitFor([&] { return !listener.health.empty(); }, 5s));
+    CHECK(listener.health.back().map_store_in_doubt == 0);
+    CHECK(node.stop() == 0);
+  }
+  CHECK(runProgram({FIDPOSE_NODE_BINARY, "--config", node_yaml, "--frames", "1"}, dir / "refused.log") == 1);
+  CHECK(readFile((dir / "refused.log").string()).find("provision it again") != std::string::npos);
+  REQUIRE(runProgram({FIDPOSE_NODE_BINARY, "--config", node_yaml, "--provision", "--seq-floor", "10"},
+                     dir / "provision.log") == 0);
+  listener.poses.clear();
+  NodeProcess node(dir, config);
+  REQUIRE(listener.waitFor([&] { return countOk(listener.poses) >= 1; }, 90s));
+  CHECK(listener.poses.back().map_version != 2);  // an empty store: map.initial again
+  listener.acks.clear();
+  for (int attempt = 0; attempt < 3 && listener.acks.empty(); ++attempt) {
+    listener.publish(listener.channels().map_upload, accepted_bytes);
+    listener.waitFor([&] { return !listener.acks.empty(); }, 5s);
+  }
+  REQUIRE_FALSE(listener.acks.empty());
+  CHECK(listener.acks.back().reason == fidpose::map_ack_t::REASON_STALE_SEQUENCE);
+  CHECK(node.stop() == 0);
+}
+
 TEST_CASE("the node killed with SIGKILL during uploads restarts with the map it last acked or the next",
           "[node][crash]") {
   // Uploads of 300 markers alternating two maps (sender_seq n, version 1000 + n), each sent once the
