@@ -151,8 +151,8 @@ Status MapManagerImpl::loadStore(MarkerMap* active, std::string* error) {
   if (!s.ok()) return s;
   store_fell_back_.store(load.fell_back);
   if (load.fell_back) {
-    addWarning(&warning_, "map store: " + load.note + "; started from generation " +
-                              std::to_string(load.in_use.generation));
+    addWarning(&warning_, "map store: started from generation " + std::to_string(load.in_use.generation) +
+                              "; the other generation is not usable: " + load.note);
   }
   if (load.in_use.upload.empty()) return loadInitialMap(active, error);
   const std::span<const std::uint8_t> bytes(reinterpret_cast<const std::uint8_t*>(load.in_use.upload.data()),
