@@ -125,3 +125,24 @@ TEST_CASE("a file in the current directory is replaced", "[platform_store]") {
   CHECK(r.ok());
   CHECK(readAll(dir + "/relative.store") == "here");
 }
+
+TEST_CASE("a file is read back whole through the seam, within its limit", "[platform_store]") {
+  StoreSyscalls& sys = realStoreSyscalls();
+  const std::string path = testDir() + "/read.store";
+  const std::string big(200000, 'r');  // more than one read() chunk
+  REQUIRE(replaceFileAtomically(sys, path, bytesOf(big)).ok());
+  std::string bytes = "stale";
+  CHECK(readFileBytes(sys, path, big.size(), &bytes).ok());
+  CHECK(bytes == big);
+  CHECK(readFileBytes(sys, path, big.size() - 1, &bytes).error_number == EFBIG);
+  CHECK(bytes.empty());
+  CHECK(readFileBytes(sys, path + ".none", 100, &bytes).error_number == ENOENT);
+  CHECK(readFileBytes(sys, testDir(), 100, &bytes).error_number == EISDIR);
+
+  REQUIRE(removeFileDurably(sys, path).ok());
+  CHECK_FALSE(exists(path));
+  CHECK(removeFileDurably(sys, path).ok());  // already gone
+  CHECK(directoryOf(path) == testDir());
+  CHECK(directoryOf("x.store") == ".");
+  CHECK(directoryOf("/x.store") == "/");
+}
