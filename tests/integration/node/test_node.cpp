@@ -247,6 +247,7 @@ TEST_CASE("a lost store refuses uploads while the node tracks, and no restart re
   CHECK(readFile((dir / "refused.log").string()).find("provision it again") != std::string::npos);
   REQUIRE(runProgram({FIDPOSE_NODE_BINARY, "--config", node_yaml, "--provision", "--seq-floor", "10"},
                      dir / "provision.log") == 0);
+  listener.waitFor([] { return false; }, 300ms);  // what the stopped node sent is still queued: drained
   listener.poses.clear();
   NodeProcess node(dir, config);
   REQUIRE(listener.waitFor([&] { return countOk(listener.poses) >= 1; }, 90s));
