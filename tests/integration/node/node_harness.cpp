@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,6 +15,8 @@
 #include "platform/lcm/fixed_encoder.hpp"
 #include "platform/lcm/member_subscription.hpp"
 #include "platform/lcm/message_rules.hpp"
+#include "tools/eval/lcm_log_truth.hpp"
+#include "tools/sim/scene_output.hpp"
 
 namespace fidpose::test {
 namespace fs = std::filesystem;
@@ -23,6 +26,32 @@ fs::path nodeScratchDir(const std::string& name) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
+}
+
+std::string simConfig(const fs::path& dir, const fs::path& scene, const std::string& store_provision) {
+  const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
+  std::ofstream(dir / "initial.map.yaml") << tools::targetMapText(truth.scene()->targets[0]);
+  return "camera:\n"
+         "  backend: sim\n"
+         "  sim: {scene: \"" +
+         scene.string() +
+         "\", paced: true, loop: true, prerender_frames: 0, buffers: 4}\n"
+         "detector: {dictionaries: [DICT_6X6_250], dots: false, max_candidates: 1024, max_markers: 64}\n"
+         "map: {initial: \"" +
+         (dir / "initial.map.yaml").string() + "\", store: \"" + (dir / "map.store").string() +
+         "\", store_provision: " + store_provision + ", key: \"" + (dir / "map.key").string() +
+         "\", max_markers: 1024}\n"
+         "lcm: {url: \"" +
+         std::string(kTestLcmUrl) +
+         "\", prefix: \"\"}\n"
+         "tracking: {window_frames: 8}\n"
+         "pipeline: {ring_frames: 2, health_period_s: 1.0}\n";
+}
+
+void writeKey(const fs::path& path) {
+  std::ofstream(path) << "# fidpose map upload key of the node integration tests\n"
+                         "00112233445566778899aabbccddeeff00112233445566778899aabbccddeeff\n";
+  ::chmod(path.c_str(), 0600);
 }
 
 fs::path writeFastScene(const fs::path& dir) {

@@ -36,6 +36,16 @@ std::filesystem::path nodeScratchDir(const std::string& name);
 /// quickly, written into `dir`; returns its path.
 std::filesystem::path writeFastScene(const std::filesystem::path& dir);
 
+/// A node config on the sim camera with `scene`, uploads enabled (key dir/map.key, writeKey), the scene's
+/// nominal map written to dir/initial.map.yaml as map.initial (with a key and no initial map the node would
+/// start from the map manager's empty map instead of the scene's), the store dir/map.store provisioned at
+/// the first start (a bench) unless `store_provision` is "off".
+std::string simConfig(const std::filesystem::path& dir, const std::filesystem::path& scene,
+                      const std::string& store_provision = "auto");
+
+/// Writes the tests' upload key (a fixed 32-byte key, mode 0600) to `path`.
+void writeKey(const std::filesystem::path& path);
+
 /// One running fidpose-node.
 class NodeProcess {
  public:
