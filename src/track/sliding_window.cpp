@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/time_arith.hpp"
 #include "geometry/so3.hpp"
 
 namespace fidpose {
@@ -92,8 +93,7 @@ void SlidingWindow::storeBlocks(int i, const ObservationBlock* blocks, int count
 }
 
 double SlidingWindow::dtAfter(int i) const {
-  return 1e-6 *
-         static_cast<double>(t_us_[static_cast<std::size_t>(i + 1)] - t_us_[static_cast<std::size_t>(i)]);
+  return secondsBetweenUs(t_us_[static_cast<std::size_t>(i + 1)], t_us_[static_cast<std::size_t>(i)]);
 }
 
 const TrackState& SlidingWindow::newest() const {
@@ -127,7 +127,7 @@ Status SlidingWindow::push(std::int64_t t_us, const TrackState& initial, const O
     // at the current estimates; the Schur complement of the oldest state is the prior of the next one.
     const TrackState& oldest = states_[0];
     const TrackState& next = k >= 2 ? states_[1] : initial;
-    const double dt = 1e-6 * static_cast<double>((k >= 2 ? t_us_[1] : t_us) - t_us_[0]);
+    const double dt = secondsBetweenUs(k >= 2 ? t_us_[1] : t_us, t_us_[0]);
     Mat12 D0 = Mat12::Zero(), D1 = Mat12::Zero(), B0, Jp, Ja, Jb;
     Vec12 g0 = Vec12::Zero(), g1;
     const Vec12 ep = priorResidual(oldest, prior_mean_, &Jp);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/time_arith.hpp"
 #include "geometry/pose_error.hpp"
 #include "geometry/so3.hpp"
 #include "track/tracker_impl.hpp"
@@ -84,13 +85,17 @@ void TrackerImpl::lose() {
 
 bool TrackerImpl::predict(std::int64_t t_us, TrackState* x, Mat12* P) const {
   if (window_.size() == 0 || t_us < window_.newestTime()) return false;
-  const double dt = 1e-6 * static_cast<double>(t_us - window_.newestTime());
+  const double dt = secondsBetweenUs(t_us, window_.newestTime());
   const TrackState& newest = window_.newest();
   *x = predictState(newest, dt);
   const Mat12 F = predictionJacobian(newest, dt);
   *P = F * window_.newestCovariance() * F.transpose();
   if (dt > 0.0) *P += processCovariance(dt, config_.accel_psd, config_.angular_accel_psd);
   return true;
+}
+
+bool TrackerImpl::beyondCoast(std::int64_t t_us) const {
+  return window_.size() > 0 && secondsBetweenUs(t_us, window_.newestTime()) > config_.max_coast_s;
 }
 
 int TrackerImpl::gatherBlocks(const MarkerDetection* detections, int count, const Pose& T_ref) {
@@ -145,7 +150,7 @@ void TrackerImpl::restart(std::int64_t t_us, const TargetPose& single, int block
   if (config_.window_frames == 1 && tracking) {
     // Frame by frame: the velocity is the difference of the last two poses, for the prediction only (the
     // pose rests on this frame alone, as its prior has no pose rows).
-    const double dt = 1e-6 * static_cast<double>(t_us - window_.newestTime());
+    const double dt = secondsBetweenUs(t_us, window_.newestTime());
     const TrackState& previous = window_.newest();
     initial.v_C = (initial.T_C_T.translation() - previous.T_C_T.translation()) / dt;
     initial.w_C = logSO3(initial.T_C_T.linear() * previous.T_C_T.linear().transpose()) / dt;
@@ -167,14 +172,14 @@ Status TrackerImpl::update(std::int64_t t_us, const MarkerDetection* detections,
   if (out == nullptr || count < 0 || (count > 0 && detections == nullptr))
     return Status::failure(StatusCode::kInvalidArgument, "tracker: no output or a negative detection count");
   if (window_.size() > 0 && t_us <= window_.newestTime())
-    return Status::failure(StatusCode::kInvalidArgument, "tracker: frame times must increase");
+    return Status::failure(StatusCode::kRefused, "tracker: frame times must increase");
   *out = TrackOutput{};
   out->t_us = t_us;
   out->searched_full_frame = full_frame;
   TargetPose single;
   const bool single_ok = estimator_.estimate(*camera_, *map_, detections, count, &single).ok();
   const int blocks = single_ok ? gatherBlocks(detections, count, single.refined.T_C_T) : 0;
-  const bool tracking = status_ != TrackStatus::kLost && window_.size() > 0;
+  const bool tracking = status_ != TrackStatus::kLost && window_.size() > 0 && !beyondCoast(t_us);
 
   if (!tracking) {
     if (blocks == 0) {
@@ -198,7 +203,7 @@ Status TrackerImpl::update(std::int64_t t_us, const MarkerDetection* detections,
       }
     } else {
       ++coast_frames_;
-      const double coasted_s = 1e-6 * static_cast<double>(t_us - last_marker_t_us_);
+      const double coasted_s = secondsBetweenUs(t_us, last_marker_t_us_);
       if (coast_frames_ > config_.max_coast_frames || coasted_s > config_.max_coast_s ||
           !window_.push(t_us, predicted, nullptr, 0).ok()) {
         lose();

@@ -33,7 +33,10 @@ struct TrackerConfig {
   double accel_psd = 1e-3;
   double angular_accel_psd = 1e-3;
   int max_coast_frames = 5;  ///< up to this many frames in a row without markers coast; the next is LOST
-  double max_coast_s = 0.5;  ///< a frame more than this long after the last one with markers is LOST
+  /// A frame more than this long after the last one with markers is LOST; a frame with markers more than
+  /// this long after the newest one starts the window again from its own estimate (the motion model says
+  /// nothing over such a gap).
+  double max_coast_s = 0.5;
   /// Search only the predicted region of interest while tracking (false: every frame is searched whole).
   bool roi_search = true;
   double roi_margin_px = 24.0;  ///< added around the predicted markers' box (plus 3 sigma of the prediction)
@@ -87,9 +90,10 @@ class Tracker {
   bool predictRoi(std::int64_t t_us, PixelRect* roi) const;
   /// Takes a frame's detections and produces the frame's pose. Never allocates. The frame's own estimate
   /// (TargetPoseEstimator) acquires, gates the markers (those its consensus rejects stay out) and checks the
-  /// prediction (a disagreement beyond the 99.9 % quantile restarts the window from the frame). Fails
-  /// (kInvalidArgument, state kept) only for bad arguments: no output, a negative count, a time not after
-  /// the last tracked frame's; what became of the track is out->status.
+  /// prediction (a disagreement beyond the 99.9 % quantile restarts the window from the frame). Fails,
+  /// state kept, with kInvalidArgument for bad arguments (no output, a negative count) and with kRefused for
+  /// a time not after the newest frame in the window (a caller that wants the frame anyway reset()s and
+  /// updates again); what became of the track is out->status. Any int64 time is safe (no overflow).
   Status update(std::int64_t t_us, const MarkerDetection* detections, int count, bool full_frame,
                 TrackOutput* out);
   /// Replaces the map (at a frame boundary); the window is emptied and the state becomes LOST.

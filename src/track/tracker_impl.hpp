@@ -24,6 +24,9 @@ class TrackerImpl {
   // The constant-velocity prediction of the newest state at t_us and its 12x12 covariance; false when
   // there is no state or t_us is before it.
   bool predict(std::int64_t t_us, TrackState* x, Mat12* P) const;
+  // True when t_us is more than max_coast_s after the newest frame: the motion model says nothing over
+  // such a gap (and its prediction can be far off), so the window starts again from the frame.
+  bool beyondCoast(std::int64_t t_us) const;
   // This frame's map markers as whitened blocks in frame_blocks_, each kept only when its corners fit
   // `T_ref` (the frame's own estimate); dot markers take the vertex order that fits best. Returns the count.
   int gatherBlocks(const MarkerDetection* detections, int count, const Pose& T_ref);

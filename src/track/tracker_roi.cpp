@@ -14,7 +14,9 @@ constexpr double kMaxRoiFraction = 0.5;
 }  // namespace
 
 bool TrackerImpl::predictRoi(std::int64_t t_us, PixelRect* roi) const {
-  if (!initialised_ || roi == nullptr || !config_.roi_search || status_ == TrackStatus::kLost) return false;
+  if (!initialised_ || roi == nullptr || !config_.roi_search || status_ == TrackStatus::kLost ||
+      beyondCoast(t_us))
+    return false;
   TrackState x;
   Mat12 P;
   if (!predict(t_us, &x, &P)) return false;

@@ -184,7 +184,7 @@ TEST_CASE("bad configurations and inputs are refused with the state kept", "[tra
                 .ok());
   }
   const Status back_in_time = tracker.update(truth[2].t_us, nullptr, 0, true, &out);
-  CHECK(back_in_time.code == StatusCode::kInvalidArgument);
+  CHECK(back_in_time.code == StatusCode::kRefused);
   CHECK(tracker.update(truth[6].t_us, nullptr, -1, true, &out).code == StatusCode::kInvalidArgument);
   CHECK(tracker.update(truth[6].t_us, nullptr, 0, true, nullptr).code == StatusCode::kInvalidArgument);
   CHECK(tracker.status() == TrackStatus::kOk);
@@ -195,4 +195,41 @@ TEST_CASE("bad configurations and inputs are refused with the state kept", "[tra
   REQUIRE(tracker.update(truth[6].t_us, dets.data(), static_cast<int>(dets.size()), true, &out).ok());
   CHECK(out.status == TrackStatus::kOk);
   CHECK(out.markers_used == 10);
+}
+
+TEST_CASE("extreme and out-of-order frame times are refused or taken without overflow", "[track]") {
+  Rig rig;
+  const std::vector<TruthFrame> truth = gentleTurn(12, kDt);
+  for (int k = 0; k < 4; ++k) CHECK(rig.frame(truth[static_cast<std::size_t>(k)], true).status == TrackStatus::kOk);
+  TrackOutput out;
+  std::vector<MarkerDetection> dets = observe(rig.map, truth[4].T_C_T, kSigmaPx, &rig.rng);
+  const int n = static_cast<int>(dets.size());
+  SECTION("an equal or earlier time is refused; after reset() the same frame gives OK at once") {
+    CHECK(rig.tracker.update(truth[3].t_us, dets.data(), n, true, &out).code == StatusCode::kRefused);
+    CHECK(rig.tracker.update(truth[0].t_us, dets.data(), n, true, &out).code == StatusCode::kRefused);
+    CHECK(rig.tracker.status() == TrackStatus::kOk);
+    rig.tracker.reset();
+    REQUIRE(rig.tracker.update(truth[0].t_us, dets.data(), n, true, &out).ok());
+    CHECK(out.status == TrackStatus::kOk);
+  }
+  SECTION("INT64_MIN then INT64_MAX: no overflow (UBSan), the pose stays finite") {
+    rig.tracker.reset();
+    REQUIRE(rig.tracker.update(INT64_MIN, dets.data(), n, true, &out).ok());
+    CHECK(out.status == TrackStatus::kOk);
+    PixelRect roi;
+    rig.tracker.predictRoi(INT64_MAX, &roi);
+    REQUIRE(rig.tracker.update(INT64_MAX, dets.data(), n, true, &out).ok());
+    CHECK(out.status == TrackStatus::kOk);
+    CHECK(out.T_C_T.matrix().allFinite());
+    CHECK(positionError(truth[4], out) < 0.05);
+    // Nothing is after INT64_MAX: refused until reset.
+    CHECK(rig.tracker.update(INT64_MAX, dets.data(), n, true, &out).code == StatusCode::kRefused);
+  }
+  SECTION("a jump of an hour forward is taken (LOST or restarted), never a non-finite pose") {
+    const std::int64_t later = truth[3].t_us + 3'600'000'000;
+    REQUIRE(rig.tracker.update(later, dets.data(), n, true, &out).ok());
+    CHECK(out.status == TrackStatus::kOk);
+    CHECK(out.T_C_T.matrix().allFinite());
+    CHECK(positionError(truth[4], out) < 0.05);
+  }
 }
