@@ -45,6 +45,8 @@ struct CaptureStats {
   std::uint64_t errors = 0;       ///< failed dequeues, corrupt or short frames (skipped)
   std::uint64_t reopens = 0;      ///< successful reopens after the device went away
   std::uint64_t source_lost = 0;  ///< frames the source itself reports lost (sequence gaps, ...)
+  std::uint64_t refused = 0;      ///< received messages refused by the source's checks (lcm; also in errors)
+  std::uint64_t bad_buffers = 0;  ///< dequeued buffers the source did not own (v4l2; also in errors)
 };
 
 /// A camera or a stand-in for one. Sizes and allocates everything when opened (the constructor or an

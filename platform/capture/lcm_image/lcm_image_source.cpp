@@ -14,6 +14,8 @@ namespace {
 constexpr int kMinBuffers = 2;
 constexpr int kMaxBuffers = 32;
 constexpr int kMaxSide = 1 << 14;
+// Messages LCM may queue for the handler beyond the buffers (see open()).
+constexpr int kJunkAllowance = 32;
 
 void dispatch(const lcm_recv_buf_t* rbuf, const char* /*channel*/, void* user) {
   static_cast<LcmImageSource*>(user)->onMessage(static_cast<const std::uint8_t*>(rbuf->data),
@@ -57,7 +59,9 @@ Status LcmImageSource::open(const LcmImageSourceConfig& config) {
   if (subscription_ == nullptr)
     return Status::failure(StatusCode::kUnavailable, "lcm image source: cannot subscribe to the channel");
   // LCM queues at most this many messages for the handler between acquire() calls; more are dropped by LCM.
-  lcm_subscription_set_queue_capacity(subscription_, config.buffers);
+  // Room beyond the buffers for junk: a burst of refused messages ahead of a valid frame must not push the
+  // frame out of LCM's queue (it then costs the handler a few microseconds each, in acquire()).
+  lcm_subscription_set_queue_capacity(subscription_, config.buffers + kJunkAllowance);
   return Status::success();
 }
 
@@ -66,7 +70,6 @@ void LcmImageSource::clearQueues() {
   ready_head_ = 0;
   ready_count_ = 0;
   handed_out_ = 0;
-  refused_pending_ = 0;
 }
 
 Status LcmImageSource::start() {
@@ -95,7 +98,7 @@ void LcmImageSource::onMessage(const std::uint8_t* data, std::size_t size) {
                                   config_.max_height, &wire);
   if (!s.ok()) {
     ++stats_.errors;
-    ++refused_pending_;
+    ++stats_.refused;
     last_refusal_ = s.detail;
     return;
   }
@@ -117,8 +120,9 @@ void LcmImageSource::onMessage(const std::uint8_t* data, std::size_t size) {
     ++stats_.source_lost;
     return;
   }
-  if (have_seq_ && wire.frame_seq > last_seq_ + 1)
-    stats_.source_lost += static_cast<std::uint64_t>(wire.frame_seq - last_seq_ - 1);
+  // Gaps counted in unsigned arithmetic: any int64 sequence from the wire is safe.
+  const std::uint64_t step = static_cast<std::uint64_t>(wire.frame_seq) - static_cast<std::uint64_t>(last_seq_);
+  if (have_seq_ && wire.frame_seq > last_seq_ && step > 1) stats_.source_lost += step - 1;
   have_seq_ = true;
   last_seq_ = wire.frame_seq;
 
@@ -143,7 +147,6 @@ Status LcmImageSource::acquire(int timeout_ms, CapturedFrame* frame) {
   if (handed_out_ >= config_.buffers - 1)
     return Status::failure(StatusCode::kCapacityExceeded, "lcm image source: every free buffer is held");
   const std::int64_t deadline_ns = monotonicNs() + std::int64_t{std::max(timeout_ms, 0)} * 1000000;
-  refused_pending_ = 0;
   while (ready_count_ == 0) {
     int wait_ms = 0;
     if (timeout_ms < 0) {
@@ -157,8 +160,9 @@ Status LcmImageSource::acquire(int timeout_ms, CapturedFrame* frame) {
       ++stats_.errors;
       return Status::failure(StatusCode::kIoError, "lcm image source: lcm_handle_timeout failed");
     }
+    // A refused message (counted in onMessage) costs nothing more: keep waiting for a valid frame
+    // until the deadline, so a flood of junk cannot make the caller back off a frame period per message.
     if (ready_count_ > 0) break;
-    if (refused_pending_ > 0) return Status::failure(StatusCode::kIoError, last_refusal_);
     if (r == 0 && timeout_ms >= 0 && monotonicNs() >= deadline_ns) {
       ++stats_.timeouts;
       return Status::failure(StatusCode::kTimeout, "lcm image source: no image within the timeout");

@@ -8,11 +8,14 @@
 // - acquire() runs lcm_handle_timeout on the calling (capture) thread until a frame arrives or the
 //   timeout passes. Each message is checked on its bytes (parseImageWire: length, fingerprint, sizes
 //   within the maxima, stride, byte count, format) and its grey plane copied row by row into a free slot
-//   (stride = width). A refused message is counted in stats().errors and acquire() returns kIoError with
-//   the reason (also lastRefusal()); a message that finds every slot held is dropped and counted in
+//   (stride = width). A refused message is counted in stats().refused (and errors), its reason kept in
+//   lastRefusal(), and acquire() goes on waiting for a valid frame within the same timeout (a flood of
+//   junk costs no frame period); a message that finds every slot held is dropped and counted in
 //   stats().source_lost, as are gaps in frame_seq.
-// - A frame's t_capture_us is the message's utime (the bench's capture time), sequence its frame_seq.
-// - Messages that come while stopped are discarded.
+// - A frame's t_capture_us is the message's utime (the bench's capture time, meant on this host's
+//   CLOCK_MONOTONIC; the node replaces a stamp outside its window), sequence its frame_seq.
+// - Messages that come while stopped are discarded. LCM queues up to buffers + 32 messages for the handler
+//   (room for a burst of junk ahead of a valid frame); more are dropped by LCM before they are checked.
 // LCM's own part: a message of more than one UDP datagram (about 64 kB) is reassembled by LCM's receive
 // thread in a buffer it allocates per message (measured; one-datagram messages allocate nothing), and
 // the kernel's receive buffer (net.core.rmem_max, which LCM warns about) must hold a whole image, or
@@ -84,7 +87,6 @@ class LcmImageSource final : public FrameSource {
   std::size_t ready_head_ = 0;
   std::size_t ready_count_ = 0;
   int handed_out_ = 0;
-  int refused_pending_ = 0;  ///< refusals since the last acquire() reported one
   const char* last_refusal_ = nullptr;
   bool have_seq_ = false;
   std::int64_t last_seq_ = 0;

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cerrno>
 
+#include "core/time_arith.hpp"
+
 namespace fidpose::platform {
 namespace {
 
@@ -218,6 +220,12 @@ Status V4l2Source::dequeue(short revents, CapturedFrame* frame) {
     failure = "VIDIOC_DQBUF failed";
   } else if (buffer.index >= static_cast<std::uint32_t>(slot_count_)) {
     failure = "the driver returned an unknown buffer";
+    ++stats_.bad_buffers;
+  } else if (!slots_[buffer.index].queued || slots_[buffer.index].held) {
+    // Not the driver's to give (never queued, or a frame we still hold): taking it would hand one buffer
+    // out twice or re-queue memory in use. Refused, nothing re-queued, the slot's state untouched.
+    failure = "the driver returned a buffer that was not queued";
+    ++stats_.bad_buffers;
   } else {
     slots_[buffer.index].queued = false;
     if ((buffer.flags & V4L2_BUF_FLAG_ERROR) != 0) {
@@ -267,8 +275,9 @@ Status V4l2Source::frameFromBuffer(const v4l2_buffer& buffer, CapturedFrame* fra
   }
   const std::int64_t now_ns = sys_->monotonicNs();
   if ((buffer.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC) {
-    frame->t_capture_us = static_cast<std::int64_t>(buffer.timestamp.tv_sec) * 1000000 +
-                          static_cast<std::int64_t>(buffer.timestamp.tv_usec);
+    // Saturating: a driver's stamp cannot overflow (a wild one is replaced by the node's window).
+    frame->t_capture_us = saturatingAdd(saturatingMul(static_cast<std::int64_t>(buffer.timestamp.tv_sec), 1000000),
+                                        static_cast<std::int64_t>(buffer.timestamp.tv_usec));
   } else {
     frame->t_capture_us = now_ns / 1000;  // no monotonic driver stamp: the time it was dequeued
   }

@@ -27,7 +27,8 @@ namespace fidpose::platform {
 /// reopen_interval_ms, open the device again, negotiate the same format and size and stream again
 /// (stats().reopens). A device that comes back unable to give that format and size puts the source in
 /// kFailed (failureReason()). Frames held when the device goes away stay valid until released; the
-/// device is reopened only once none is held.
+/// device is reopened only once none is held. A dequeued buffer whose index is unknown, not queued or still
+/// held is refused (kIoError, stats().bad_buffers) and nothing is re-queued for it.
 class V4l2Source final : public FrameSource {
  public:
   /// The most mmap buffers a source uses (V4l2Config::buffers is 2..kMaxBuffers).

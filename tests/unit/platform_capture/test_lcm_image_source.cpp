@@ -181,24 +181,42 @@ TEST_CASE("images round trip over lcm and hostile ones are skipped", "[platform_
     source->release(f.slot);
   }
 
-  SECTION("hostile images are counted and skipped and the source goes on") {
+  SECTION("hostile images are counted and skipped within the same wait and the source goes on") {
     const auto hostile = hostileMessages();
+    std::uint64_t sent = 0;
     for (const Hostile& h : hostile) {
       INFO(h.what);
       REQUIRE(lcm_publish(sender, kChannel, h.bytes.data(), static_cast<unsigned>(h.bytes.size())) == 0);
-      const Status s = source->acquire(2000, &f);
-      CHECK(s.code == StatusCode::kIoError);
-      REQUIRE(s.detail != nullptr);
-      CHECK(lcm_source->lastRefusal() == s.detail);
+      ++sent;
+      // The refusal does not end the wait: it runs to its timeout, and the reason is kept.
+      CHECK(source->acquire(300, &f).code == StatusCode::kTimeout);
+      CHECK(source->stats().refused == sent);
+      CHECK(lcm_source->lastRefusal() != nullptr);
     }
     CHECK(source->stats().errors == hostile.size());
     CHECK(source->stats().frames == 0);
+    // Junk ahead of a valid frame: one acquire skips the junk and returns the frame.
+    for (const Hostile& h : hostile)
+      REQUIRE(lcm_publish(sender, kChannel, h.bytes.data(), static_cast<unsigned>(h.bytes.size())) == 0);
     const fidpose::image_t m = makeImage(2, 320, 240, 320);
     const auto bytes = encode(m);
     REQUIRE(lcm_publish(sender, kChannel, bytes.data(), static_cast<unsigned>(bytes.size())) == 0);
     REQUIRE(source->acquire(2000, &f).ok());
     CHECK(holdsImage(f, m));
     CHECK(source->stats().frames == 1);
+    CHECK(source->stats().refused == 2 * hostile.size());
+  }
+
+  SECTION("extreme sequence numbers from the wire count no gap by overflow") {
+    for (const std::int64_t seq : {INT64_MAX, INT64_MIN, INT64_MIN + 3}) {
+      const auto b = encode(makeImage(seq, 64, 48, 64));
+      lcm_source->onMessage(b.data(), b.size());
+      REQUIRE(source->acquire(0, &f).ok());
+      CHECK(f.sequence == static_cast<std::uint64_t>(seq));
+      source->release(f.slot);
+    }
+    // MAX to MIN is a step back (no gap); MIN to MIN + 3 loses two.
+    CHECK(source->stats().source_lost == 2);
   }
 
   SECTION("frames beyond the free slots replace the oldest queued one") {
@@ -262,25 +280,25 @@ TEST_CASE("receiving one-datagram images allocates nothing in acquire and releas
     source->release(f.slot);
 
     int frames = 0;
-    int refused = 0;
     std::uint64_t allocations = 0;
     for (int k = 1; k < 20; ++k) {
-      const auto& m = k % 4 == 0 ? hostile[static_cast<std::size_t>(k) % hostile.size()].bytes
-                                 : messages[static_cast<std::size_t>(k)];
+      if (k % 4 == 0) {
+        const auto& junk = hostile[static_cast<std::size_t>(k) % hostile.size()].bytes;
+        REQUIRE(lcm_publish(sender, kChannel, junk.data(), static_cast<unsigned>(junk.size())) == 0);
+      }
+      const auto& m = messages[static_cast<std::size_t>(k)];
       REQUIRE(lcm_publish(sender, kChannel, m.data(), static_cast<unsigned>(m.size())) == 0);
       const test::AllocationScope scope;
       const Status s = source->acquire(2000, &f);
       if (s.ok()) {
         ++frames;
         source->release(f.slot);
-      } else if (s.code == StatusCode::kIoError) {
-        ++refused;
       }
       allocations += scope.count();
     }
     CHECK(allocations == 0);
-    CHECK(frames == 15);
-    CHECK(refused == 4);
+    CHECK(frames == 19);
+    CHECK(source->stats().refused == 4);
   }
   lcm_destroy(sender);
 }

@@ -313,6 +313,15 @@ int FakeV4l2Device::dequeueBuffer(v4l2_buffer* buffer) {
   buffer->timestamp.tv_sec = static_cast<decltype(buffer->timestamp.tv_sec)>(b.timestamp_ns / 1000000000);
   buffer->timestamp.tv_usec =
       static_cast<decltype(buffer->timestamp.tv_usec)>((b.timestamp_ns % 1000000000) / 1000);
+  if (forced_stamp_) {
+    buffer->timestamp.tv_sec = static_cast<decltype(buffer->timestamp.tv_sec)>(forced_sec_);
+    buffer->timestamp.tv_usec = static_cast<decltype(buffer->timestamp.tv_usec)>(forced_usec_);
+    forced_stamp_ = false;
+  }
+  if (misreport_index_ >= 0) {
+    buffer->index = static_cast<std::uint32_t>(misreport_index_);
+    misreport_index_ = -1;
+  }
   return 0;
 }
 

@@ -74,6 +74,14 @@ class FakeV4l2Device final : public platform::V4l2Syscalls {
   void replugAfterFailedOpens(int failures);
   /// The next VIDIOC_DQBUF fails with `-err` and dequeues nothing.
   void failNextDequeue(int err) { next_dequeue_errno_ = err; }
+  /// The next VIDIOC_DQBUF reports buffer `index` (a faulty driver) while it dequeues the one done first.
+  void misreportNextIndex(std::uint32_t index) { misreport_index_ = static_cast<std::int64_t>(index); }
+  /// The next VIDIOC_DQBUF carries this timestamp (a faulty driver's).
+  void stampNextDequeue(std::int64_t tv_sec, std::int64_t tv_usec) {
+    forced_stamp_ = true;
+    forced_sec_ = tv_sec;
+    forced_usec_ = tv_usec;
+  }
   /// The next captured frame reports half its size in bytesused.
   void shortNextFrame() { short_next_ = true; }
   /// The next captured frame carries V4L2_BUF_FLAG_ERROR.
@@ -171,6 +179,10 @@ class FakeV4l2Device final : public platform::V4l2Syscalls {
   bool streaming_ = false;
   std::uint32_t sequence_ = 0;
   int next_dequeue_errno_ = 0;
+  std::int64_t misreport_index_ = -1;
+  bool forced_stamp_ = false;
+  std::int64_t forced_sec_ = 0;
+  std::int64_t forced_usec_ = 0;
   bool short_next_ = false;
   bool corrupt_next_ = false;
   bool queue_error_ = false;

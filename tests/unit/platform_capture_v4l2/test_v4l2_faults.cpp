@@ -210,3 +210,55 @@ TEST_CASE("a device unplugged while stopped is reopened after start", "[platform
   CHECK(source->stats().reopens == 1);
   CHECK(test::patternMismatches(frame, 0) == 0);
 }
+
+TEST_CASE("a dequeued buffer the driver did not own is counted and refused, nothing re-queued",
+          "[platform_capture_v4l2]") {
+  FakeV4l2Device fake(test::fakeSpecFor(V4L2_PIX_FMT_GREY));
+  auto source = startedSource(fake);
+  CapturedFrame held;
+  REQUIRE(source->acquire(100, &held).ok());
+  REQUIRE(held.sequence == 0);
+  const int queued_before = fake.queuedBuffers();
+  CapturedFrame frame;
+  SECTION("the index of a frame still held") {
+    fake.misreportNextIndex(static_cast<std::uint32_t>(held.slot));
+    const Status status = source->acquire(100, &frame);
+    CHECK(status.code == StatusCode::kIoError);
+    CHECK(std::string(status.detail).find("not queued") != std::string::npos);
+  }
+  SECTION("an index beyond the buffers") {
+    fake.misreportNextIndex(99);
+    CHECK(source->acquire(100, &frame).code == StatusCode::kIoError);
+  }
+  CHECK(source->stats().bad_buffers == 1);
+  CHECK(source->stats().errors == 1);
+  // The held frame was not handed out twice nor given to the driver, and its pixels are intact.
+  CHECK(fake.queuedBuffers() == queued_before - 1);  // the buffer the driver consumed is its own loss
+  CHECK(test::patternMismatches(held, 0) == 0);
+  source->release(held.slot);
+  // Streaming goes on with the buffers that are left.
+  for (int k = 0; k < 8; ++k) {
+    REQUIRE(source->acquire(100, &frame).ok());
+    CHECK(frame.slot != -1);
+    source->release(frame.slot);
+  }
+  CHECK(source->stats().bad_buffers == 1);
+}
+
+TEST_CASE("extreme driver timestamps saturate instead of overflowing", "[platform_capture_v4l2]") {
+  FakeV4l2Device fake(test::fakeSpecFor(V4L2_PIX_FMT_GREY));
+  auto source = startedSource(fake);
+  CapturedFrame frame;
+  fake.stampNextDequeue(INT64_MAX, 999999);
+  REQUIRE(source->acquire(100, &frame).ok());
+  CHECK(frame.t_capture_us == INT64_MAX);
+  source->release(frame.slot);
+  fake.stampNextDequeue(INT64_MIN, -999999);
+  REQUIRE(source->acquire(100, &frame).ok());
+  CHECK(frame.t_capture_us == INT64_MIN);
+  source->release(frame.slot);
+  fake.stampNextDequeue(12, 345678);
+  REQUIRE(source->acquire(100, &frame).ok());
+  CHECK(frame.t_capture_us == 12'345'678);
+  source->release(frame.slot);
+}
