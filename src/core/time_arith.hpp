@@ -26,7 +26,8 @@ constexpr std::int64_t saturatingAdd(std::int64_t a, std::int64_t b) {
 constexpr std::int64_t saturatingMul(std::int64_t a, std::int64_t b) {
   std::int64_t r = 0;
   if (!__builtin_mul_overflow(a, b, &r)) return r;
-  return (a < 0) != (b < 0) ? std::numeric_limits<std::int64_t>::min() : std::numeric_limits<std::int64_t>::max();
+  return (a < 0) != (b < 0) ? std::numeric_limits<std::int64_t>::min()
+                            : std::numeric_limits<std::int64_t>::max();
 }
 
 /// Seconds from `earlier_us` to `later_us` (microsecond stamps): exact while the difference fits in int64,

@@ -121,7 +121,8 @@ void LcmImageSource::onMessage(const std::uint8_t* data, std::size_t size) {
     return;
   }
   // Gaps counted in unsigned arithmetic: any int64 sequence from the wire is safe.
-  const std::uint64_t step = static_cast<std::uint64_t>(wire.frame_seq) - static_cast<std::uint64_t>(last_seq_);
+  const std::uint64_t step =
+      static_cast<std::uint64_t>(wire.frame_seq) - static_cast<std::uint64_t>(last_seq_);
   if (have_seq_ && wire.frame_seq > last_seq_ && step > 1) stats_.source_lost += step - 1;
   have_seq_ = true;
   last_seq_ = wire.frame_seq;

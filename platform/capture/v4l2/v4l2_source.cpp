@@ -276,8 +276,9 @@ Status V4l2Source::frameFromBuffer(const v4l2_buffer& buffer, CapturedFrame* fra
   const std::int64_t now_ns = sys_->monotonicNs();
   if ((buffer.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC) {
     // Saturating: a driver's stamp cannot overflow (a wild one is replaced by the node's window).
-    frame->t_capture_us = saturatingAdd(saturatingMul(static_cast<std::int64_t>(buffer.timestamp.tv_sec), 1000000),
-                                        static_cast<std::int64_t>(buffer.timestamp.tv_usec));
+    frame->t_capture_us =
+        saturatingAdd(saturatingMul(static_cast<std::int64_t>(buffer.timestamp.tv_sec), 1000000),
+                      static_cast<std::int64_t>(buffer.timestamp.tv_usec));
   } else {
     frame->t_capture_us = now_ns / 1000;  // no monotonic driver stamp: the time it was dequeued
   }

@@ -200,7 +200,8 @@ TEST_CASE("bad configurations and inputs are refused with the state kept", "[tra
 TEST_CASE("extreme and out-of-order frame times are refused or taken without overflow", "[track]") {
   Rig rig;
   const std::vector<TruthFrame> truth = gentleTurn(12, kDt);
-  for (int k = 0; k < 4; ++k) CHECK(rig.frame(truth[static_cast<std::size_t>(k)], true).status == TrackStatus::kOk);
+  for (int k = 0; k < 4; ++k)
+    CHECK(rig.frame(truth[static_cast<std::size_t>(k)], true).status == TrackStatus::kOk);
   TrackOutput out;
   std::vector<MarkerDetection> dets = observe(rig.map, truth[4].T_C_T, kSigmaPx, &rig.rng);
   const int n = static_cast<int>(dets.size());
