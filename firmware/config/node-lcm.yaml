@@ -35,3 +35,7 @@ pipeline:
   health_period_s: 1.0
   thumbnail_period_s: 0
   publish_detections: true
+  # A frame's utime outside [receive - past, receive + future] is replaced by the receive time (counted in
+  # health's frames_restamped): a bench on another host's clock gets every frame restamped.
+  timestamp_window_past_ms: 1000
+  timestamp_window_future_ms: 10

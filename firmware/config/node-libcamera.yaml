@@ -38,3 +38,5 @@ pipeline:
   health_period_s: 1.0
   thumbnail_period_s: 0
   publish_detections: true
+  timestamp_window_past_ms: 1000  # a sensor stamp outside [receive - 1 s, receive + 10 ms] is replaced
+  timestamp_window_future_ms: 10

@@ -37,3 +37,5 @@ pipeline:
   health_period_s: 1.0      # FIDPOSE_HEALTH period
   thumbnail_period_s: 0     # FIDPOSE_IMAGE thumbnail period (0 = none)
   publish_detections: true  # FIDPOSE_DETECTIONS every frame
+  timestamp_window_past_ms: 1000  # not applied to sim (its stamps follow the scene's clock); v4l2,
+  timestamp_window_future_ms: 10  #   libcamera and lcm replace a stamp outside the window by the receive time

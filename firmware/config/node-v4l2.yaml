@@ -41,3 +41,5 @@ pipeline:
   thumbnail_period_s: 2.0   # a thumbnail every 2 s on FIDPOSE_IMAGE
   thumbnail_scale: 4        # downscale factor of the thumbnails
   publish_detections: true
+  timestamp_window_past_ms: 1000  # a driver stamp outside [receive - 1 s, receive + 10 ms] is replaced
+  timestamp_window_future_ms: 10  #   by the receive time (health's frames_restamped)

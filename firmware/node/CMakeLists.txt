@@ -10,7 +10,8 @@ endif()
 find_package(Threads REQUIRED)
 
 add_library(fidpose_node_base STATIC
-  config_fields.cpp node_config.cpp frame_ring.cpp node_stats.cpp realtime.cpp pipeline.cpp stop_signals.cpp)
+  config_fields.cpp node_config.cpp frame_ring.cpp frame_time.cpp node_stats.cpp realtime.cpp pipeline.cpp
+  stop_signals.cpp)
 add_library(fidpose::node_base ALIAS fidpose_node_base)
 target_include_directories(fidpose_node_base PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(fidpose_node_base PUBLIC fidpose::core fidpose::platform_files fidpose::platform_clock

@@ -34,7 +34,7 @@ bool FrameRing::removeOldestLocked(platform::CapturedFrame* out) {
 }
 
 bool FrameRing::evictIfFull(platform::CapturedFrame* evicted) {
-  const std::lock_guard<std::mutex> lock(mutex_);
+  const std::lock_guard<platform::PiMutex> lock(mutex_);
   if (count_ < capacity_) return false;
   removeOldestLocked(evicted);
   dropped_.fetch_add(1, std::memory_order_relaxed);
@@ -44,7 +44,7 @@ bool FrameRing::evictIfFull(platform::CapturedFrame* evicted) {
 bool FrameRing::push(const platform::CapturedFrame& frame, platform::CapturedFrame* evicted) {
   bool did_evict = false;
   {
-    const std::lock_guard<std::mutex> lock(mutex_);
+    const std::lock_guard<platform::PiMutex> lock(mutex_);
     if (count_ == capacity_) {
       removeOldestLocked(evicted);
       dropped_.fetch_add(1, std::memory_order_relaxed);
@@ -54,12 +54,12 @@ bool FrameRing::push(const platform::CapturedFrame& frame, platform::CapturedFra
     ++count_;
     pushed_.fetch_add(1, std::memory_order_relaxed);
   }
-  ready_.notify_one();
+  ready_.notifyOne();
   return did_evict;
 }
 
 bool FrameRing::takeReturned(int* slot) {
-  const std::lock_guard<std::mutex> lock(mutex_);
+  const std::lock_guard<platform::PiMutex> lock(mutex_);
   if (returned_count_ == 0) return false;
   *slot = returned_[static_cast<std::size_t>(returned_head_)];
   returned_head_ = (returned_head_ + 1) % returned_capacity_;
@@ -70,27 +70,25 @@ bool FrameRing::takeReturned(int* slot) {
 bool FrameRing::pop(int timeout_ms, platform::CapturedFrame* frame) {
   bool got = false;
   {
-    std::unique_lock<std::mutex> lock(mutex_);
-    if (!ready_.wait_for(lock, std::chrono::milliseconds(timeout_ms),
-                         [this] { return closed_ || count_ > 0; })) {
+    std::unique_lock<platform::PiMutex> lock(mutex_);
+    if (!ready_.waitFor(lock, timeout_ms, [this] { return closed_ || count_ > 0; })) {
       return false;
     }
     if (closed_) return false;
     got = removeOldestLocked(frame);
   }
-  space_.notify_one();
+  space_.notifyOne();
   return got;
 }
 
 bool FrameRing::waitForSpace(int timeout_ms) {
-  std::unique_lock<std::mutex> lock(mutex_);
-  const bool woke = space_.wait_for(lock, std::chrono::milliseconds(timeout_ms),
-                                    [this] { return closed_ || count_ < capacity_; });
+  std::unique_lock<platform::PiMutex> lock(mutex_);
+  const bool woke = space_.waitFor(lock, timeout_ms, [this] { return closed_ || count_ < capacity_; });
   return woke && !closed_;
 }
 
 void FrameRing::giveBack(int slot) {
-  const std::lock_guard<std::mutex> lock(mutex_);
+  const std::lock_guard<platform::PiMutex> lock(mutex_);
   // Cannot overflow while the capture thread respects the hand-over protocol; a slot beyond it would be a
   // bug, and losing it (the source keeps the buffer) is safer than overwriting another.
   if (returned_count_ == returned_capacity_) return;
@@ -100,25 +98,25 @@ void FrameRing::giveBack(int slot) {
 
 void FrameRing::close() {
   {
-    const std::lock_guard<std::mutex> lock(mutex_);
+    const std::lock_guard<platform::PiMutex> lock(mutex_);
     closed_ = true;
   }
-  ready_.notify_all();
-  space_.notify_all();
+  ready_.notifyAll();
+  space_.notifyAll();
 }
 
 void FrameRing::reopen() {
-  const std::lock_guard<std::mutex> lock(mutex_);
+  const std::lock_guard<platform::PiMutex> lock(mutex_);
   closed_ = false;
 }
 
 bool FrameRing::drainWaiting(platform::CapturedFrame* frame) {
-  const std::lock_guard<std::mutex> lock(mutex_);
+  const std::lock_guard<platform::PiMutex> lock(mutex_);
   return removeOldestLocked(frame);
 }
 
 int FrameRing::waiting() const {
-  const std::lock_guard<std::mutex> lock(mutex_);
+  const std::lock_guard<platform::PiMutex> lock(mutex_);
   return count_;
 }
 

@@ -1,13 +1,13 @@
 #pragma once
 
 #include <atomic>
-#include <condition_variable>
 #include <cstdint>
 #include <memory>
 #include <mutex>
 
 #include "core/status.hpp"
 #include "platform/capture/frame_source.hpp"
+#include "platform/thread/pi_mutex.hpp"
 
 namespace fidpose::node {
 
@@ -18,7 +18,7 @@ namespace fidpose::node {
 ///
 /// Only the capture thread touches the frame source: it releases evicted frames itself and the slots the
 /// processing thread returns (takeReturned). Storage is allocated by init(); after that nothing allocates,
-/// and the lock is held only for a few index updates.
+/// and the lock (priority inheritance) is held only for a few index updates.
 ///
 ///     capture thread                             processing thread
 ///     ring.evictIfFull(&old)   -> release        ring.pop(timeout, &frame)
@@ -76,9 +76,10 @@ class FrameRing {
   int returned_head_ = 0;
   int returned_count_ = 0;
   bool closed_ = false;
-  mutable std::mutex mutex_;
-  std::condition_variable ready_;
-  std::condition_variable space_;
+  // Shared by the capture and the processing thread (both real-time when configured): priority inheritance.
+  mutable platform::PiMutex mutex_;
+  platform::PiConditionVariable ready_;
+  platform::PiConditionVariable space_;
   std::atomic<std::uint64_t> dropped_{0};
   std::atomic<std::uint64_t> pushed_{0};
 };

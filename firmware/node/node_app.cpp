@@ -198,6 +198,10 @@ bool NodeApp::init(const NodeConfig& config, std::uint64_t max_frames, std::stri
   pc.thumbnail_period_s = config_.pipeline.thumbnail_period_s;
   pc.thumbnail_scale = config_.pipeline.thumbnail_scale;
   pc.max_markers = config_.detector.max_markers;
+  // A sim source stamps with its scene's clock (unpaced, ahead of real time): its stamps are kept.
+  pc.timestamps.enabled = config_.camera.backend != CameraBackend::kSim;
+  pc.timestamps.past_us = std::int64_t{config_.pipeline.timestamp_window_past_ms} * 1000;
+  pc.timestamps.future_us = std::int64_t{config_.pipeline.timestamp_window_future_ms} * 1000;
   s = processor_.init(pc, &detector_, &tracker_, &map_, map_version_, pendingHook(), &link_, &stats_,
                       limits.max_width, limits.max_height);
   if (!s.ok()) {
@@ -307,6 +311,10 @@ void NodeApp::publishHealth(std::int64_t now_ns) {
   h.heap_init_bytes = -1;
   h.rss_bytes = residentBytes();
   h.frame_path_allocations = -1;  // counted by the tests (tests/unit/firmware_node), not by this build
+  h.frames_restamped = static_cast<std::int64_t>(stats_.frames_restamped.load());
+  h.tracker_resets = static_cast<std::int64_t>(stats_.tracker_resets.load());
+  h.images_refused = static_cast<std::int64_t>(pipeline_.captureRefused());
+  h.buffers_bad_index = static_cast<std::int64_t>(pipeline_.captureBadBuffers());
   link_.publish(h, &link_.health_encoder, link_.channels().health);
 }
 

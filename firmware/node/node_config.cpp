@@ -152,7 +152,8 @@ void readTracking(ConfigFields f, TrackerConfig* t) {
 
 void readPipeline(ConfigFields f, PipelineSection* p) {
   f.allowKeys({"ring_frames", "rt_priority", "cpu", "mlockall", "health_period_s", "thumbnail_period_s",
-               "thumbnail_scale", "publish_detections"});
+               "thumbnail_scale", "publish_detections", "timestamp_window_past_ms",
+               "timestamp_window_future_ms"});
   f.integer("ring_frames", 1, kMaxBuffers - 2, &p->ring_frames);
   f.integer("rt_priority", 0, 99, &p->rt_priority);
   f.integer("cpu", -1, 1023, &p->cpu);
@@ -160,6 +161,8 @@ void readPipeline(ConfigFields f, PipelineSection* p) {
   f.number("health_period_s", 0.1, 60.0, &p->health_period_s);
   f.number("thumbnail_period_s", 0.0, 3600.0, &p->thumbnail_period_s);
   f.integer("thumbnail_scale", 1, 64, &p->thumbnail_scale);
+  f.integer("timestamp_window_past_ms", 0, 3'600'000, &p->timestamp_window_past_ms);
+  f.integer("timestamp_window_future_ms", 0, 3'600'000, &p->timestamp_window_future_ms);
   f.boolean("publish_detections", &p->publish_detections);
 }
 

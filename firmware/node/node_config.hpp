@@ -49,6 +49,11 @@ struct PipelineSection {
   double thumbnail_period_s = 0.0;  ///< seconds between image_t thumbnails (0: none)
   int thumbnail_scale = 4;          ///< integer downscale factor of the thumbnails
   bool publish_detections = true;   ///< publish detections_t every frame
+  /// A capture stamp earlier than the receive time by more than this (ms), or later by more than
+  /// timestamp_window_future_ms, is replaced by the receive time (counted in health's frames_restamped).
+  /// Applies to the backends stamping on CLOCK_MONOTONIC (v4l2, libcamera, lcm), not to sim.
+  int timestamp_window_past_ms = 1000;
+  int timestamp_window_future_ms = 10;
 };
 
 /// Everything the node is built from: one struct, filled by parseNodeConfig, read by the composition root.

@@ -20,7 +20,7 @@ StatsWindow summarise(const LatencyHistogram& h, std::int64_t from_ns, std::int6
 }  // namespace
 
 void NodeStats::start(std::int64_t t_ns) {
-  const std::lock_guard<std::mutex> lock(mutex_);
+  const std::lock_guard<platform::PiMutex> lock(mutex_);
   window_.clear();
   total_.clear();
   start_ns_ = window_start_ns_ = t_ns;
@@ -29,7 +29,7 @@ void NodeStats::start(std::int64_t t_ns) {
 
 void NodeStats::recordFrame(std::int64_t latency_us, std::int64_t cpu_us) {
   {
-    const std::lock_guard<std::mutex> lock(mutex_);
+    const std::lock_guard<platform::PiMutex> lock(mutex_);
     window_.add(latency_us);
     total_.add(latency_us);
     cpu_total_us_ += cpu_us;
@@ -38,7 +38,7 @@ void NodeStats::recordFrame(std::int64_t latency_us, std::int64_t cpu_us) {
 }
 
 StatsWindow NodeStats::takeWindow(std::int64_t t_ns) {
-  const std::lock_guard<std::mutex> lock(mutex_);
+  const std::lock_guard<platform::PiMutex> lock(mutex_);
   const StatsWindow w = summarise(window_, window_start_ns_, t_ns);
   window_.clear();
   window_start_ns_ = t_ns;
@@ -46,7 +46,7 @@ StatsWindow NodeStats::takeWindow(std::int64_t t_ns) {
 }
 
 StatsWindow NodeStats::runSummary(std::int64_t t_ns) const {
-  const std::lock_guard<std::mutex> lock(mutex_);
+  const std::lock_guard<platform::PiMutex> lock(mutex_);
   StatsWindow w = summarise(total_, start_ns_, t_ns);
   if (w.frames > 0) w.cpu_us_per_frame = static_cast<double>(cpu_total_us_) / static_cast<double>(w.frames);
   return w;

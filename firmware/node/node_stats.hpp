@@ -2,9 +2,9 @@
 
 #include <atomic>
 #include <cstdint>
-#include <mutex>
 
 #include "firmware/node/latency_histogram.hpp"
+#include "platform/thread/pi_mutex.hpp"
 
 namespace fidpose::node {
 
@@ -20,7 +20,8 @@ struct StatsWindow {
 };
 
 /// Counters and timing histograms of the node. The processing thread records a frame with a short lock
-/// (a histogram increment); the health timer takes the window once a second. No allocation.
+/// (a histogram increment; a priority-inheritance mutex); the health timer takes the window once a second.
+/// No allocation.
 class NodeStats {
  public:
   /// Starts the run's clock at `t_ns` (CLOCK_MONOTONIC).
@@ -40,9 +41,16 @@ class NodeStats {
   std::atomic<std::uint64_t> map_uploads_rejected{0};
   std::atomic<std::int32_t> map_version{0};
   std::atomic<std::int32_t> map_markers{0};
+  std::atomic<std::uint64_t> frames_restamped{0};  ///< capture stamps outside the window, replaced
+  std::atomic<std::uint64_t> tracker_resets{0};    ///< frames not after the tracker's newest: reset, taken
+
+  /// The lock of the histograms (for the tests: it must be priority-inheriting).
+  [[nodiscard]] const platform::PiMutex& mutex() const { return mutex_; }
 
  private:
-  mutable std::mutex mutex_;
+  // Taken by the real-time processing thread and the main thread: priority inheritance, so the main thread
+  // holding it cannot be held off by a thread of middle priority while the processing thread waits.
+  mutable platform::PiMutex mutex_;
   LatencyHistogram window_;
   LatencyHistogram total_;
   std::int64_t start_ns_ = 0;

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <ctime>
 
+#include "core/time_arith.hpp"
 #include "firmware/node/realtime.hpp"
 #include "platform/clock/monotonic_clock.hpp"
 
@@ -86,6 +87,8 @@ void Pipeline::copySourceStats() {
   timeouts_.store(s.timeouts, std::memory_order_relaxed);
   errors_.store(s.errors, std::memory_order_relaxed);
   source_lost_.store(s.source_lost, std::memory_order_relaxed);
+  refused_.store(s.refused, std::memory_order_relaxed);
+  bad_buffers_.store(s.bad_buffers, std::memory_order_relaxed);
   state_.store(static_cast<std::uint8_t>(source_->state()), std::memory_order_relaxed);
 }
 
@@ -129,7 +132,7 @@ void Pipeline::processLoop() {
     ring_.giveBack(frame.slot);
     // From the frame being handed out by the source (CLOCK_MONOTONIC on every backend; a sim source's
     // capture stamp follows its scene clock) to its messages being published.
-    const std::int64_t latency_us = (platform::monotonicNs() - frame.t_ready_ns) / 1000;
+    const std::int64_t latency_us = saturatingSub(platform::monotonicNs(), frame.t_ready_ns) / 1000;
     stats_->recordFrame(latency_us, (threadCpuNs() - times.cpu_start_ns) / 1000);
     processed_.store(++processed, std::memory_order_relaxed);
     if (config_.max_frames > 0 && processed >= config_.max_frames) {

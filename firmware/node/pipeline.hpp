@@ -69,6 +69,12 @@ class Pipeline {
   [[nodiscard]] std::uint64_t framesCaptured() const { return captured_.load(std::memory_order_relaxed); }
   [[nodiscard]] std::uint64_t captureTimeouts() const { return timeouts_.load(std::memory_order_relaxed); }
   [[nodiscard]] std::uint64_t captureErrors() const { return errors_.load(std::memory_order_relaxed); }
+  /// Received messages the source refused (CaptureStats::refused).
+  [[nodiscard]] std::uint64_t captureRefused() const { return refused_.load(std::memory_order_relaxed); }
+  /// Dequeued buffers the source did not own (CaptureStats::bad_buffers).
+  [[nodiscard]] std::uint64_t captureBadBuffers() const {
+    return bad_buffers_.load(std::memory_order_relaxed);
+  }
   /// Frames lost: overwritten in the ring, plus those the source reports lost.
   [[nodiscard]] std::uint64_t framesDropped() const;
   [[nodiscard]] std::uint64_t ringDropped() const { return ring_.dropped(); }
@@ -97,6 +103,8 @@ class Pipeline {
   std::atomic<std::uint64_t> timeouts_{0};
   std::atomic<std::uint64_t> errors_{0};
   std::atomic<std::uint64_t> source_lost_{0};
+  std::atomic<std::uint64_t> refused_{0};
+  std::atomic<std::uint64_t> bad_buffers_{0};
   std::atomic<std::uint64_t> processed_{0};
   std::atomic<std::uint8_t> state_{0};
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/time_arith.hpp"
 #include "firmware/node/messages.hpp"
 #include "platform/clock/monotonic_clock.hpp"
 
@@ -57,6 +58,23 @@ void PoseProcessor::computeInfluence(const TrackOutput& out, const MarkerDetecti
   influence_ = influencingParameters(points_);
 }
 
+void PoseProcessor::track(std::int64_t t_us, const MarkerDetection* markers, int count, bool full_frame,
+                          TrackOutput* out) {
+  Status tracked = tracker_->update(t_us, markers, count, full_frame, out);
+  if (tracked.code == StatusCode::kRefused) {
+    // Not after the newest frame tracked (a source looping back, a stepped clock, repeated stamps):
+    // refusing would hold every frame off until time caught up; starting over from this frame's own
+    // estimate gives a pose at once.
+    tracker_->reset();
+    stats_->tracker_resets.fetch_add(1, std::memory_order_relaxed);
+    tracked = tracker_->update(t_us, markers, count, full_frame, out);
+  }
+  if (!tracked.ok()) {
+    *out = TrackOutput{};  // LOST
+    out->t_us = t_us;
+  }
+}
+
 void PoseProcessor::process(const platform::CapturedFrame& frame, const FrameTimes& times) {
   if (pending_.take != nullptr) {
     std::int32_t version = 0;
@@ -67,7 +85,9 @@ void PoseProcessor::process(const platform::CapturedFrame& frame, const FrameTim
       stats_->map_markers = static_cast<std::int32_t>(map_->size());
     }
   }
-  const std::int64_t t_us = frame.t_capture_us;
+  bool restamped = false;
+  const std::int64_t t_us = frameTimeUs(frame, config_.timestamps, &restamped);
+  if (restamped) stats_->frames_restamped.fetch_add(1, std::memory_order_relaxed);
   PixelRect roi;
   const bool use_roi = tracker_->predictRoi(t_us, &roi);
   const Status detected = use_roi ? detector_->detect(frame.image, roi) : detector_->detect(frame.image);
@@ -82,7 +102,7 @@ void PoseProcessor::process(const platform::CapturedFrame& frame, const FrameTim
 
   const std::uint64_t dropped_before = tracker_->markersDropped();
   TrackOutput out;
-  tracker_->update(t_us, markers, count, !use_roi, &out);
+  track(t_us, markers, count, !use_roi, &out);
   overflows += tracker_->markersDropped() - dropped_before;
 
   PoseFrameInfo info;
@@ -97,8 +117,8 @@ void PoseProcessor::process(const platform::CapturedFrame& frame, const FrameTim
     influence_.reset();
   }
   const std::int64_t now_ns = platform::monotonicNs();
-  info.latency_us =
-      static_cast<std::int32_t>(std::clamp<std::int64_t>((now_ns - frame.t_ready_ns) / 1000, 0, INT32_MAX));
+  info.latency_us = static_cast<std::int32_t>(
+      std::clamp<std::int64_t>(saturatingSub(now_ns, frame.t_ready_ns) / 1000, 0, INT32_MAX));
   info.cpu_us = static_cast<std::int32_t>(
       std::clamp<std::int64_t>((threadCpuNs() - times.cpu_start_ns) / 1000, 0, INT32_MAX));
   fillPose(out, info, influence_, &pose_);
@@ -110,11 +130,10 @@ void PoseProcessor::process(const platform::CapturedFrame& frame, const FrameTim
     stats_->markers_dropped.fetch_add(static_cast<std::uint64_t>(left_out), std::memory_order_relaxed);
     link_->publish(detections_, &link_->detections_encoder, link_->channels().detections);
   }
-  // Timed on the monotonic hand-out clock: a sim source's capture stamps follow its scene and restart
-  // with each loop.
+  // Timed on the monotonic hand-out clock: a sim source's capture stamps follow its scene.
   const std::int64_t ready_us = frame.t_ready_ns / 1000;
   if (config_.thumbnail_period_s > 0.0 && ready_us >= next_thumbnail_us_) {
-    next_thumbnail_us_ = ready_us + static_cast<std::int64_t>(config_.thumbnail_period_s * 1e6);
+    next_thumbnail_us_ = saturatingAdd(ready_us, static_cast<std::int64_t>(config_.thumbnail_period_s * 1e6));
     if (fillThumbnail(frame.image, config_.thumbnail_scale, t_us, info.frame_seq, &thumbnail_)) {
       link_->publish(thumbnail_, &link_->image_encoder, link_->channels().image);
     }

@@ -9,6 +9,7 @@
 #include "fidpose/detections_t.hpp"
 #include "fidpose/image_t.hpp"
 #include "fidpose/pose_t.hpp"
+#include "firmware/node/frame_time.hpp"
 #include "firmware/node/lcm_link.hpp"
 #include "firmware/node/node_stats.hpp"
 #include "firmware/node/pipeline.hpp"
@@ -30,12 +31,15 @@ struct PoseProcessorConfig {
   bool publish_detections = true;
   double thumbnail_period_s = 0.0;  ///< 0: no thumbnails
   int thumbnail_scale = 4;
-  int max_markers = 64;  ///< detector's markers per frame (sizes the influencing points)
+  int max_markers = 64;        ///< detector's markers per frame (sizes the influencing points)
+  TimestampWindow timestamps;  ///< where capture stamps are believed (outside: the receive time)
 };
 
-/// The frame path of the node: take a pending map at the frame boundary, search the tracker's predicted
-/// region (or the whole frame), update the tracker, compute the influencing parameters, encode and
-/// publish pose_t (and detections_t, and now and then a thumbnail). Everything it borrows is sized before
+/// The frame path of the node: take a pending map at the frame boundary, check the frame's capture stamp
+/// against the window (outside it the receive time is used, counted), search the tracker's predicted
+/// region (or the whole frame), update the tracker (a frame not after the newest one tracked resets the
+/// tracker, counted, and is taken), compute the influencing parameters, encode and publish pose_t (and
+/// detections_t, and now and then a thumbnail). Everything it borrows is sized before
 /// init(); process() allocates nothing.
 class PoseProcessor : public FrameProcessor {
  public:
@@ -53,6 +57,7 @@ class PoseProcessor : public FrameProcessor {
 
  private:
   void computeInfluence(const TrackOutput& out, const MarkerDetection* detections, int count);
+  void track(std::int64_t t_us, const MarkerDetection* markers, int count, bool full_frame, TrackOutput* out);
 
   PoseProcessorConfig config_;
   Detector* detector_ = nullptr;

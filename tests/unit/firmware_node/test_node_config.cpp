@@ -62,6 +62,8 @@ TEST_CASE("a minimal sim config takes the defaults", "[firmware_node][config]") 
   CHECK(config.detector.params.dictionary_count == 1);
   CHECK(config.lcm.url == "udpm://239.255.76.67:7667?ttl=0");
   CHECK(config.captureBuffers() == 4);
+  CHECK(config.pipeline.timestamp_window_past_ms == 1000);
+  CHECK(config.pipeline.timestamp_window_future_ms == 10);
 }
 
 TEST_CASE("values are read into the config", "[firmware_node][config]") {
@@ -73,7 +75,8 @@ TEST_CASE("values are read into the config", "[firmware_node][config]") {
       "calibration: cam.yaml\nmap: {initial: m.yaml, key: \"\", key_id: 3}\n"
       "detector: {dictionaries: [DICT_4X4_50, DICT_APRILTAG_36h11], dots: true, max_markers: 32}\n"
       "tracking: {window_frames: 4, accel_psd: 2e-2}\n"
-      "pipeline: {ring_frames: 4, health_period_s: 0.5, publish_detections: false}\n";
+      "pipeline: {ring_frames: 4, health_period_s: 0.5, publish_detections: false,\n"
+      "  timestamp_window_past_ms: 250, timestamp_window_future_ms: 0}\n";
   REQUIRE(parseNodeConfig(text, "/cfg", &config, &error));
   CHECK(config.camera.v4l2.device == "/dev/video2");
   CHECK(config.camera.v4l2.width == 640);
@@ -89,6 +92,8 @@ TEST_CASE("values are read into the config", "[firmware_node][config]") {
   CHECK(config.tracking.accel_psd == 2e-2);
   CHECK(config.pipeline.ring_frames == 4);
   CHECK_FALSE(config.pipeline.publish_detections);
+  CHECK(config.pipeline.timestamp_window_past_ms == 250);
+  CHECK(config.pipeline.timestamp_window_future_ms == 0);
 }
 
 TEST_CASE("unknown keys are errors naming the key", "[firmware_node][config]") {
@@ -124,6 +129,10 @@ TEST_CASE("bad values are errors naming the key and the range", "[firmware_node]
             .rfind("pipeline.rt_priority:", 0) == 0);
   CHECK(parseError("camera: {backend: sim}\npipeline: {health_period_s: 0}\n")
             .rfind("pipeline.health_period_s:", 0) == 0);
+  CHECK(parseError("camera: {backend: sim}\npipeline: {timestamp_window_past_ms: -1}\n")
+            .rfind("pipeline.timestamp_window_past_ms: must be an integer in [0, 3600000]", 0) == 0);
+  CHECK(parseError("camera: {backend: sim}\npipeline: {timestamp_window_future_ms: 1e9}\n")
+            .rfind("pipeline.timestamp_window_future_ms:", 0) == 0);
   CHECK(parseError("camera: {backend: sim}\ndetector: {dictionaries: [DICT_7X7_9]}\n")
             .rfind("detector.dictionaries: unknown dictionary 'DICT_7X7_9'", 0) == 0);
   CHECK(parseError("camera: {backend: sim}\ndetector: {dictionaries: []}\n")

@@ -1,0 +1,301 @@
+// The real fidpose-node on the lcm camera backend under faults of time and input, each test in a private
+// network namespace: frames stamped an hour ahead or behind, repeated stamps, INT64_MAX and INT64_MIN (the
+// node is back to OK within two valid frames after each, and health counts each event); and a flood of
+// junk messages on the image channel beside valid frames at 30 Hz (the junk costs no frame).
+#include <catch2/catch.hpp>
+
+#include <lcm/lcm.h>
+#include <time.h>
+
+#include <atomic>
+#include <climits>
+#include <fstream>
+#include <map>
+#include <random>
+#include <span>
+#include <thread>
+
+#include "fidpose/image_t.hpp"
+#include "node_harness.hpp"
+#include "platform/lcm/fixed_encoder.hpp"
+#include "scenario/scenario_renderer.hpp"
+#include "tools/eval/lcm_log_truth.hpp"
+#include "tools/sim/scene_output.hpp"
+
+namespace fidpose::test {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+std::int64_t monotonicUs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
+}
+
+// The mock-up scene's frames rendered once, encoded as image_t by frame_seq and utime on demand, and the
+// node's config on the lcm backend with the scene's calibration and map.
+class BenchStream {
+ public:
+  BenchStream(const fs::path& dir, int frames) {
+    const fs::path scene = writeFastScene(dir);
+    std::ofstream(dir / "map.key") << "00112233445566778899aabbccddeeff00112233445566778899aabbccddeeff\n";
+    fs::permissions(dir / "map.key", fs::perms::owner_read | fs::perms::owner_write);
+    const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
+    const scenario::SceneSpec& spec = *truth.scene();
+    std::ofstream(dir / "camera.yaml") << tools::cameraFileText(spec.camera.pipeline_camera);
+    std::ofstream(dir / "mockup.map.yaml") << tools::targetMapText(spec.targets[0]);
+    config_ =
+        "camera:\n"
+        "  backend: lcm\n"
+        "  lcm: {channel: FIDPOSE_IMAGE, max_width: 1280, max_height: 960, buffers: 4}\n"
+        "calibration: \"" +
+        (dir / "camera.yaml").string() +
+        "\"\n"
+        "detector: {dictionaries: [DICT_6X6_250], dots: false, max_candidates: 1024, max_markers: 64}\n"
+        "map: {initial: \"" +
+        (dir / "mockup.map.yaml").string() + "\", store: \"" + (dir / "map.store").string() + "\", key: \"" +
+        (dir / "map.key").string() +
+        "\", max_markers: 1024}\n"
+        "lcm: {url: \"" +
+        std::string(kTestLcmUrl) +
+        "\", prefix: \"\"}\n"
+        "tracking: {window_frames: 8}\n"
+        "pipeline: {ring_frames: 2, health_period_s: 0.5}\n";
+    scenario::ScenarioRenderer renderer;
+    REQUIRE(renderer.init(spec).ok());
+    width_ = spec.camera.camera.width;
+    height_ = spec.camera.camera.height;
+    REQUIRE(width_ <= 1280);
+    REQUIRE(height_ <= 960);
+    for (int k = 0; k < frames; ++k) {
+      std::vector<std::uint8_t> pixels(static_cast<std::size_t>(width_) * height_);
+      REQUIRE(renderer.renderFrame(k).ok());
+      REQUIRE(renderer.exposeFrame(0, ImageViewMut{pixels.data(), width_, height_, width_}).ok());
+      pixels_.push_back(std::move(pixels));
+    }
+    image_.width = width_;
+    image_.height = height_;
+    image_.stride = width_;
+    image_.pixel_format = fidpose::image_t::FORMAT_GRAY8;
+    image_.scale = 1;
+    image_.num_bytes = width_ * height_;
+    wire_.resize(static_cast<std::size_t>(width_) * height_ + 1024);
+  }
+
+  [[nodiscard]] const std::string& config() const { return config_; }
+
+  /// Publishes scene frame (seq mod frames) with `utime` through `lcm` (thread-safe publish); false when it
+  /// could not (checked by the caller's thread: Catch's assertions are for the test's thread only).
+  bool publish(lcm_t* lcm, std::int64_t seq, std::int64_t utime) {
+    image_.data = pixels_[static_cast<std::size_t>(seq) % pixels_.size()];
+    image_.frame_seq = seq;
+    image_.utime = utime;
+    const platform::EncodeResult r = platform::encodeInto(image_, std::span<std::uint8_t>(wire_));
+    return r.ok() && lcm_publish(lcm, "FIDPOSE_IMAGE", wire_.data(), static_cast<unsigned>(r.size)) == 0;
+  }
+
+ private:
+  std::string config_;
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<std::vector<std::uint8_t>> pixels_;
+  fidpose::image_t image_{};
+  std::vector<std::uint8_t> wire_;
+};
+
+// One frame of the test stream: what its stamp is.
+enum class Stamp { kValid, kPlusHour, kMinusHour, kRepeated, kMax, kMin };
+
+std::vector<Stamp> timeFaultSchedule() {
+  std::vector<Stamp> s(10, Stamp::kValid);
+  const auto event = [&](Stamp e, int n) {
+    for (int i = 0; i < n; ++i) s.push_back(e);
+    for (int i = 0; i < 5; ++i) s.push_back(Stamp::kValid);
+  };
+  event(Stamp::kPlusHour, 1);
+  event(Stamp::kMinusHour, 1);
+  event(Stamp::kRepeated, 10);
+  event(Stamp::kMax, 1);
+  event(Stamp::kMin, 1);
+  return s;
+}
+
+// Sleeps until `t0 + k` frame periods of 30 Hz, so the stream keeps its rate whatever publishing costs.
+void paceFrame(std::chrono::steady_clock::time_point t0, int k) {
+  std::this_thread::sleep_until(t0 + std::chrono::microseconds(33'333) * k);
+}
+
+}  // namespace
+
+TEST_CASE("frames stamped off the clock cost at most one frame each and are counted", "[node][faults]") {
+  const fs::path dir = nodeScratchDir("time_faults");
+  const std::vector<Stamp> schedule = timeFaultSchedule();
+  BenchStream stream(dir, 60);
+  NodeListener listener;
+  NodeProcess node(dir, stream.config());
+  REQUIRE(listener.waitFor([&] { return !listener.health.empty(); }, 30s));
+  lcm_t* sender = lcm_create(kTestLcmUrl);
+  REQUIRE(sender != nullptr);
+
+  std::atomic<bool> sent{false};
+  std::atomic<int> publish_failures{0};
+  std::thread publisher([&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::int64_t repeated_us = 0;
+    for (std::size_t k = 0; k < schedule.size(); ++k) {
+      paceFrame(t0, static_cast<int>(k));
+      const std::int64_t now_us = monotonicUs();
+      std::int64_t utime = now_us;
+      switch (schedule[k]) {
+        case Stamp::kValid: break;
+        case Stamp::kPlusHour: utime = now_us + 3'600'000'000; break;
+        case Stamp::kMinusHour: utime = now_us - 3'600'000'000; break;
+        case Stamp::kRepeated:
+          if (k == 0 || schedule[k - 1] != Stamp::kRepeated) repeated_us = now_us;
+          utime = repeated_us;
+          break;
+        case Stamp::kMax: utime = INT64_MAX; break;
+        case Stamp::kMin: utime = INT64_MIN; break;
+      }
+      if (!stream.publish(sender, static_cast<std::int64_t>(k), utime)) ++publish_failures;
+    }
+    sent = true;
+  });
+  const auto last_seq = static_cast<std::int64_t>(schedule.size() - 1);
+  listener.waitFor(
+      [&] { return sent && !listener.poses.empty() && listener.poses.back().frame_seq == last_seq; }, 60s);
+  publisher.join();
+  CHECK(publish_failures == 0);
+  const std::size_t poses = listener.poses.size();
+  // A health message after the last frame carries the totals.
+  listener.waitFor(
+      [&] {
+        return listener.health.size() > 2 && listener.poses.size() == poses &&
+               listener.health.back().frames_processed >= static_cast<std::int64_t>(poses);
+      },
+      10s);
+  lcm_destroy(sender);
+  INFO(node.log());
+  REQUIRE(!listener.health.empty());
+
+  std::map<std::int64_t, std::int8_t> status_of;
+  for (const fidpose::pose_t& p : listener.poses) status_of[p.frame_seq] = p.status;
+  int restamps_received = 0;
+  int repeated_received = 0;
+  int lost_after_event = 0;
+  for (std::size_t k = 0; k < schedule.size(); ++k) {
+    const auto seq = static_cast<std::int64_t>(k);
+    if (schedule[k] == Stamp::kRepeated) repeated_received += status_of.count(seq) > 0 ? 1 : 0;
+    if (schedule[k] == Stamp::kPlusHour || schedule[k] == Stamp::kMinusHour || schedule[k] == Stamp::kMax ||
+        schedule[k] == Stamp::kMin)
+      restamps_received += status_of.count(seq) > 0 ? 1 : 0;
+    if (schedule[k] == Stamp::kValid || (k + 1 < schedule.size() && schedule[k + 1] == schedule[k])) continue;
+    // The event ends at k: one of the next two valid frames that reached the node is OK.
+    int valid_seen = 0;
+    bool ok = false;
+    for (std::size_t j = k + 1; j < schedule.size() && valid_seen < 2; ++j) {
+      const auto it = status_of.find(static_cast<std::int64_t>(j));
+      if (it == status_of.end()) continue;  // lost on the way (a 1.2 MB frame is many datagrams)
+      ++valid_seen;
+      ok = ok || it->second == fidpose::pose_t::STATUS_OK;
+    }
+    INFO("event ending at frame " << k);
+    CHECK(ok);
+    lost_after_event += ok ? 0 : 1;
+  }
+  const fidpose::health_t& h = listener.health.back();
+  WARN(poses << " poses of " << schedule.size() << " frames, " << countOk(listener.poses)
+             << " OK; health: restamped " << h.frames_restamped << ", tracker resets " << h.tracker_resets);
+  CHECK(poses >= schedule.size() * 9 / 10);
+  CHECK(restamps_received >= 3);
+  CHECK(h.frames_restamped == restamps_received);
+  CHECK(h.tracker_resets == repeated_received - 1);
+  CHECK(h.images_refused == 0);
+  CHECK(lost_after_event == 0);
+  CHECK(node.stop() == 0);
+}
+
+TEST_CASE("a flood of junk on the image channel costs no valid frame", "[node][faults]") {
+  const fs::path dir = nodeScratchDir("image_flood");
+  BenchStream stream(dir, 30);
+  NodeListener listener;
+  NodeProcess node(dir, stream.config());
+  REQUIRE(listener.waitFor([&] { return !listener.health.empty(); }, 30s));
+  lcm_t* sender = lcm_create(kTestLcmUrl);
+  REQUIRE(sender != nullptr);
+
+  constexpr int kValidFrames = 150;  // 5 s at 30 Hz
+  std::atomic<bool> sent{false};
+  std::atomic<int> junk_sent{0};
+  std::atomic<int> publish_failures{0};
+  std::thread publisher([&] {
+    std::mt19937 rng(17);
+    std::vector<std::uint8_t> junk(256);
+    // A valid image_t header with sizes that lie: passes the fingerprint, fails the field checks.
+    fidpose::image_t liar{};
+    liar.width = 64;
+    liar.height = 48;
+    liar.stride = 64;
+    liar.pixel_format = fidpose::image_t::FORMAT_GRAY8;
+    liar.scale = 1;
+    liar.num_bytes = 64 * 48;
+    liar.data.assign(64 * 48, 0x80);
+    std::vector<std::uint8_t> lie(static_cast<std::size_t>(liar.getEncodedSize()));
+    liar.encode(lie.data(), 0, static_cast<int>(lie.size()));
+    lie[36] = 7;  // pixel_format
+    const auto t0 = std::chrono::steady_clock::now();
+    int junk_count = 0;
+    for (int k = 0; k < kValidFrames; ++k) {
+      if (!stream.publish(sender, k, monotonicUs())) ++publish_failures;
+      // 33 junk messages per frame period, one a millisecond: 1000 a second.
+      for (int j = 0; j < 33; ++j) {
+        std::this_thread::sleep_until(t0 + std::chrono::microseconds(33'333) * k +
+                                      std::chrono::milliseconds(j));
+        if (j % 3 == 0) {
+          if (lcm_publish(sender, "FIDPOSE_IMAGE", lie.data(), static_cast<unsigned>(lie.size())) != 0)
+            ++publish_failures;
+        } else {
+          const std::size_t n = 1 + rng() % junk.size();
+          for (std::size_t i = 0; i < n; ++i) junk[i] = static_cast<std::uint8_t>(rng());
+          if (lcm_publish(sender, "FIDPOSE_IMAGE", junk.data(), static_cast<unsigned>(n)) != 0)
+            ++publish_failures;
+        }
+        ++junk_count;
+      }
+      paceFrame(t0, k + 1);
+    }
+    junk_sent = junk_count;
+    sent = true;
+  });
+  listener.waitFor([&] { return sent.load(); }, 60s);
+  publisher.join();
+  CHECK(publish_failures == 0);
+  listener.waitFor(
+      [&] { return !listener.poses.empty() && listener.poses.back().frame_seq == kValidFrames - 1; }, 5s);
+  const std::size_t poses = listener.poses.size();
+  listener.waitFor(
+      [&] {
+        return listener.health.size() > 2 &&
+               listener.health.back().frames_processed >= static_cast<std::int64_t>(poses);
+      },
+      10s);
+  lcm_destroy(sender);
+  INFO(node.log());
+  REQUIRE(!listener.health.empty());
+  int ok = 0;
+  std::map<std::int64_t, bool> tracked;
+  for (const fidpose::pose_t& p : listener.poses)
+    if (p.status == fidpose::pose_t::STATUS_OK) tracked[p.frame_seq] = true;
+  ok = static_cast<int>(tracked.size());
+  const fidpose::health_t& h = listener.health.back();
+  WARN(ok << " of " << kValidFrames << " valid frames tracked (" << poses << " poses), junk sent "
+          << junk_sent << ", refused " << h.images_refused << ", frames dropped " << h.frames_dropped);
+  CHECK(ok >= kValidFrames * 95 / 100);
+  CHECK(h.images_refused >= junk_sent * 9 / 10);
+  CHECK(h.images_refused <= junk_sent);
+  CHECK(node.stop() == 0);
+}
+
+}  // namespace fidpose::test
