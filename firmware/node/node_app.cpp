@@ -27,7 +27,8 @@ std::string statusText(const Status& s) {
 // The longest capture wait: one frame period (so a stop is seen within one), between 5 and 100 ms.
 int captureTimeoutForFps(double fps) {
   if (!(fps > 0.0)) return 20;
-  return std::clamp(static_cast<int>(std::ceil(1000.0 / fps)), 5, 100);
+  // Clamped before the cast: a driver's rate of 1 frame in 2^32 s is 4e12 ms, beyond int.
+  return static_cast<int>(std::clamp(std::ceil(1000.0 / fps), 5.0, 100.0));
 }
 
 }  // namespace
