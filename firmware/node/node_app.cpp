@@ -27,7 +27,8 @@ std::string statusText(const Status& s) {
 // The longest capture wait: one frame period (so a stop is seen within one), between 5 and 100 ms.
 int captureTimeoutForFps(double fps) {
   if (!(fps > 0.0)) return 20;
-  return std::clamp(static_cast<int>(std::ceil(1000.0 / fps)), 5, 100);
+  // Clamped before the cast: a driver's rate of 1 frame in 2^32 s is 4e12 ms, beyond int.
+  return static_cast<int>(std::clamp(std::ceil(1000.0 / fps), 5.0, 100.0));
 }
 
 }  // namespace
@@ -202,6 +203,10 @@ bool NodeApp::init(const NodeConfig& config, std::uint64_t max_frames, std::stri
   pc.thumbnail_period_s = config_.pipeline.thumbnail_period_s;
   pc.thumbnail_scale = config_.pipeline.thumbnail_scale;
   pc.max_markers = config_.detector.max_markers;
+  // A sim source stamps with its scene's clock (unpaced, ahead of real time): its stamps are kept.
+  pc.timestamps.enabled = config_.camera.backend != CameraBackend::kSim;
+  pc.timestamps.past_us = std::int64_t{config_.pipeline.timestamp_window_past_ms} * 1000;
+  pc.timestamps.future_us = std::int64_t{config_.pipeline.timestamp_window_future_ms} * 1000;
   s = processor_.init(pc, &detector_, &tracker_, &map_, map_version_, pendingHook(), &link_, &stats_,
                       limits.max_width, limits.max_height);
   if (!s.ok()) {
@@ -313,6 +318,10 @@ void NodeApp::publishHealth(std::int64_t now_ns) {
   h.heap_init_bytes = -1;
   h.rss_bytes = residentBytes();
   h.frame_path_allocations = -1;  // counted by the tests (tests/unit/firmware_node), not by this build
+  h.frames_restamped = static_cast<std::int64_t>(stats_.frames_restamped.load());
+  h.tracker_resets = static_cast<std::int64_t>(stats_.tracker_resets.load());
+  h.images_refused = static_cast<std::int64_t>(pipeline_.captureRefused());
+  h.buffers_bad_index = static_cast<std::int64_t>(pipeline_.captureBadBuffers());
   link_.publish(h, &link_.health_encoder, link_.channels().health);
 }
 
