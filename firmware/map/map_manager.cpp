@@ -1,5 +1,7 @@
 #include "firmware/map/map_manager.hpp"
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <cerrno>
 #include <climits>
@@ -9,10 +11,13 @@
 
 #include "fidpose/map_upload_t.hpp"
 #include "firmware/map/map_store.hpp"
+#include "firmware/map/token_bucket.hpp"
 #include "firmware/map/upload_map.hpp"
 #include "map/map_yaml.hpp"
 #include "platform/clock/monotonic_clock.hpp"
+#include "platform/crypto/hmac_sha256.hpp"
 #include "platform/crypto/key_file.hpp"
+#include "platform/crypto/map_keys.hpp"
 #include "platform/crypto/map_upload_signature.hpp"
 #include "platform/files/text_file.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
@@ -21,26 +26,21 @@
 #include "platform/store/atomic_file.hpp"
 
 namespace fidpose::node {
-namespace {
 
-// Offsets of the fixed fields of an encoded map_upload_t (map_upload_t.lcm, big-endian, in field order
-// after the 8-byte fingerprint): utime, sender_seq, key_id, version, num_markers.
-constexpr std::size_t kSenderSeqOffset = 16;
-constexpr std::size_t kKeyIdOffset = 24;
-constexpr std::size_t kVersionOffset = 28;
-constexpr std::size_t kHeaderBytes = 36;
-
-}  // namespace
+std::size_t maxUploadBytes(std::size_t max_markers) { return platform::mapUploadEncodedSize(max_markers); }
 
 class MapManagerImpl {
  public:
+  MapManagerImpl() { bucket_.init(10, 10, platform::monotonicNs()); }
   Status init(const MapManagerConfig& config, MarkerMap* active, std::int32_t* version);
-  UploadVerdict verify(std::span<const std::uint8_t> bytes);
-  void handle(std::span<const std::uint8_t> bytes, map_ack_t* ack);
+  UploadVerdict verify(std::span<const std::uint8_t> bytes, int* slot);
+  bool handle(std::span<const std::uint8_t> bytes, map_ack_t* ack, std::int64_t now_ns);
   bool take(MarkerMap* active, std::int32_t* version);
+  Status loadKeys(const MapManagerConfig& config);
 
   std::string last_error_;
-  std::string warning_;
+  std::atomic<std::uint64_t> dropped_{0};
+  std::atomic<int> keys_loaded_{0};
 
  private:
   Status fail(Status status, std::string text) {
@@ -48,15 +48,23 @@ class MapManagerImpl {
     return status;
   }
 
+  /// An ack for the upload `bytes` before its verdict: the node id, the echoed header, the digest.
+  void startAck(std::span<const std::uint8_t> bytes, map_ack_t* ack) const;
+
   MapManagerConfig config_;
-  platform::HmacKey key_;
+  std::size_t max_upload_bytes_ = 0;
+  platform::MapKeyRing keys_;
   bool initialised_ = false;
+
+  std::mutex bucket_mutex_;  ///< guards bucket_
+  TokenBucket bucket_;
 
   std::mutex handle_mutex_;               ///< one upload at a time (held by handle only)
   map_upload_t message_;                  ///< decode scratch
   MarkerMap candidate_;                   ///< the upload being checked
   std::string store_text_;                ///< the store file being written
-  std::int64_t last_seq_ = 0;             ///< sender_seq of the last accepted upload (or the store's)
+  /// sender_seq of the last upload accepted under each key slot (both start at the store's).
+  std::array<std::int64_t, platform::kMaxMapKeys> last_seq_{};
   std::atomic<std::int32_t> version_{0};  ///< version of the newest accepted map (in use or pending)
 
   std::mutex pending_mutex_;  ///< guards pending_*; the frame path only try_locks it
@@ -67,7 +75,6 @@ class MapManagerImpl {
 
 Status MapManagerImpl::init(const MapManagerConfig& config, MarkerMap* active, std::int32_t* version) {
   last_error_.clear();
-  warning_.clear();
   initialised_ = false;
   if (active == nullptr || version == nullptr) {
     return fail(Status::failure(StatusCode::kInvalidArgument, "null active map or version"),
@@ -82,15 +89,16 @@ Status MapManagerImpl::init(const MapManagerConfig& config, MarkerMap* active, s
                 "map manager: the active map must be init()ed with max_markers (" +
                     std::to_string(config.max_markers) + ") capacity");
   }
-  if (config.max_upload_bytes < platform::mapUploadEncodedSize(0)) {
-    return fail(Status::failure(StatusCode::kInvalidArgument, "max_upload_bytes below an empty upload"),
-                "map manager: max_upload_bytes " + std::to_string(config.max_upload_bytes) +
-                    " is smaller than an upload without markers");
+  if (config.node_id <= 0 || config.max_acks_per_s < 1 || config.max_acks_per_s > 1000) {
+    return fail(Status::failure(StatusCode::kInvalidArgument, "node_id or max_acks_per_s out of range"),
+                "map manager: node_id must be > 0 and max_acks_per_s in 1..1000");
   }
   if (config.store_path.empty()) {
     return fail(Status::failure(StatusCode::kInvalidArgument, "no store path"), "map manager: no store path");
   }
   config_ = config;
+  max_upload_bytes_ = maxUploadBytes(config.max_markers);
+  bucket_.init(config.max_acks_per_s, config.max_acks_per_s, platform::monotonicNs());
   if (!candidate_.init(config.max_markers).ok() || !pending_.init(config.max_markers).ok()) {
     return fail(Status::failure(StatusCode::kCapacityExceeded, "cannot allocate the maps"),
                 "map manager: cannot allocate the maps");
@@ -98,9 +106,10 @@ Status MapManagerImpl::init(const MapManagerConfig& config, MarkerMap* active, s
   message_.markers.reserve(config.max_markers);
   store_text_.reserve(4096);
 
+  const Status keys = loadKeys(config);
+  if (!keys.ok()) return keys;
+
   std::string error;
-  const Status key = platform::loadKeyFile(config.key_path, &key_, &error, &warning_);
-  if (!key.ok()) return fail(key, "map manager: " + error);
 
   bool found = false;
   std::int64_t seq = 0;
@@ -127,7 +136,7 @@ Status MapManagerImpl::init(const MapManagerConfig& config, MarkerMap* active, s
     return fail(Status::failure(StatusCode::kInvalidArgument, "map version over INT32_MAX"),
                 "map manager: the map's version is over 2147483647");
   }
-  last_seq_ = seq;
+  last_seq_.fill(seq);
   version_.store(static_cast<std::int32_t>(active->version()));
   *version = version_.load();
   {
@@ -138,28 +147,52 @@ Status MapManagerImpl::init(const MapManagerConfig& config, MarkerMap* active, s
   return Status::success();
 }
 
-UploadVerdict MapManagerImpl::verify(std::span<const std::uint8_t> bytes) {
-  if (bytes.size() > config_.max_upload_bytes) {
+Status MapManagerImpl::loadKeys(const MapManagerConfig& config) {
+  keys_.clear();
+  keys_loaded_ = 0;
+  std::string error;
+  if (!config.key_path.empty()) {
+    const Status s = keys_.load(config.key_id, config.key_path, &error);
+    if (!s.ok()) return fail(s, error);
+  }
+  if (!config.next_key_path.empty()) {
+    const Status s = keys_.load(config.next_key_id, config.next_key_path, &error);
+    if (!s.ok()) return fail(s, "next_key: " + error);
+  }
+  keys_loaded_ = static_cast<int>(keys_.size());
+  return Status::success();
+}
+
+UploadVerdict MapManagerImpl::verify(std::span<const std::uint8_t> bytes, int* slot) {
+  *slot = -1;
+  // Length and counts first: they cost nothing, and they bound the HMAC's work by map.max_markers.
+  if (bytes.size() > max_upload_bytes_) {
     return UploadVerdict::refuse(map_ack_t::REASON_TOO_LARGE, "%zu bytes, the node takes at most %zu",
-                                 bytes.size(), config_.max_upload_bytes);
+                                 bytes.size(), max_upload_bytes_);
   }
   if (bytes.size() < platform::mapUploadEncodedSize(0)) {
     return UploadVerdict::refuse(map_ack_t::REASON_MALFORMED, "%zu bytes: truncated", bytes.size());
   }
   if (platform::lcmWireInt64(bytes.data()) != map_upload_t::getHash()) {
-    return UploadVerdict::refuse(map_ack_t::REASON_MALFORMED, "not a map_upload_t (fingerprint)");
+    return UploadVerdict::refuse(map_ack_t::REASON_MALFORMED, "not a map_upload_t v2 (fingerprint)");
+  }
+  if (const Status wire = platform::MessageRules<map_upload_t>::checkWire(bytes); !wire.ok()) {
+    return UploadVerdict::refuse(wire.code == StatusCode::kCapacityExceeded ? map_ack_t::REASON_TOO_LARGE
+                                                                            : map_ack_t::REASON_MALFORMED,
+                                 "%s", wire.detail);
   }
   // The signature comes before anything else is read from the message, so that nothing unauthenticated
-  // gets decoded or reaches the map checks.
-  const std::int32_t key_id = platform::lcmWireInt32(bytes.data() + kKeyIdOffset);
-  if (key_id != config_.key_id) {
-    return UploadVerdict::refuse(map_ack_t::REASON_BAD_SIGNATURE, "unknown key_id %d",
-                                 static_cast<int>(key_id));
+  // gets decoded or reaches the map checks. An unknown key_id and a wrong signature read the same.
+  const platform::MapUploadCheck check = platform::authenticateMapUpload(keys_, config_.node_id, bytes);
+  if (check.result != platform::MapUploadAuth::kVerified && check.result != platform::MapUploadAuth::kWrongNode) {
+    return UploadVerdict::refuse(map_ack_t::REASON_BAD_SIGNATURE, "signature does not verify");
   }
-  if (!platform::verifyMapUpload(key_, bytes)) {
-    return UploadVerdict::refuse(map_ack_t::REASON_BAD_SIGNATURE, "signature does not match");
+  *slot = check.slot;
+  if (check.result == platform::MapUploadAuth::kWrongNode) {
+    return UploadVerdict::refuse(map_ack_t::REASON_WRONG_NODE, "signed for node %d, this is node %d",
+                                 static_cast<int>(check.header.node_id), static_cast<int>(config_.node_id));
   }
-  const Status decoded = platform::decodeChecked(bytes, config_.max_upload_bytes, &message_);
+  const Status decoded = platform::decodeChecked(bytes, max_upload_bytes_, &message_);
   if (!decoded.ok()) {
     return UploadVerdict::refuse(decoded.code == StatusCode::kCapacityExceeded ? map_ack_t::REASON_TOO_LARGE
                                                                                : map_ack_t::REASON_MALFORMED,
@@ -169,10 +202,10 @@ UploadVerdict MapManagerImpl::verify(std::span<const std::uint8_t> bytes) {
     return UploadVerdict::refuse(map_ack_t::REASON_INVALID_VALUES, "version %d: must be > 0",
                                  static_cast<int>(message_.version));
   }
-  if (message_.sender_seq <= last_seq_) {
+  const std::int64_t last_seq = last_seq_[static_cast<std::size_t>(check.slot)];
+  if (message_.sender_seq <= last_seq) {
     return UploadVerdict::refuse(map_ack_t::REASON_STALE_SEQUENCE, "sender_seq %lld not above %lld",
-                                 static_cast<long long>(message_.sender_seq),
-                                 static_cast<long long>(last_seq_));
+                                 static_cast<long long>(message_.sender_seq), static_cast<long long>(last_seq));
   }
   if (message_.version <= version_.load()) {
     return UploadVerdict::refuse(map_ack_t::REASON_STALE_VERSION, "version %d not above %d in use",
@@ -181,21 +214,39 @@ UploadVerdict MapManagerImpl::verify(std::span<const std::uint8_t> bytes) {
   return markerMapFromUpload(message_, &candidate_);
 }
 
-void MapManagerImpl::handle(std::span<const std::uint8_t> bytes, map_ack_t* ack) {
+void MapManagerImpl::startAck(std::span<const std::uint8_t> bytes, map_ack_t* ack) const {
   *ack = map_ack_t{};
   ack->utime = platform::monotonicNs() / 1000;
-  if (bytes.size() >= kHeaderBytes && platform::lcmWireInt64(bytes.data()) == map_upload_t::getHash()) {
-    ack->sender_seq = platform::lcmWireInt64(bytes.data() + kSenderSeqOffset);
-    ack->version = platform::lcmWireInt32(bytes.data() + kVersionOffset);
+  ack->node_id = config_.node_id;
+  platform::MapUploadHeader header;
+  if (platform::readMapUploadHeader(bytes, &header)) {
+    ack->sender_seq = header.sender_seq;
+    ack->version = header.version;
   }
+  if (bytes.size() <= max_upload_bytes_) {
+    platform::Digest256 digest{};
+    if (platform::sha256(bytes, &digest)) std::copy(digest.begin(), digest.end(), std::begin(ack->upload_sha256));
+  }
+}
+
+bool MapManagerImpl::handle(std::span<const std::uint8_t> bytes, map_ack_t* ack, std::int64_t now_ns) {
+  {
+    const std::lock_guard<std::mutex> lock(bucket_mutex_);
+    if (!bucket_.take(now_ns)) {
+      dropped_.fetch_add(1, std::memory_order_relaxed);
+      return false;
+    }
+  }
+  startAck(bytes, ack);
   std::unique_lock<std::mutex> busy(handle_mutex_, std::try_to_lock);
   UploadVerdict verdict;
+  int slot = -1;
   if (!busy.owns_lock()) {
     verdict = UploadVerdict::refuse(map_ack_t::REASON_BUSY, "an upload is being handled");
   } else if (!initialised_) {
     verdict = UploadVerdict::refuse(map_ack_t::REASON_BUSY, "map manager not initialised");
   } else {
-    verdict = verify(bytes);
+    verdict = verify(bytes, &slot);
   }
   if (verdict.accepted()) {
     store_text_ = encodeMapStore(candidate_, message_.sender_seq);
@@ -212,7 +263,7 @@ void MapManagerImpl::handle(std::span<const std::uint8_t> bytes, map_ack_t* ack)
     }
   }
   if (verdict.accepted()) {
-    last_seq_ = message_.sender_seq;
+    last_seq_[static_cast<std::size_t>(slot)] = message_.sender_seq;
     version_.store(message_.version);
     const std::lock_guard<std::mutex> lock(pending_mutex_);
     pending_.swap(candidate_);
@@ -224,6 +275,9 @@ void MapManagerImpl::handle(std::span<const std::uint8_t> bytes, map_ack_t* ack)
   ack->active_version = version_.load();
   platform::setMapAckReasonText(
       verdict.accepted() ? std::string_view("accepted") : std::string_view(verdict.text), ack);
+  // Signed only with a key the sender has shown it holds (the upload verified under it).
+  if (slot >= 0) (void)platform::signMapAck(keys_.key(slot), keys_.keyId(slot), ack);
+  return true;
 }
 
 bool MapManagerImpl::take(MarkerMap* active, std::int32_t* version) {
@@ -242,8 +296,12 @@ Status MapManager::init(const MapManagerConfig& config, MarkerMap* active, std::
   return impl_->init(config, active, version);
 }
 
-void MapManager::handleUpload(std::span<const std::uint8_t> bytes, map_ack_t* ack) {
-  impl_->handle(bytes, ack);
+bool MapManager::handleUpload(std::span<const std::uint8_t> bytes, map_ack_t* ack) {
+  return impl_->handle(bytes, ack, platform::monotonicNs());
+}
+
+bool MapManager::handleUpload(std::span<const std::uint8_t> bytes, map_ack_t* ack, std::int64_t now_ns) {
+  return impl_->handle(bytes, ack, now_ns);
 }
 
 bool MapManager::takePending(MarkerMap* active, std::int32_t* version) {
@@ -252,6 +310,8 @@ bool MapManager::takePending(MarkerMap* active, std::int32_t* version) {
 
 std::string_view MapManager::lastError() const { return impl_->last_error_; }
 
-std::string_view MapManager::warning() const { return impl_->warning_; }
+std::uint64_t MapManager::uploadsDropped() const { return impl_->dropped_.load(std::memory_order_relaxed); }
+
+int MapManager::keysLoaded() const { return impl_->keys_loaded_.load(); }
 
 }  // namespace fidpose::node

@@ -9,33 +9,50 @@
 #include "core/status.hpp"
 #include "fidpose/map_ack_t.hpp"
 #include "map/marker_map.hpp"
+#include "platform/lcm/map_messages.hpp"
 
 namespace fidpose::node {
 
-/// Where the map manager keeps its state.
+/// The node id a node has out of the box (map.node_id), and the default of `fidpose map upload --node`.
+inline constexpr std::int32_t kDefaultNodeId = platform::kDefaultMapNodeId;
+
+/// Where the map manager keeps its state, its keys and its limits.
 struct MapManagerConfig {
-  std::string initial_map_path;    ///< the map to use when the store holds none (YAML, map format)
-  std::string store_path;          ///< the accepted map, persisted atomically (with its sender sequence)
-  std::string key_path;            ///< pre-shared HMAC-SHA256 key file (platform/crypto/key_file.hpp)
-  std::int32_t key_id = 1;         ///< map_upload_t.key_id of that key; uploads naming another are refused
+  std::string initial_map_path;  ///< the map to use when the store holds none (YAML, map format)
+  std::string store_path;        ///< the accepted map, persisted atomically (with its sender sequence)
+  /// Upload key file (platform/crypto/key_file.hpp; a path or credential:NAME); "" = no key is read and
+  /// every upload is refused (and counted).
+  std::string key_path;
+  std::int32_t key_id = 1;         ///< map_upload_t.key_id of that key, > 0
+  std::string next_key_path;       ///< a second key (key rotation), "" = none
+  std::int32_t next_key_id = 2;    ///< its key id, > 0 and not key_id
+  std::int32_t node_id = kDefaultNodeId;  ///< this node's id: uploads for another node are refused
   std::size_t max_markers = 1024;  ///< map capacity, 1..map_upload_t::MAX_MARKERS
-  std::size_t max_upload_bytes = 1 << 20;  ///< longest upload message decoded, bytes
+  int max_acks_per_s = 10;         ///< uploads answered per second (token bucket of that many), 1..1000
 };
+
+/// The longest upload a node with map capacity `max_markers` decodes: the encoding of that many markers.
+std::size_t maxUploadBytes(std::size_t max_markers);
 
 class MapManagerImpl;
 
-/// Receives map uploads, verifies them (size, decode, limits, finite values, unique ids, capacity,
-/// HMAC-SHA256 signature, increasing sender sequence), persists an accepted map atomically and hands it to
-/// the frame path, which swaps it in at a frame boundary.
+/// Receives map uploads (protocol v2, map_upload_t.lcm), verifies them (size, counts, HMAC-SHA256
+/// signature under one of up to two keys, target node id, decode, increasing sender sequence per key,
+/// limits, finite values, unique ids), persists an accepted map atomically, hands it to the frame path,
+/// which swaps it in at a frame boundary, and signs its ack.
 ///
-/// Checks, in order, each with its map_ack_t reason: length over max_upload_bytes (TOO_LARGE) or under
-/// an empty upload, wrong fingerprint (MALFORMED); key_id not config.key_id or HMAC mismatch over the
-/// received bytes (BAD_SIGNATURE) -- nothing unauthenticated is decoded; decodeChecked (MALFORMED, or
-/// TOO_LARGE for a count over MAX_MARKERS); version <= 0 (INVALID_VALUES); sender_seq not above the last
-/// accepted (STALE_SEQUENCE); version not above the newest accepted (STALE_VERSION); more markers than
-/// max_markers (TOO_LARGE); a marker's values (INVALID_VALUES); a repeated id (DUPLICATE_MARKER); the
-/// store write (STORAGE_FAILED). A refusal changes nothing held. The ack echoes sender_seq and version
-/// from the wire whenever the fixed fields are there, so a sender can match even a refusal.
+/// Before anything else, a token bucket of max_acks_per_s tokens (refilled at that rate) takes one token
+/// per upload; an upload without a token is dropped unanswered and counted (uploadsDropped()).
+/// Checks, in order, each with its map_ack_t reason: length over maxUploadBytes(max_markers) (TOO_LARGE)
+/// or under an empty upload, wrong fingerprint, num_markers disagreeing with the length (MALFORMED) --
+/// all before the HMAC; key_id not held or HMAC mismatch (BAD_SIGNATURE, one text for both); node_id not
+/// config.node_id (WRONG_NODE) -- nothing unauthenticated is decoded; decodeChecked (MALFORMED);
+/// version <= 0 (INVALID_VALUES); sender_seq not above the last accepted for that key (STALE_SEQUENCE);
+/// version not above the newest accepted (STALE_VERSION); a marker's values (INVALID_VALUES); a repeated
+/// id (DUPLICATE_MARKER); the store write (STORAGE_FAILED). A refusal changes nothing held. The ack
+/// echoes sender_seq and version from the wire whenever the fixed fields are there, carries the node id
+/// and the upload's SHA-256, and is signed with the upload's key when its signature verified (unsigned,
+/// key_id 0, otherwise: map_ack_t.lcm).
 ///
 /// Threads: handleUpload() runs on the LCM receive thread (off the frame path, may allocate);
 /// takePending() runs on the frame path and never blocks or allocates.
@@ -44,21 +61,26 @@ class MapManager {
   MapManager();
   ~MapManager();
 
-  /// Reads the key and the stored map (or the initial one), sizes everything, and fills `active` (which
+  /// Reads the keys (none when config.key_path is "") and the stored map (or the initial one), sizes everything, and fills `active` (which
   /// must be init()ed with max_markers capacity) with the map to start with: the store's when the store
   /// file exists, else the initial map file's, else an empty map (version 0). A store that cannot be
   /// read or is damaged fails init (it is never used, nor silently replaced by the initial map, which
   /// would let older uploads be replayed). On failure lastError() says what and where.
   Status init(const MapManagerConfig& config, MarkerMap* active, std::int32_t* version);
-  /// Verifies one upload (its encoded bytes) and fills the ack (version, accepted, reason).
-  void handleUpload(std::span<const std::uint8_t> bytes, map_ack_t* ack);
+  /// Verifies one upload (its encoded bytes) and fills the ack, signed when the upload's signature
+  /// verified. False when the upload was dropped by the rate limit: no ack to send then.
+  bool handleUpload(std::span<const std::uint8_t> bytes, map_ack_t* ack);
+  /// As handleUpload, with the time (monotonic nanoseconds) the rate limit counts from.
+  bool handleUpload(std::span<const std::uint8_t> bytes, map_ack_t* ack, std::int64_t now_ns);
   /// Frame path: when an accepted map waits, swaps it into `active` and sets `version`; true then.
   bool takePending(MarkerMap* active, std::int32_t* version);
 
   /// One line about the last init() failure, naming the file and the problem; empty after success.
   [[nodiscard]] std::string_view lastError() const;
-  /// A warning from init() to log (a key file readable by group or others); empty when none.
-  [[nodiscard]] std::string_view warning() const;
+  /// Uploads dropped unanswered by the rate limit since init.
+  [[nodiscard]] std::uint64_t uploadsDropped() const;
+  /// Keys held (0..2).
+  [[nodiscard]] int keysLoaded() const;
 
  private:
   std::unique_ptr<MapManagerImpl> impl_;

@@ -47,7 +47,7 @@ void LcmLink::onUpload(const void* rbuf, const char* /*channel*/, void* user) {
       self->upload_user_);
 }
 
-Status LcmLink::subscribeMapUploads(UploadHandler handler, void* user) {
+Status LcmLink::subscribeMapUploads(UploadHandler handler, void* user, int queue_messages) {
   if (lcm_ == nullptr) return Status::failure(StatusCode::kUnavailable, "LCM not open");
   upload_handler_ = handler;
   upload_user_ = user;
@@ -56,6 +56,9 @@ Status LcmLink::subscribeMapUploads(UploadHandler handler, void* user) {
       [](const lcm_recv_buf_t* rbuf, const char* channel, void* u) { onUpload(rbuf, channel, u); }, this);
   if (sub == nullptr)
     return Status::failure(StatusCode::kUnavailable, "cannot subscribe to the map upload channel");
+  if (lcm_subscription_set_queue_capacity(sub, queue_messages) != 0) {
+    return Status::failure(StatusCode::kInvalidArgument, "cannot bound the map upload queue");
+  }
   return Status::success();
 }
 

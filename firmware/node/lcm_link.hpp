@@ -32,8 +32,9 @@ class LcmLink {
   /// `max_image_bytes` pixel bytes). On failure `error` names the URL.
   Status init(const std::string& url, const platform::ChannelNames& channels, std::size_t max_image_bytes,
               std::string* error);
-  /// Subscribes `handler` to the map upload channel.
-  Status subscribeMapUploads(UploadHandler handler, void* user);
+  /// Subscribes `handler` to the map upload channel; LCM keeps at most `queue_messages` (>= 1) received
+  /// uploads waiting for handle() and drops the ones over that.
+  Status subscribeMapUploads(UploadHandler handler, void* user, int queue_messages);
   /// Dispatches received messages for up to `timeout_ms` (the receive thread's loop): >0 handled, 0
   /// timeout, <0 error.
   int handle(int timeout_ms);

@@ -24,6 +24,10 @@ std::string statusText(const Status& s) {
   return text;
 }
 
+// Map uploads LCM holds for the receive thread before it drops more: each may be
+// maxUploadBytes(map.max_markers) long, and one is handled at a time.
+constexpr int kUploadQueueMessages = 2;
+
 // The longest capture wait: one frame period (so a stop is seen within one), between 5 and 100 ms.
 int captureTimeoutForFps(double fps) {
   if (!(fps > 0.0)) return 20;
@@ -114,11 +118,10 @@ bool NodeApp::openCamera(std::string* error) {
 bool NodeApp::openMap(std::string* error) {
   const bool scene_map =
       config_.camera.backend == CameraBackend::kSim && config_.map.initial_map_path.empty();
-  uploads_enabled_ = !config_.map.key_path.empty();
-  if (!uploads_enabled_) init_warnings_ += "warning: map.key is empty: map uploads are refused\n";
-  if (scene_map && !uploads_enabled_) {
-    map_version_ = static_cast<std::int32_t>(map_.version());
-    return true;  // the scene's map, nothing to persist or receive
+  // The map manager is always there: with no key it reads none and refuses (and counts) every upload.
+  uploads_enabled_ = true;
+  if (config_.map.key_path.empty() && config_.map.next_key_path.empty()) {
+    init_warnings_ += "warning: map.key is empty: no key is read, map uploads are refused\n";
   }
   map_manager_ = std::make_unique<MapManager>();
   MarkerMap loaded;
@@ -129,11 +132,14 @@ bool NodeApp::openMap(std::string* error) {
   std::int32_t version = 0;
   const Status s = map_manager_->init(config_.map, &loaded, &version);
   if (!s.ok()) {
-    if (!scene_map) {
-      *error = "map: " + statusText(s);
+    const int keys_configured = (config_.map.key_path.empty() ? 0 : 1) + (config_.map.next_key_path.empty() ? 0 : 1);
+    // A key that cannot be read (or is open to others) always stops the node; with the sim scene's map a
+    // store problem only costs the uploads.
+    if (!scene_map || map_manager_->keysLoaded() < keys_configured) {
+      *error = "map: " + std::string(map_manager_->lastError());
       return false;
     }
-    init_warnings_ += "warning: map: " + statusText(s) + "; the scene's map is used\n";
+    init_warnings_ += "warning: map: " + std::string(map_manager_->lastError()) + "; the scene's map is used\n";
     map_version_ = static_cast<std::int32_t>(map_.version());
     return true;
   }
@@ -214,7 +220,7 @@ bool NodeApp::init(const NodeConfig& config, std::uint64_t max_frames, std::stri
     *error = "pipeline.ring_frames: " + statusText(s);
     return false;
   }
-  if (uploads_enabled_ && !link_.subscribeMapUploads(&NodeApp::onUpload, this).ok()) {
+  if (uploads_enabled_ && !link_.subscribeMapUploads(&NodeApp::onUpload, this, kUploadQueueMessages).ok()) {
     *error = "lcm: cannot subscribe to " + channels.map_upload;
     return false;
   }
@@ -266,9 +272,8 @@ PendingMapHook NodeApp::pendingHook() {
 
 void NodeApp::onUpload(std::span<const std::uint8_t> bytes, void* user) {
   auto* self = static_cast<NodeApp*>(user);
-  self->ack_ = map_ack_t{};
-  self->map_manager_->handleUpload(bytes, &self->ack_);
-  self->ack_.utime = platform::monotonicNs() / 1000;
+  // Dropped by the rate limit (counted by the map manager): no ack.
+  if (!self->map_manager_->handleUpload(bytes, &self->ack_)) return;
   auto& counter = self->ack_.accepted ? self->stats_.map_uploads_accepted : self->stats_.map_uploads_rejected;
   counter.fetch_add(1, std::memory_order_relaxed);
   self->link_.publish(self->ack_, &self->link_.ack_encoder, self->link_.channels().map_ack);
@@ -307,13 +312,17 @@ void NodeApp::publishHealth(std::int64_t now_ns) {
   h.heap_init_bytes = -1;
   h.rss_bytes = residentBytes();
   h.frame_path_allocations = -1;  // counted by the tests (tests/unit/firmware_node), not by this build
+  h.node_id = config_.map.node_id;
+  h.map_keys_loaded = static_cast<std::int8_t>(map_manager_ ? map_manager_->keysLoaded() : 0);
+  h.map_uploads_dropped = map_manager_ ? static_cast<std::int64_t>(map_manager_->uploadsDropped()) : 0;
   link_.publish(h, &link_.health_encoder, link_.channels().health);
 }
 
 std::string NodeApp::startLine() const {
   char fps[32];
   std::snprintf(fps, sizeof fps, "%.4g", source_->frameRate());
-  return std::string("fidpose-node: backend ") + source_->name() + " " + std::to_string(source_->width()) +
+  return std::string("fidpose-node: node ") + std::to_string(config_.map.node_id) + ", backend " +
+         source_->name() + " " + std::to_string(source_->width()) +
          "x" + std::to_string(source_->height()) + " @ " + fps + " fps, map version " +
          std::to_string(map_version_) + " (" + std::to_string(map_.size()) + " markers), lcm " +
          config_.lcm.url + ", channels " + link_.channels().pose + " " + link_.channels().detections + " " +

@@ -2,6 +2,7 @@
 
 #include "dict/dictionary.hpp"
 #include "firmware/node/config_fields.hpp"
+#include "platform/crypto/key_file.hpp"
 #include "platform/files/text_file.hpp"
 #include "platform/lcm/channels.hpp"
 
@@ -111,17 +112,44 @@ void readDetector(ConfigFields f, DetectorSection* d) {
   f.integer("max_markers", 1, 1024, &d->max_markers);
 }
 
+// A key file: a path (resolved against the config's folder) or credential:NAME, kept as it is (resolved
+// against $CREDENTIALS_DIRECTORY when the key is read, platform/crypto/key_file.hpp).
+void readKeyPath(ConfigFields* f, std::string_view key, const std::string& base_dir, std::string* out) {
+  std::string raw;
+  const bool present = f->has(key);
+  f->text(key, &raw);
+  if (!f->ok() || !present) return;
+  const bool credential = raw.compare(0, platform::kCredentialPrefix.size(), platform::kCredentialPrefix) == 0;
+  if (credential && (raw.size() == platform::kCredentialPrefix.size() || raw.find('/') != std::string::npos)) {
+    f->fail(key, "credential:NAME needs a credential name without '/' (systemd LoadCredential=NAME:PATH)");
+    return;
+  }
+  *out = credential ? raw : resolvePath(base_dir, raw);
+}
+
 void readMap(ConfigFields f, const std::string& base_dir, MapManagerConfig* m) {
-  f.allowKeys({"initial", "store", "key", "key_id", "max_markers"});
+  f.allowKeys({"initial", "store", "key", "key_id", "next_key", "next_key_id", "node_id", "max_markers",
+               "max_acks_per_s"});
   f.path("initial", base_dir, &m->initial_map_path);
   f.path("store", base_dir, &m->store_path, true);
-  f.path("key", base_dir, &m->key_path);
+  readKeyPath(&f, "key", base_dir, &m->key_path);
+  readKeyPath(&f, "next_key", base_dir, &m->next_key_path);
   int key_id = m->key_id;
-  f.integer("key_id", 0, 2'147'483'647, &key_id);
+  f.integer("key_id", 1, 2'147'483'647, &key_id);
   m->key_id = key_id;
+  int next_key_id = m->next_key_id;
+  f.integer("next_key_id", 1, 2'147'483'647, &next_key_id);
+  m->next_key_id = next_key_id;
+  if (f.ok() && !m->next_key_path.empty() && m->next_key_id == m->key_id) {
+    f.fail("next_key_id", "must differ from key_id (" + std::to_string(m->key_id) + ")");
+  }
+  int node_id = m->node_id;
+  f.integer("node_id", 1, 2'147'483'647, &node_id);
+  m->node_id = node_id;
   int max_markers = static_cast<int>(m->max_markers);
   f.integer("max_markers", 1, 1024, &max_markers);
   m->max_markers = static_cast<std::size_t>(max_markers);
+  f.integer("max_acks_per_s", 1, 1000, &m->max_acks_per_s);
 }
 
 void readLcm(ConfigFields f, LcmSection* l) {

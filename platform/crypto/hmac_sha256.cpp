@@ -4,7 +4,9 @@
 
 #include <openssl/crypto.h>
 #include <openssl/evp.h>
+#include <openssl/core_names.h>
 #include <openssl/hmac.h>
+#include <openssl/params.h>
 
 namespace fidpose::platform {
 
@@ -22,6 +24,30 @@ bool hmacSha256(std::span<const std::uint8_t> key, std::span<const std::uint8_t>
     return false;
   }
   return true;
+}
+
+bool hmacSha256Parts(std::span<const std::uint8_t> key, std::span<const std::span<const std::uint8_t>> parts,
+                     Digest256* tag) {
+  tag->fill(0);
+  static const std::uint8_t kEmpty = 0;
+  EVP_MAC* mac = EVP_MAC_fetch(nullptr, "HMAC", nullptr);
+  if (mac == nullptr) return false;
+  EVP_MAC_CTX* context = EVP_MAC_CTX_new(mac);
+  char digest_name[] = "SHA256";
+  const OSSL_PARAM params[] = {OSSL_PARAM_construct_utf8_string(OSSL_MAC_PARAM_DIGEST, digest_name, 0),
+                               OSSL_PARAM_construct_end()};
+  bool ok = context != nullptr &&
+            EVP_MAC_init(context, key.empty() ? &kEmpty : key.data(), key.size(), params) == 1;
+  for (const std::span<const std::uint8_t> part : parts) {
+    if (!ok) break;
+    ok = part.empty() || EVP_MAC_update(context, part.data(), part.size()) == 1;
+  }
+  std::size_t length = 0;
+  ok = ok && EVP_MAC_final(context, tag->data(), &length, tag->size()) == 1 && length == kSha256Bytes;
+  EVP_MAC_CTX_free(context);
+  EVP_MAC_free(mac);
+  if (!ok) tag->fill(0);
+  return ok;
 }
 
 bool sha256(std::span<const std::uint8_t> message, Digest256* digest) {

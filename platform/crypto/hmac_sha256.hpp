@@ -18,6 +18,11 @@ using Digest256 = std::array<std::uint8_t, kSha256Bytes>;
 /// (libcrypto may allocate). Returns false only when libcrypto fails, with `tag` zeroed.
 bool hmacSha256(std::span<const std::uint8_t> key, std::span<const std::uint8_t> message, Digest256* tag);
 
+/// HMAC-SHA256 under `key` of the concatenation of `parts` (a label and a message, without copying them
+/// into one buffer). As hmacSha256 otherwise.
+bool hmacSha256Parts(std::span<const std::uint8_t> key, std::span<const std::span<const std::uint8_t>> parts,
+                     Digest256* tag);
+
 /// SHA-256 (FIPS 180-4) of `message`, by libcrypto. False only when libcrypto fails, with `digest` zeroed.
 bool sha256(std::span<const std::uint8_t> message, Digest256* digest);
 

@@ -1,6 +1,8 @@
 #include "platform/crypto/key_file.hpp"
 
 #include <cerrno>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include <fcntl.h>
@@ -20,6 +22,24 @@ int hexValue(char c) {
 }
 
 bool isBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+
+/// False with `error` set when the key file is not the effective user's or is open to group or others.
+bool checkKeyFileAccess(const struct stat& info, const std::string& where, std::string* error) {
+  if (info.st_uid != ::geteuid()) {
+    *error = where + "owned by uid " + std::to_string(info.st_uid) + ", not by this process's user (uid " +
+             std::to_string(::geteuid()) + "); a key file must be its user's alone";
+    return false;
+  }
+  const unsigned mode = static_cast<unsigned>(info.st_mode) & 07777U;
+  if ((mode & 077U) != 0) {
+    char octal[8];
+    std::snprintf(octal, sizeof octal, "%04o", mode);
+    *error = where + "permissions " + octal + " are too open: it must not be readable or writable by " +
+             "group or others (chmod 600 it)";
+    return false;
+  }
+  return true;
+}
 
 /// Wipes a buffer of key text when it goes out of scope.
 struct WipeOnExit {
@@ -86,8 +106,7 @@ Status parseKeyText(std::string_view text, HmacKey* key) {
   return key->set(std::span<const std::uint8_t>(decoded.data(), digits / 2));
 }
 
-Status loadKeyFile(const std::string& path, HmacKey* key, std::string* error, std::string* warning) {
-  warning->clear();
+Status loadKeyFile(const std::string& path, HmacKey* key, std::string* error) {
   const std::string where = "key file '" + path + "': ";
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
@@ -99,6 +118,10 @@ Status loadKeyFile(const std::string& path, HmacKey* key, std::string* error, st
     ::close(fd);
     *error = where + "not a regular file";
     return Status::failure(StatusCode::kIoError, "the key file is not a regular file");
+  }
+  if (!checkKeyFileAccess(info, where, error)) {
+    ::close(fd);
+    return Status::failure(StatusCode::kRefused, "the key file is open to others or not ours");
   }
   if (static_cast<std::size_t>(info.st_size) > kMaxKeyFileBytes) {
     ::close(fd);
@@ -130,9 +153,27 @@ Status loadKeyFile(const std::string& path, HmacKey* key, std::string* error, st
     *error = where + parsed.detail;
     return parsed;
   }
-  if ((info.st_mode & (S_IRGRP | S_IROTH)) != 0) {
-    *warning = where + "is readable by group or others; chmod 600 it";
+  return Status::success();
+}
+
+Status resolveKeyFilePath(const std::string& spec, std::string* path, std::string* error) {
+  if (spec.compare(0, kCredentialPrefix.size(), kCredentialPrefix) != 0) {
+    *path = spec;
+    return Status::success();
   }
+  const std::string name = spec.substr(kCredentialPrefix.size());
+  if (name.empty() || name.find('/') != std::string::npos) {
+    *error = "key file '" + spec + "': a credential name is one non-empty file name";
+    return Status::failure(StatusCode::kInvalidArgument, "bad credential name");
+  }
+  const char* directory = std::getenv("CREDENTIALS_DIRECTORY");
+  if (directory == nullptr || *directory == '\0') {
+    *error = "key file '" + spec +
+             "': $CREDENTIALS_DIRECTORY is not set (run under systemd with LoadCredential=" + name +
+             ":/path/of/the/key, or give the key file's path)";
+    return Status::failure(StatusCode::kInvalidArgument, "no credentials directory");
+  }
+  *path = std::string(directory) + "/" + name;
   return Status::success();
 }
 

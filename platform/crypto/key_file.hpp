@@ -50,10 +50,21 @@ class HmacKey {
 /// shorter than kMinKeyBytes or longer than kMaxKeyBytes; `key` is unchanged on failure.
 Status parseKeyText(std::string_view text, HmacKey* key);
 
-/// Reads the key file `path` (format of parseKeyText). On failure returns the status, leaves `key`
-/// unchanged and sets `error` to one line naming the file and the problem ("key file 'k.hex': key
-/// shorter than 32 bytes"). On success `warning` is set (else cleared) when the file is readable by its
-/// group or by others ("... is readable by group or others; chmod 600 it"). Init-time use (allocates).
-Status loadKeyFile(const std::string& path, HmacKey* key, std::string* error, std::string* warning);
+/// Reads the key file `path` (format of parseKeyText). The file must be a regular file owned by the
+/// effective user and neither readable nor writable by group or others (mode 0600 or 0400), as OpenSSH
+/// asks of a private key. On failure returns the status, leaves `key` unchanged and sets `error` to one
+/// line naming the file and the problem ("key file 'k.hex': permissions 0644 are too open: ..."; "key file
+/// 'k.hex': owned by uid 1000, not by this process's user (uid 0)"; "key file 'k.hex': key shorter than 32
+/// bytes"). Init-time use (allocates).
+Status loadKeyFile(const std::string& path, HmacKey* key, std::string* error);
+
+/// The prefix of a key file spec that names a systemd credential instead of a path.
+inline constexpr std::string_view kCredentialPrefix = "credential:";
+
+/// Resolves a key file spec into a path: "credential:NAME" is $CREDENTIALS_DIRECTORY/NAME (the folder
+/// systemd's LoadCredential= fills, readable by the service's user whatever the source file's owner);
+/// anything else is a path and is returned as it is. kInvalidArgument with `error` naming the spec when
+/// NAME is empty or holds a '/', or $CREDENTIALS_DIRECTORY is unset or empty.
+Status resolveKeyFilePath(const std::string& spec, std::string* path, std::string* error);
 
 }  // namespace fidpose::platform

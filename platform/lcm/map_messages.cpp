@@ -3,9 +3,36 @@
 #include <algorithm>
 #include <cstring>
 
+#include "platform/lcm/message_rules.hpp"
+
 namespace fidpose::platform {
 namespace {
 constexpr std::size_t kFingerprintBytes = 8;
+// Offsets of the fixed fields of an encoded map_upload_t (map_upload_t.lcm, big-endian, in field order
+// after the 8-byte fingerprint): utime, sender_seq, key_id, node_id, version, num_markers.
+constexpr std::size_t kSenderSeqOffset = 16;
+constexpr std::size_t kKeyIdOffset = 24;
+constexpr std::size_t kNodeIdOffset = 28;
+constexpr std::size_t kVersionOffset = 32;
+constexpr std::size_t kNumMarkersOffset = 36;
+}  // namespace
+
+bool readMapUploadHeader(std::span<const std::uint8_t> encoded, MapUploadHeader* header) {
+  if (encoded.size() < mapUploadEncodedSize(0) || lcmWireInt64(encoded.data()) != map_upload_t::getHash()) {
+    return false;
+  }
+  const std::uint8_t* p = encoded.data();
+  header->sender_seq = lcmWireInt64(p + kSenderSeqOffset);
+  header->key_id = lcmWireInt32(p + kKeyIdOffset);
+  header->node_id = lcmWireInt32(p + kNodeIdOffset);
+  header->version = lcmWireInt32(p + kVersionOffset);
+  header->num_markers = lcmWireInt32(p + kNumMarkersOffset);
+  return true;
+}
+
+std::span<const std::uint8_t> mapAckSignedBytes(std::span<const std::uint8_t> encoded) {
+  if (encoded.size() < kFingerprintBytes + kMapSignatureBytes) return {};
+  return encoded.first(encoded.size() - kMapSignatureBytes);
 }
 
 std::span<const std::uint8_t> mapUploadSignedBytes(std::span<const std::uint8_t> encoded) {

@@ -10,6 +10,7 @@
 
 #include <lcm/lcm.h>
 
+#include "platform/crypto/hmac_sha256.hpp"
 #include "platform/lcm/channels.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
 #include "platform/lcm/map_messages.hpp"
@@ -23,8 +24,10 @@ namespace {
 
 constexpr const char* kUsage = R"(usage: fidpose map upload MAP --key KEY [options]
 
-Signs the marker map file MAP (src/map/marker_map_format.md) with the pre-shared key KEY (HMAC-SHA256),
-publishes it on the node's map upload channel and waits for the node's ack.
+Signs the marker map file MAP (src/map/marker_map_format.md) for one node with the pre-shared key KEY
+(HMAC-SHA256, map upload protocol v2), publishes it on the node's map upload channel and waits for the
+node's ack. Only an ack signed with KEY by that node for this very upload counts; any other message on
+the ack channel is reported ("ignored an unauthenticated ack") and the wait goes on.
 
 options:
   --key KEY          key file: 64..256 hex digits, '#' comment lines allowed (openssl rand -hex 32)
@@ -32,11 +35,14 @@ options:
   --prefix P         channel prefix of the node (default: none, FIDPOSE_MAP_UPLOAD / FIDPOSE_MAP_ACK)
   --map-version N    map version to send, > 0 (default: the file's `version`)
   --seq N            sender sequence, > 0 (default: wall-clock microseconds, increasing across runs)
-  --key-id N         id of the key the node knows it by (default: 1)
+  --key-id N         id of the key the node knows it by, > 0 (default: 1)
+  --node ID          id of the node the map is for (its map.node_id), > 0 (default: 1, a node's own
+                     default); another node refuses the upload
   --timeout S        seconds to wait for the ack (default: 5)
 
 exit status: 0 accepted; 1 error (file, key, LCM); 2 usage; 3 refused by the node (its reason is
-printed); 4 no ack within the timeout.
+printed); 4 no authenticated ack within the timeout (a refusal for a bad signature or an unknown key id
+is unsigned, so it ends here too, with the node's reason printed as ignored).
 )";
 
 constexpr int kExitRefused = 3;
@@ -68,10 +74,12 @@ double timeoutOption(const ParsedArgs& args) {
   return seconds;
 }
 
-/// Receives map_ack_t messages and keeps the one answering `sender_seq`.
+/// Receives map_ack_t messages and keeps the first that answers the upload (checkMapAck); reports the
+/// others ("ignored an unauthenticated ack") and goes on waiting.
 class AckWaiter {
  public:
-  explicit AckWaiter(std::int64_t sender_seq) : sender_seq_(sender_seq) {}
+  AckWaiter(const platform::HmacKey& key, const MapUploadFields& fields, const platform::Digest256& digest)
+      : key_(key), fields_(fields), digest_(digest) {}
 
   /// LCM's C callback (lcm-cpp's templated subscription trips UBSan's type check inside LCM's header).
   static void onMessage(const lcm_recv_buf_t* buffer, const char* /*channel*/, void* user) {
@@ -79,25 +87,34 @@ class AckWaiter {
   }
 
   void onAck(const lcm_recv_buf_t* buffer) {
+    if (ack_) return;
     map_ack_t ack{};
     const std::span<const std::uint8_t> bytes(static_cast<const std::uint8_t*>(buffer->data),
                                               buffer->data_size);
-    if (!platform::decodeChecked(bytes, 4096, &ack).ok()) {
-      ++ignored_;
+    const std::string why = checkMapAck(bytes, key_, fields_, digest_, &ack);
+    if (why.empty()) {
+      ack_ = ack;
       return;
     }
-    if (ack.sender_seq != sender_seq_) {
-      ++ignored_;
-      return;
+    ++ignored_;
+    if (ignored_ > kReportedIgnored) return;
+    std::string says;
+    if (platform::decodeChecked(bytes, 4096, &ack).ok()) {
+      says = std::string("; it says: ") + (ack.accepted ? "accepted" : "refused") + ", " +
+             std::string(mapAckReasonName(ack.reason)) + ": " + std::string(platform::mapAckReasonText(ack));
     }
-    ack_ = ack;
+    std::fprintf(stderr, "fidpose map: ignored an unauthenticated ack (%s%s)\n", why.c_str(), says.c_str());
+    if (ignored_ == kReportedIgnored) std::fprintf(stderr, "fidpose map: (further ignored acks are counted)\n");
   }
 
   [[nodiscard]] const std::optional<map_ack_t>& ack() const { return ack_; }
   [[nodiscard]] int ignored() const { return ignored_; }
 
  private:
-  std::int64_t sender_seq_;
+  static constexpr int kReportedIgnored = 5;
+  const platform::HmacKey& key_;
+  MapUploadFields fields_;
+  platform::Digest256 digest_;
   std::optional<map_ack_t> ack_;
   int ignored_ = 0;
 };
@@ -108,7 +125,9 @@ int runUpload(const ParsedArgs& args, const std::string& map_path) {
   const double timeout_s = timeoutOption(args);
   const std::optional<std::int32_t> version_option = integerOption<std::int32_t>(args, "map-version", 1);
   const std::optional<std::int64_t> seq_option = integerOption<std::int64_t>(args, "seq", 1);
-  const std::int32_t key_id = integerOption<std::int32_t>(args, "key-id", INT32_MIN).value_or(1);
+  const std::int32_t key_id = integerOption<std::int32_t>(args, "key-id", 1).value_or(1);
+  const std::int32_t node_id =
+      integerOption<std::int32_t>(args, "node", 1).value_or(platform::kDefaultMapNodeId);
   platform::ChannelNames channels;
   if (const Status s = platform::makeChannelNames(args.value("prefix").value_or(""), &channels); !s.ok()) {
     throw UsageError(std::string("option '--prefix': ") + s.detail);
@@ -118,9 +137,7 @@ int runUpload(const ParsedArgs& args, const std::string& map_path) {
   loadMarkerMapFile(map_path, &map);
   platform::HmacKey key;
   std::string error;
-  std::string warning;
-  if (!platform::loadKeyFile(*key_path, &key, &error, &warning).ok()) throw ToolError(error);
-  if (!warning.empty()) std::fprintf(stderr, "fidpose map: warning: %s\n", warning.c_str());
+  if (!platform::loadKeyFile(*key_path, &key, &error).ok()) throw ToolError(error);
 
   MapUploadFields fields;
   if (version_option) {
@@ -134,14 +151,17 @@ int runUpload(const ParsedArgs& args, const std::string& map_path) {
   }
   fields.sender_seq = seq_option.value_or(wallClockSequence());
   fields.key_id = key_id;
+  fields.node_id = node_id;
   fields.utime = wallClockSequence();
   const std::vector<std::uint8_t> bytes = encodeSignedMapUpload(buildMapUpload(map, fields), key);
+  platform::Digest256 digest{};
+  if (!platform::sha256(bytes, &digest)) throw ToolError("libcrypto SHA-256 failed");
 
   const std::string url = args.value("url").value_or("");
   const std::unique_ptr<lcm_t, void (*)(lcm_t*)> lcm(lcm_create(url.empty() ? nullptr : url.c_str()),
                                                      &lcm_destroy);
   if (lcm == nullptr) throw ToolError("cannot open LCM at '" + (url.empty() ? "(default)" : url) + "'");
-  AckWaiter waiter(fields.sender_seq);
+  AckWaiter waiter(key, fields, digest);
   lcm_subscription_t* subscription =
       lcm_subscribe(lcm.get(), channels.map_ack.c_str(), &AckWaiter::onMessage, &waiter);
   if (subscription == nullptr) throw ToolError("cannot subscribe to " + channels.map_ack);
@@ -149,9 +169,11 @@ int runUpload(const ParsedArgs& args, const std::string& map_path) {
                   static_cast<unsigned>(bytes.size())) != 0) {
     throw ToolError("cannot publish on " + channels.map_upload);
   }
-  std::printf("sent map '%s' (%zu markers, version %d, sender_seq %lld, %zu bytes) on %s\n", map_path.c_str(),
-              map.size(), static_cast<int>(fields.version), static_cast<long long>(fields.sender_seq),
-              bytes.size(), channels.map_upload.c_str());
+  std::printf("sent map '%s' (%zu markers, version %d, sender_seq %lld, %zu bytes) for node %d on %s\n",
+              map_path.c_str(), map.size(), static_cast<int>(fields.version),
+              static_cast<long long>(fields.sender_seq), bytes.size(), static_cast<int>(fields.node_id),
+              channels.map_upload.c_str());
+  std::fflush(stdout);
 
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (!waiter.ack()) {
@@ -164,9 +186,10 @@ int runUpload(const ParsedArgs& args, const std::string& map_path) {
   lcm_unsubscribe(lcm.get(), subscription);
   if (!waiter.ack()) {
     std::fprintf(stderr,
-                 "fidpose map: error: no ack on %s within %.3g s (is the node running, with prefix '%s', on "
-                 "this LCM URL?)\n",
-                 channels.map_ack.c_str(), timeout_s, args.value("prefix").value_or("").c_str());
+                 "fidpose map: error: no authenticated ack on %s within %.3g s (%d ignored; is node %d running, "
+                 "with prefix '%s', on this LCM URL, with this key?)\n",
+                 channels.map_ack.c_str(), timeout_s, waiter.ignored(), static_cast<int>(fields.node_id),
+                 args.value("prefix").value_or("").c_str());
     return kExitTimeout;
   }
   const map_ack_t& ack = *waiter.ack();
@@ -189,6 +212,7 @@ int run(const std::vector<std::string>& raw) {
                               {"map-version", true},
                               {"seq", true},
                               {"key-id", true},
+                              {"node", true},
                               {"timeout", true}});
   if (args.has("help")) {
     std::fputs(kUsage, stdout);

@@ -4,6 +4,7 @@
 #include <climits>
 #include <string>
 
+#include "platform/crypto/hmac_sha256.hpp"
 #include "platform/crypto/map_upload_signature.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
 #include "tools/common/tool_error.hpp"
@@ -23,6 +24,7 @@ map_upload_t buildMapUpload(const MarkerMap& map, const MapUploadFields& fields)
   upload.utime = fields.utime;
   upload.sender_seq = fields.sender_seq;
   upload.key_id = fields.key_id;
+  upload.node_id = fields.node_id;
   upload.version = fields.version;
   upload.num_markers = static_cast<std::int32_t>(map.size());
   upload.markers.resize(map.size());
@@ -61,6 +63,27 @@ std::vector<std::uint8_t> encodeSignedMapUpload(const map_upload_t& upload, cons
   return bytes;
 }
 
+std::string checkMapAck(std::span<const std::uint8_t> bytes, const platform::HmacKey& key,
+                        const MapUploadFields& fields, std::span<const std::uint8_t> upload_sha256,
+                        map_ack_t* ack) {
+  *ack = map_ack_t{};
+  const Status decoded = platform::decodeChecked(bytes, 4096, ack);
+  if (!decoded.ok()) return std::string("does not decode as a map_ack_t v2: ") + decoded.detail;
+  if (ack->key_id == 0) return "unsigned";
+  if (ack->key_id != fields.key_id) return "signed with key id " + std::to_string(ack->key_id) + ", not ours";
+  if (!platform::verifyMapAck(key, bytes)) return "signature does not verify";
+  if (ack->node_id != fields.node_id) {
+    return "from node " + std::to_string(ack->node_id) + ", not node " + std::to_string(fields.node_id);
+  }
+  if (!platform::constantTimeEqual(upload_sha256, std::span<const std::uint8_t>(ack->upload_sha256))) {
+    return "answers another upload (SHA-256 differs)";
+  }
+  if (ack->sender_seq != fields.sender_seq || ack->version != fields.version) {
+    return "answers another sender_seq or version";
+  }
+  return {};
+}
+
 std::string_view mapAckReasonName(std::int8_t reason) {
   switch (reason) {
     case map_ack_t::REASON_ACCEPTED: return "accepted";
@@ -73,6 +96,7 @@ std::string_view mapAckReasonName(std::int8_t reason) {
     case map_ack_t::REASON_DUPLICATE_MARKER: return "duplicate marker";
     case map_ack_t::REASON_STORAGE_FAILED: return "storage failed";
     case map_ack_t::REASON_BUSY: return "busy";
+    case map_ack_t::REASON_WRONG_NODE: return "wrong node";
     default: return "unknown reason";
   }
 }

@@ -2,6 +2,8 @@
 // survives a restart; the start-up choices (store, initial map, none) and a damaged store.
 #include <catch2/catch.hpp>
 
+#include <sys/stat.h>
+
 #include <fstream>
 #include <string>
 
@@ -224,10 +226,19 @@ TEST_CASE("init refuses a config it cannot honour", "[firmware_map]") {
     CHECK(node.init().code == StatusCode::kIoError);
     CHECK(std::string(node.manager.lastError()).find("none.hex") != std::string::npos);
   }
-  SECTION("upload limit below an empty upload") {
+  SECTION("node id 0") {
     TestNode node(dir);
-    node.config.max_upload_bytes = 10;
+    node.config.node_id = 0;
     CHECK(node.init().code == StatusCode::kInvalidArgument);
+  }
+  SECTION("a key file open to others") {
+    TestNode node(dir);
+    REQUIRE(::chmod(node.config.key_path.c_str(), 0644) == 0);
+    CHECK_FALSE(node.init().ok());
+    const std::string error(node.manager.lastError());
+    INFO(error);
+    CHECK(error.find("key.hex") != std::string::npos);
+    CHECK(error.find("permissions 0644 are too open") != std::string::npos);
   }
 }
 

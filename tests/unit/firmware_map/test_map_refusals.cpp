@@ -85,10 +85,28 @@ TEST_CASE("forged signatures and unknown keys are refused as bad signatures", "[
   SECTION("another key id, correctly signed") {
     const map_ack_t ack =
         r.refused(signUpload(makeUpload(4, 0, 200, 10, 2), r.key), map_ack_t::REASON_BAD_SIGNATURE);
-    CHECK(platform::mapAckReasonText(ack).find("key_id") != std::string_view::npos);
-    CHECK(ack.sender_seq == 200);  // echoed from the wire so the sender can match it
+    CHECK(ack.sender_seq == 200);  // echoed from the wire, for people reading the channel
     CHECK(ack.version == 10);
   }
+  r.stillWorks();
+}
+
+TEST_CASE("an unknown key id and a wrong signature get the same unsigned refusal", "[firmware_map]") {
+  // No key-id probing: the reason, the text and the (absent) signature are the same whether the key id
+  // exists or not.
+  Refusals r("probe");
+  platform::HmacKey other;
+  makeKey(0x43, &other);
+  const std::vector<std::uint8_t> unknown_id = signUpload(makeUpload(4, 0, 200, 10, 7), r.key);
+  const std::vector<std::uint8_t> wrong_key = signUpload(makeUpload(4, 0, 200, 10, 1), other);
+  const map_ack_t a = r.refused(unknown_id, map_ack_t::REASON_BAD_SIGNATURE);
+  const map_ack_t b = r.refused(wrong_key, map_ack_t::REASON_BAD_SIGNATURE);
+  CHECK(platform::mapAckReasonText(a) == platform::mapAckReasonText(b));
+  CHECK(platform::mapAckReasonText(a) == "signature does not verify");
+  CHECK(ackUnsigned(a));
+  CHECK(ackUnsigned(b));
+  CHECK(ackDigestOf(a, unknown_id));
+  CHECK(ackDigestOf(b, wrong_key));
   r.stillWorks();
 }
 
@@ -114,9 +132,18 @@ TEST_CASE("oversized uploads are refused as too large", "[firmware_map]") {
   SECTION("more markers than the node holds") {
     r.refused(signUpload(makeUpload(17, 0, 200, 10), r.key), map_ack_t::REASON_TOO_LARGE);
   }
-  SECTION("more bytes than the configured limit, before decoding") {
-    std::vector<std::uint8_t> bytes(r.node.config.max_upload_bytes + 1, 0xff);
-    r.refused(bytes, map_ack_t::REASON_TOO_LARGE);
+  SECTION("more bytes than max_markers' upload, before decoding") {
+    std::vector<std::uint8_t> bytes(node::maxUploadBytes(r.node.config.max_markers) + 1, 0xff);
+    const map_ack_t ack = r.refused(bytes, map_ack_t::REASON_TOO_LARGE);
+    CHECK(ackUnsigned(ack));
+  }
+  SECTION("the limit follows map.max_markers: 16 markers pass the length check, 17 do not") {
+    CHECK(node::maxUploadBytes(16) == platform::mapUploadEncodedSize(16));
+    // Signed with an unknown key: a length that passes reaches the signature check.
+    platform::HmacKey other;
+    makeKey(0x43, &other);
+    r.refused(signUpload(makeUpload(16, 0, 200, 10), other), map_ack_t::REASON_BAD_SIGNATURE);
+    r.refused(signUpload(makeUpload(17, 0, 200, 10), other), map_ack_t::REASON_TOO_LARGE);
   }
   r.stillWorks();
 }
@@ -140,13 +167,13 @@ TEST_CASE("truncated and malformed bytes are refused as malformed", "[firmware_m
   }
   SECTION("a negative marker count, signed") {
     std::vector<std::uint8_t> bytes = good;
-    bytes[32] = 0xff;  // num_markers, big-endian at offset 32
+    bytes[36] = 0xff;  // num_markers, big-endian at offset 36
     REQUIRE(platform::signMapUpload(r.key, bytes).ok());
     r.refused(bytes, map_ack_t::REASON_MALFORMED);
   }
   SECTION("a marker count over MAX_MARKERS, signed") {
     std::vector<std::uint8_t> bytes = good;
-    bytes[33] = 0x7f;
+    bytes[37] = 0x7f;
     REQUIRE(platform::signMapUpload(r.key, bytes).ok());
     r.refused(bytes, map_ack_t::REASON_TOO_LARGE);
   }

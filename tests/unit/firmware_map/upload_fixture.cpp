@@ -1,5 +1,6 @@
 #include "upload_fixture.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "platform/crypto/hmac_sha256.hpp"
 #include "platform/crypto/map_upload_signature.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
 #include "platform/lcm/message_rules.hpp"
@@ -42,11 +44,12 @@ std::string writeKeyFile(const std::string& dir, const std::string& name, std::u
 }
 
 map_upload_t makeUpload(int markers, int variant, std::int64_t sender_seq, std::int32_t version,
-                        std::int32_t key_id) {
+                        std::int32_t key_id, std::int32_t node_id) {
   map_upload_t upload{};
   upload.utime = 1700000000000000 + sender_seq;
   upload.sender_seq = sender_seq;
   upload.key_id = key_id;
+  upload.node_id = node_id;
   upload.version = version;
   upload.num_markers = markers;
   upload.markers.resize(static_cast<std::size_t>(markers));
@@ -83,6 +86,26 @@ std::vector<std::uint8_t> signUpload(const map_upload_t& upload, const platform:
   return bytes;
 }
 
+bool ackSignedWith(const map_ack_t& ack, const platform::HmacKey& key, std::int32_t key_id) {
+  std::vector<std::uint8_t> bytes(platform::MessageRules<map_ack_t>::encodedSize());
+  if (!platform::encodeInto(ack, bytes).ok()) return false;
+  return ack.key_id == key_id && platform::verifyMapAck(key, bytes);
+}
+
+bool ackUnsigned(const map_ack_t& ack) {
+  if (ack.key_id != 0) return false;
+  for (const std::uint8_t b : ack.signature) {
+    if (b != 0) return false;
+  }
+  return true;
+}
+
+bool ackDigestOf(const map_ack_t& ack, const std::vector<std::uint8_t>& bytes) {
+  platform::Digest256 digest{};
+  if (!platform::sha256(bytes, &digest)) return false;
+  return std::equal(digest.begin(), digest.end(), std::begin(ack.upload_sha256));
+}
+
 std::string readFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -92,6 +115,8 @@ TestNode::TestNode(const std::string& dir, std::size_t max_markers) {
   config.store_path = dir + "/map.store";
   config.key_path = writeKeyFile(dir, "key.hex", 0x42);
   config.key_id = 1;
+  config.node_id = 1;
+  config.max_acks_per_s = 1000;
   config.max_markers = max_markers;
   if (!active.init(max_markers).ok()) throw std::runtime_error("map init failed");
 }
@@ -100,7 +125,7 @@ Status TestNode::init() { return manager.init(config, &active, &version); }
 
 map_ack_t TestNode::upload(const std::vector<std::uint8_t>& bytes) {
   map_ack_t ack{};
-  manager.handleUpload(bytes, &ack);
+  if (!manager.handleUpload(bytes, &ack)) throw std::runtime_error("upload dropped by the rate limit");
   return ack;
 }
 

@@ -26,7 +26,16 @@ std::string writeKeyFile(const std::string& dir, const std::string& name, std::u
 /// DICT_6X6_1000, variant 1 DICT_APRILTAG_36h11 (at most 587 markers) with other poses and sides, so the two
 /// maps differ in every marker.
 map_upload_t makeUpload(int markers, int variant, std::int64_t sender_seq, std::int32_t version,
-                        std::int32_t key_id = 1);
+                        std::int32_t key_id = 1, std::int32_t node_id = 1);
+
+/// True when `ack` is signed with `key` as key `key_id` (map_ack_t.lcm): encoded and verified.
+bool ackSignedWith(const map_ack_t& ack, const platform::HmacKey& key, std::int32_t key_id);
+
+/// True when `ack` carries no signature (key_id 0, an all-zero signature).
+bool ackUnsigned(const map_ack_t& ack);
+
+/// True when ack.upload_sha256 is the SHA-256 of `bytes`.
+bool ackDigestOf(const map_ack_t& ack, const std::vector<std::uint8_t>& bytes);
 
 /// The encoding of `upload` signed with `key`.
 std::vector<std::uint8_t> signUpload(const map_upload_t& upload, const platform::HmacKey& key);
@@ -38,12 +47,12 @@ std::vector<std::uint8_t> encodeUnsigned(const map_upload_t& upload);
 std::string readFile(const std::string& path);
 
 /// A map manager as a node holds it: store `dir`/map.store, key file `dir`/key.hex (makeKey(0x42)), key id
-/// 1, its active map and version.
+/// 1, node id 1, 1000 acks per second (the rate limit out of the way), its active map and version.
 struct TestNode {
   explicit TestNode(const std::string& dir, std::size_t max_markers = 64);
   /// MapManager::init on the config.
   Status init();
-  /// handleUpload of `bytes`; the ack.
+  /// handleUpload of `bytes`; the ack (REQUIREs one: not dropped by the rate limit).
   map_ack_t upload(const std::vector<std::uint8_t>& bytes);
 
   node::MapManagerConfig config;

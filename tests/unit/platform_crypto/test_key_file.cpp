@@ -1,5 +1,5 @@
-// The key file: its format, refusal of short, long and malformed keys with the key held kept, and the
-// warning about a file others can read.
+// The key file: its format, refusal of short, long and malformed keys with the key held kept, refusal of
+// a file open to group or others or owned by another user, and credential:NAME paths.
 #include <catch2/catch.hpp>
 
 #include <cstdio>
@@ -68,42 +68,80 @@ TEST_CASE("the longest key reads", "[platform_crypto]") {
   CHECK(key.bytes().size() == kMaxKeyBytes);
 }
 
-TEST_CASE("a key file loads and warns when others can read it", "[platform_crypto]") {
+TEST_CASE("a key file loads only when it is its user's alone", "[platform_crypto]") {
   HmacKey key;
   std::string error;
-  std::string warning;
   const std::string private_path = writeTemp("private", kHex32 + "\n", 0600);
-  REQUIRE(loadKeyFile(private_path, &key, &error, &warning).ok());
-  CHECK(warning.empty());
+  REQUIRE(loadKeyFile(private_path, &key, &error).ok());
   CHECK(key.bytes().size() == 32);
+  const std::string read_only = writeTemp("read_only", kHex32 + "\n", 0400);
+  CHECK(loadKeyFile(read_only, &key, &error).ok());
+  key.clear();
 
-  const std::string open_path = writeTemp("open", kHex32 + "\n", 0644);
-  REQUIRE(loadKeyFile(open_path, &key, &error, &warning).ok());
-  CHECK(warning.find("readable by group or others") != std::string::npos);
-  CHECK(warning.find(open_path) != std::string::npos);
+  SECTION("open to group or others, as OpenSSH refuses a private key") {
+    for (const mode_t mode : {0644, 0640, 0604, 0620, 0602, 0660}) {
+      const std::string path = writeTemp("open", kHex32 + "\n", mode);
+      CHECK(loadKeyFile(path, &key, &error).code == StatusCode::kRefused);
+      char octal[8];
+      std::snprintf(octal, sizeof octal, "%04o", static_cast<unsigned>(mode));
+      INFO(error);
+      CHECK(error.find("key file '" + path + "': permissions " + octal + " are too open") == 0);
+      CHECK(error.find("chmod 600") != std::string::npos);
+      std::remove(path.c_str());
+    }
+  }
+  SECTION("owned by another user") {
+    const std::string path = writeTemp("owner", kHex32 + "\n", 0600);
+    const uid_t other = ::geteuid() == 0 ? 4242 : 0;
+    if (::chown(path.c_str(), other, static_cast<gid_t>(-1)) != 0) {
+      WARN("cannot give the file to another user here (not root): skipped");
+    } else {
+      CHECK(loadKeyFile(path, &key, &error).code == StatusCode::kRefused);
+      INFO(error);
+      CHECK(error.find(path) != std::string::npos);
+      CHECK(error.find("owned by uid " + std::to_string(other)) != std::string::npos);
+    }
+    std::remove(path.c_str());
+  }
+  CHECK(key.empty());
   std::remove(private_path.c_str());
-  std::remove(open_path.c_str());
+  std::remove(read_only.c_str());
+}
+
+TEST_CASE("credential:NAME resolves against $CREDENTIALS_DIRECTORY", "[platform_crypto]") {
+  std::string path;
+  std::string error;
+  REQUIRE(resolveKeyFilePath("/etc/fidpose/map.key", &path, &error).ok());
+  CHECK(path == "/etc/fidpose/map.key");
+  ::unsetenv("CREDENTIALS_DIRECTORY");
+  CHECK(resolveKeyFilePath("credential:map-key", &path, &error).code == StatusCode::kInvalidArgument);
+  CHECK(error.find("$CREDENTIALS_DIRECTORY is not set") != std::string::npos);
+  ::setenv("CREDENTIALS_DIRECTORY", "/run/credentials/fidpose-node.service", 1);
+  REQUIRE(resolveKeyFilePath("credential:map-key", &path, &error).ok());
+  CHECK(path == "/run/credentials/fidpose-node.service/map-key");
+  CHECK_FALSE(resolveKeyFilePath("credential:", &path, &error).ok());
+  CHECK_FALSE(resolveKeyFilePath("credential:../etc/shadow", &path, &error).ok());
+  ::unsetenv("CREDENTIALS_DIRECTORY");
 }
 
 TEST_CASE("a key file that cannot be used gives an error naming it", "[platform_crypto]") {
   HmacKey key;
   std::string error;
-  std::string warning;
   SECTION("missing") {
-    CHECK(loadKeyFile("/nonexistent/fidpose.key", &key, &error, &warning).code == StatusCode::kIoError);
+    CHECK(loadKeyFile("/nonexistent/fidpose.key", &key, &error).code == StatusCode::kIoError);
     CHECK(error.find("/nonexistent/fidpose.key") != std::string::npos);
   }
-  SECTION("a directory") { CHECK(loadKeyFile("/tmp", &key, &error, &warning).code == StatusCode::kIoError); }
+  SECTION("a directory") { CHECK(loadKeyFile("/tmp", &key, &error).code == StatusCode::kIoError); }
   SECTION("too short") {
     const std::string path = writeTemp("short", "abcd\n", 0600);
-    CHECK(loadKeyFile(path, &key, &error, &warning).code == StatusCode::kInvalidArgument);
+    CHECK(loadKeyFile(path, &key, &error).code == StatusCode::kInvalidArgument);
     CHECK(error.find(path) != std::string::npos);
     CHECK(error.find("shorter than 32 bytes") != std::string::npos);
     std::remove(path.c_str());
   }
   SECTION("too large") {
     const std::string path = writeTemp("large", std::string(5000, '#'), 0600);
-    CHECK(loadKeyFile(path, &key, &error, &warning).code == StatusCode::kCapacityExceeded);
+    CHECK(loadKeyFile(path, &key, &error).code == StatusCode::kCapacityExceeded);
     std::remove(path.c_str());
   }
   CHECK(key.empty());
