@@ -3,9 +3,13 @@
 #include <catch2/catch.hpp>
 
 #include <fstream>
+
+#include <sys/stat.h>
 #include <string>
 
 #include "map/map_yaml.hpp"
+#include "platform/crypto/hmac_sha256.hpp"
+#include "platform/lcm/fixed_encoder.hpp"
 #include "tools/common/tool_error.hpp"
 #include "tools/map/map_command.hpp"
 #include "tools/map/map_upload_message.hpp"
@@ -54,9 +58,30 @@ TEST_CASE("a map file built and signed by the tool is accepted by a node unchang
 
   test::TestNode node(test::makeTempDir("tool"), 16);
   REQUIRE(node.init().ok());
-  const map_ack_t ack = node.upload(encodeSignedMapUpload(upload, key));
+  const std::vector<std::uint8_t> sent = encodeSignedMapUpload(upload, key);
+  const map_ack_t ack = node.upload(sent);
   REQUIRE(ack.accepted);
   CHECK(ack.sender_seq == fields.sender_seq);
+  // The tool takes that ack as the answer to its upload, and nothing that differs from it.
+  {
+    std::vector<std::uint8_t> ack_bytes(platform::MessageRules<map_ack_t>::encodedSize());
+    REQUIRE(platform::encodeInto(ack, ack_bytes).ok());
+    platform::Digest256 digest{};
+    REQUIRE(platform::sha256(sent, &digest));
+    map_ack_t seen{};
+    CHECK(checkMapAck(ack_bytes, key, fields, digest, &seen).empty());
+    MapUploadFields other_node = fields;
+    other_node.node_id = 2;
+    CHECK(checkMapAck(ack_bytes, key, other_node, digest, &seen) == "from node 1, not node 2");
+    MapUploadFields other_seq = fields;
+    other_seq.sender_seq += 1;
+    CHECK_FALSE(checkMapAck(ack_bytes, key, other_seq, digest, &seen).empty());
+    platform::Digest256 other_digest = digest;
+    other_digest[0] ^= 1;
+    CHECK(checkMapAck(ack_bytes, key, fields, other_digest, &seen) == "answers another upload (SHA-256 differs)");
+    CHECK(checkMapAck(std::span<const std::uint8_t>(ack_bytes).first(40), key, fields, digest, &seen)
+              .find("does not decode") == 0);
+  }
   REQUIRE(node.manager.takePending(&node.active, &node.version));
   CHECK(node.version == 9);
   REQUIRE(node.active.size() == map.size());
@@ -108,6 +133,8 @@ TEST_CASE("map upload argument errors are usage errors", "[firmware_map][tools]"
   CHECK_THROWS_AS(runMap({"upload", "m.yml", "--key", "k", "--map-version", "0"}), UsageError);
   CHECK_THROWS_AS(runMap({"upload", "m.yml", "--key", "k", "--prefix", "9bad"}), UsageError);
   CHECK_THROWS_AS(runMap({"upload", "m.yml", "--key", "k", "--frobnicate"}), UsageError);
+  CHECK_THROWS_AS(runMap({"upload", "m.yml", "--key", "k", "--node", "0"}), UsageError);
+  CHECK_THROWS_AS(runMap({"upload", "m.yml", "--key", "k", "--key-id", "0"}), UsageError);
   CHECK(runMap({"--help"}) == 0);
 }
 
@@ -121,8 +148,13 @@ TEST_CASE("map upload input errors name the file before anything is sent", "[fir
   }
   SECTION("short key") {
     std::ofstream(dir + "/short.hex") << "abcdef\n";
+    REQUIRE(::chmod((dir + "/short.hex").c_str(), 0600) == 0);
     CHECK_THROWS_WITH(runMap({"upload", map_path, "--key", dir + "/short.hex"}),
                       Catch::Contains("shorter than 32 bytes"));
+  }
+  SECTION("a key others can read") {
+    REQUIRE(::chmod(key.c_str(), 0644) == 0);
+    CHECK_THROWS_WITH(runMap({"upload", map_path, "--key", key}), Catch::Contains("permissions 0644 are too open"));
   }
   SECTION("a map of version 0 without --map-version") {
     std::ofstream(dir + "/v0.yml") << "fidpose_map: 1\nname: x\nversion: 0\nmarkers: []\n";
