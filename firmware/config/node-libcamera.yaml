@@ -19,7 +19,8 @@ detector:
 map:
   initial: map.yaml         # required
   store: /var/lib/fidpose/map.store
-  key: /etc/fidpose/map.key
+  node_id: 1                # uploads for another node id are refused
+  key: credential:map-key   # under firmware/systemd/fidpose-node.service (LoadCredential=map-key:...)
   max_markers: 1024
 lcm:
   url: "udpm://239.255.76.67:7667?ttl=1"

@@ -17,7 +17,8 @@ detector:
   max_markers: 64                # decoded markers per frame (more are dropped, counted)
 map:
   store: /tmp/fidpose-sim/map.store   # where an accepted upload is persisted (atomically)
-  key: ""                             # "" = map uploads refused (warned at start)
+  key: ""                             # "" = no key is read, map uploads refused (warned at start)
+  node_id: 1                          # the node id uploads must be signed for
   max_markers: 1024                   # map capacity, 1..1024
 lcm:
   url: "udpm://239.255.76.67:7667?ttl=0"   # ttl=0: messages stay on this host

@@ -21,8 +21,13 @@ detector:
 map:
   initial: map.yaml                    # the map used until an upload is accepted; required
   store: /var/lib/fidpose/map.store    # the accepted upload, persisted atomically
-  key: /etc/fidpose/map.key            # HMAC-SHA256 key of map uploads ("" = uploads refused)
+  node_id: 1                           # this node's id: uploads signed for another node are refused
+  key: credential:map-key              # upload key: systemd's LoadCredential=map-key:/etc/fidpose/map.key
+  key_id: 1                            #   (or a path; "" = no key, uploads refused)
+  # next_key: credential:map-next-key  # a second key during a rotation, with its own key id
+  # next_key_id: 2
   max_markers: 1024
+  max_acks_per_s: 10                   # uploads answered per second (more are dropped, counted)
 lcm:
   url: "udpm://239.255.76.67:7667?ttl=1"   # ttl=1: reach the ground station on the local network
   prefix: ""

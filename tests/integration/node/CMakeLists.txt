@@ -26,7 +26,7 @@ if(NOT TARGET fidpose-node OR NOT TARGET fidpose)
   return()
 endif()
 
-add_executable(test_node_integration test_node.cpp node_harness.cpp)
+add_executable(test_node_integration test_node.cpp test_node_upload_protocol.cpp test_node_examples.cpp node_harness.cpp)
 target_link_libraries(test_node_integration PRIVATE fidpose_test_main fidpose_tool_eval fidpose::platform_lcm
   fidpose_map_upload_fixture fidpose::platform_store)
 target_include_directories(test_node_integration PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests
@@ -36,6 +36,7 @@ target_compile_definitions(test_node_integration PRIVATE
   FIDPOSE_NODE_BINARY="$<TARGET_FILE:fidpose-node>"
   FIDPOSE_CLI_BINARY="$<TARGET_FILE:fidpose>"
   FIDPOSE_SCENES_DIR="${PROJECT_SOURCE_DIR}/tools/sim/scenes"
+  FIDPOSE_NODE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/firmware/config"
   FIDPOSE_NODE_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
 add_dependencies(test_node_integration fidpose-node fidpose)
 fidpose_add_netns_test(NAME test_node_integration COMMAND $<TARGET_FILE:test_node_integration>)

@@ -14,6 +14,8 @@
 #include "platform/lcm/fixed_encoder.hpp"
 #include "platform/lcm/member_subscription.hpp"
 #include "platform/lcm/message_rules.hpp"
+#include "tools/eval/lcm_log_truth.hpp"
+#include "tools/sim/scene_output.hpp"
 
 namespace fidpose::test {
 namespace fs = std::filesystem;
@@ -40,6 +42,33 @@ fs::path writeFastScene(const fs::path& dir) {
   const fs::path out = dir / "scene.yaml";
   std::ofstream(out) << s;
   return out;
+}
+
+std::string simNodeConfig(const fs::path& dir, const fs::path& scene, const std::string& map_extra) {
+  const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
+  std::ofstream(dir / "initial.map.yaml") << tools::targetMapText(truth.scene()->targets[0]);
+  return "camera:\n"
+         "  backend: sim\n"
+         "  sim: {scene: \"" +
+         scene.string() +
+         "\", paced: true, loop: true, prerender_frames: 0, buffers: 4}\n"
+         "detector: {dictionaries: [DICT_6X6_250], dots: false, max_candidates: 1024, max_markers: 64}\n"
+         "map: {initial: \"" +
+         (dir / "initial.map.yaml").string() + "\", store: \"" + (dir / "map.store").string() + "\", key: \"" +
+         (dir / "map.key").string() + "\", max_markers: 1024" + map_extra +
+         "}\n"
+         "lcm: {url: \"" +
+         std::string(kTestLcmUrl) +
+         "\", prefix: \"\"}\n"
+         "tracking: {window_frames: 8}\n"
+         "pipeline: {ring_frames: 2, health_period_s: 1.0}\n";
+}
+
+std::string readText(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 namespace {

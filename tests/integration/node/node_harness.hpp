@@ -36,6 +36,16 @@ std::filesystem::path nodeScratchDir(const std::string& name);
 /// quickly, written into `dir`; returns its path.
 std::filesystem::path writeFastScene(const std::filesystem::path& dir);
 
+/// The sim camera on `scene` with uploads enabled (key dir/map.key, store dir/map.store, the scene's
+/// nominal map as map.initial: with a key and no initial map the node starts from the map manager's empty
+/// map instead of the scene's), on kTestLcmUrl. `map_extra` is appended inside the map section's flow
+/// mapping (", node_id: 2").
+std::string simNodeConfig(const std::filesystem::path& dir, const std::filesystem::path& scene,
+                          const std::string& map_extra = "");
+
+/// The whole text of a file (empty when missing).
+std::string readText(const std::filesystem::path& path);
+
 /// One running fidpose-node.
 class NodeProcess {
  public:

@@ -36,26 +36,8 @@ using namespace std::chrono_literals;
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 
-// The sim camera on `scene`, uploads enabled. The scene's nominal map is given as map.initial: with a key
-// and no initial map the node starts from the map manager's empty map instead of the scene's.
-std::string simConfig(const fs::path& dir, const fs::path& scene) {
-  const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
-  std::ofstream(dir / "initial.map.yaml") << tools::targetMapText(truth.scene()->targets[0]);
-  return "camera:\n"
-         "  backend: sim\n"
-         "  sim: {scene: \"" +
-         scene.string() +
-         "\", paced: true, loop: true, prerender_frames: 0, buffers: 4}\n"
-         "detector: {dictionaries: [DICT_6X6_250], dots: false, max_candidates: 1024, max_markers: 64}\n"
-         "map: {initial: \"" +
-         (dir / "initial.map.yaml").string() + "\", store: \"" + (dir / "map.store").string() +
-         "\", key: \"" + (dir / "map.key").string() +
-         "\", max_markers: 1024}\n"
-         "lcm: {url: \"" +
-         std::string(kTestLcmUrl) +
-         "\", prefix: \"\"}\n"
-         "tracking: {window_frames: 8}\n"
-         "pipeline: {ring_frames: 2, health_period_s: 1.0}\n";
+std::string simConfig(const fs::path& dir, const fs::path& scene, const std::string& map_extra = "") {
+  return simNodeConfig(dir, scene, map_extra);
 }
 
 void writeKey(const fs::path& path) {
@@ -162,19 +144,20 @@ TEST_CASE("a signed map upload is taken and hostile uploads are refused while th
     std::vector<std::uint8_t> forged = accepted_bytes;
     forged[forged.size() / 2] ^= 0x5a;
     CHECK(refusedWith(forged) == fidpose::map_ack_t::REASON_BAD_SIGNATURE);
-    // Oversized: past the node's 1 MiB upload limit, behind a map_upload_t fingerprint.
+    // Oversized: past the node's upload limit (the encoding of map.max_markers = 1024 markers), behind a
+    // map_upload_t fingerprint.
     std::vector<std::uint8_t> oversized((1u << 20) + 4096, 0);
     std::copy(accepted_bytes.begin(), accepted_bytes.begin() + 8, oversized.begin());
     CHECK(refusedWith(oversized) == fidpose::map_ack_t::REASON_TOO_LARGE);
-    // Malformed: the fingerprint followed by garbage. The node checks the signature before decoding, so
-    // garbage fails there; either refusal keeps the map.
+    // Malformed: the fingerprint followed by garbage. The node checks the count against the length before
+    // the signature, so garbage fails there (a count over MAX_MARKERS reads as too large); any refusal
+    // keeps the map.
     std::vector<std::uint8_t> malformed(200);
     std::mt19937 rng(5);
     for (auto& b : malformed) b = static_cast<std::uint8_t>(rng());
     std::copy(accepted_bytes.begin(), accepted_bytes.begin() + 8, malformed.begin());
     const std::int8_t reason = refusedWith(malformed);
-    CHECK((reason == fidpose::map_ack_t::REASON_MALFORMED ||
-           reason == fidpose::map_ack_t::REASON_BAD_SIGNATURE));
+    CHECK((reason == fidpose::map_ack_t::REASON_MALFORMED || reason == fidpose::map_ack_t::REASON_TOO_LARGE));
     // Too short to hold a fingerprint and a signature.
     CHECK(refusedWith(std::vector<std::uint8_t>(accepted_bytes.begin(), accepted_bytes.begin() + 12)) ==
           fidpose::map_ack_t::REASON_MALFORMED);
@@ -203,7 +186,8 @@ TEST_CASE("the node killed with SIGKILL during uploads restarts with the map it 
   writeKeyFile(dir.string(), "map.key", 0x42);
   platform::HmacKey key;
   makeKey(0x42, &key);
-  std::string config = simConfig(dir, scene);
+  // Uploads follow each other as fast as the node acks them: the ack rate limit out of the way.
+  std::string config = simConfig(dir, scene, ", max_acks_per_s: 1000");
   const std::string period = "health_period_s: 1.0";
   config.replace(config.find(period), period.size(), "health_period_s: 0.2");
   const std::string store = (dir / "map.store").string();
