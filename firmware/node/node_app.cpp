@@ -8,6 +8,9 @@
 #include "firmware/node/realtime.hpp"
 #include "map/map_yaml.hpp"
 #include "platform/capture/capture_config.hpp"
+#if FIDPOSE_NODE_HAS_V4L2
+#include "platform/capture/v4l2/v4l2_source.hpp"
+#endif
 #include "platform/clock/monotonic_clock.hpp"
 #include "platform/files/camera_calibration_file.hpp"
 #include "platform/files/text_file.hpp"
@@ -56,7 +59,13 @@ bool NodeApp::openCamera(std::string* error) {
     }
     case CameraBackend::kV4l2:
 #if FIDPOSE_NODE_HAS_V4L2
-      s = platform::openV4l2Source(config_.camera.v4l2, &source_);
+      if (v4l2_syscalls_ != nullptr) {
+        std::unique_ptr<platform::V4l2Source> v4l2;
+        s = platform::openV4l2Source(config_.camera.v4l2, v4l2_syscalls_, &v4l2);
+        source_ = std::move(v4l2);
+      } else {
+        s = platform::openV4l2Source(config_.camera.v4l2, &source_);
+      }
 #else
       s = Status::failure(StatusCode::kUnavailable, "this build has no V4L2 backend");
 #endif

@@ -19,6 +19,10 @@
 #include "platform/capture/frame_source.hpp"
 #include "track/tracker.hpp"
 
+namespace fidpose::platform {
+class V4l2Syscalls;
+}
+
 namespace fidpose::node {
 
 /// The composition root of fidpose-node: builds every part from the config at init (the one place where
@@ -37,6 +41,9 @@ class NodeApp {
   NodeApp(const NodeApp&) = delete;
   NodeApp& operator=(const NodeApp&) = delete;
 
+  /// Tests: the kernel interface the V4L2 backend opens its device through (borrowed; it must outlive the
+  /// app), instead of the real one. Call before init().
+  void setV4l2Syscalls(platform::V4l2Syscalls* sys) { v4l2_syscalls_ = sys; }
   /// Opens the camera, reads calibration and map, sizes detector, tracker, messages and LCM. False with
   /// a one-line error naming what failed (the config key, the file, the device).
   bool init(const NodeConfig& config, std::uint64_t max_frames, std::string* error);
@@ -73,6 +80,7 @@ class NodeApp {
 
   NodeConfig config_;
   std::unique_ptr<platform::FrameSource> source_;
+  platform::V4l2Syscalls* v4l2_syscalls_ = nullptr;
   CameraModel camera_;
   MarkerMap map_;
   std::int32_t map_version_ = 0;
