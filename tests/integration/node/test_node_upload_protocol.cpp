@@ -217,6 +217,41 @@ TEST_CASE("keys rotate: the next key with its own sequence, then the old key rev
   CHECK(node.stop() == 0);
 }
 
+TEST_CASE("an upload flood is answered at the ack rate, the excess dropped and counted", "[node][protocol]") {
+  const fs::path dir = nodeScratchDir("flood");
+  const fs::path scene = writeFastScene(dir);
+  const fs::path key = writeKeyFile(dir.string(), "map.key", 0x42);
+  NodeListener listener;
+  NodeProcess node(dir, simNodeConfig(dir, scene, ", max_acks_per_s: 10"));
+  REQUIRE(listener.waitFor([&] { return !listener.health.empty(); }, 60s));
+  // Junk behind a map_upload_t fingerprint: cheap to refuse, but each refusal is an ack.
+  std::vector<std::uint8_t> junk(108, 0);
+  const std::uint64_t hash = static_cast<std::uint64_t>(map_upload_t::getHash());
+  for (int i = 0; i < 8; ++i) junk[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(hash >> (56 - 8 * i));
+  listener.acks.clear();
+  constexpr int kSent = 200;
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < kSent; ++i) {
+    listener.publish(listener.channels().map_upload, junk);
+    if (i % 20 == 19) listener.waitFor([] { return false; }, 10ms);
+  }
+  listener.waitFor([] { return false; }, 1500ms);
+  const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  INFO(listener.acks.size() << " acks in " << elapsed_s << " s\nnode: " << node.log());
+  // At most the bucket (10) plus 10 a second, and a margin for the time the last ack took to arrive.
+  CHECK(listener.acks.size() >= 5);
+  CHECK(static_cast<double>(listener.acks.size()) <= 10.0 + 10.0 * elapsed_s + 2.0);
+  const auto dropped = [&] { return listener.health.empty() ? 0 : listener.health.back().map_uploads_dropped; };
+  REQUIRE(listener.waitFor([&] { return dropped() >= 50; }, 5s));
+  CHECK(dropped() + static_cast<std::int64_t>(listener.acks.size()) <= kSent);
+  // Once the flood is over the node answers again: a valid upload is taken.
+  listener.waitFor([] { return false; }, 1000ms);
+  const UploadRun run = uploadWith(dir, writeMap(dir, scene, 2), uploadArgs(key, 2, 10), &listener);
+  INFO(run.output);
+  CHECK(run.rc == 0);
+  CHECK(node.stop() == 0);
+}
+
 TEST_CASE("a key file open to others or owned by another user stops the node at start", "[node][protocol]") {
   const fs::path dir = nodeScratchDir("key_mode");
   const fs::path scene = writeFastScene(dir);
