@@ -143,6 +143,17 @@ TEST_CASE("the node makes no heap allocation per frame over 10000 frames", "[fir
   REQUIRE(app.init(config, 10'000, &error));
   std::string warnings;
   REQUIRE(app.start(&warnings, &error));
+  // The node's LCM instance subscribes to map uploads (always: with no key it refuses and counts them), so
+  // its receive thread hears the group, the node's own thumbnails included, and LCM allocates its fragment
+  // buffers on that thread for the first fragmented messages (18 allocations in the first 2 s here, none
+  // after). That thread is off the frame path, which may not allocate at all: the count starts once it has
+  // warmed up (the frame path from its first frame is counted by test_pipeline and test_node_lcm).
+  const auto warm_until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  while ((std::chrono::steady_clock::now() < warm_until || app.stats().frames_processed.load() < 200) &&
+         !app.finished()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  REQUIRE_FALSE(app.finished());
   std::uint64_t counted = 0;
   {
     const test::AllocationScope scope;
