@@ -59,10 +59,10 @@ class MapManagerImpl {
   std::mutex bucket_mutex_;  ///< guards bucket_
   TokenBucket bucket_;
 
-  std::mutex handle_mutex_;               ///< one upload at a time (held by handle only)
-  map_upload_t message_;                  ///< decode scratch
-  MarkerMap candidate_;                   ///< the upload being checked
-  std::string store_text_;                ///< the store file being written
+  std::mutex handle_mutex_;  ///< one upload at a time (held by handle only)
+  map_upload_t message_;     ///< decode scratch
+  MarkerMap candidate_;      ///< the upload being checked
+  std::string store_text_;   ///< the store file being written
   /// sender_seq of the last upload accepted under each key slot (both start at the store's).
   std::array<std::int64_t, platform::kMaxMapKeys> last_seq_{};
   std::atomic<std::int32_t> version_{0};  ///< version of the newest accepted map (in use or pending)
@@ -184,7 +184,8 @@ UploadVerdict MapManagerImpl::verify(std::span<const std::uint8_t> bytes, int* s
   // The signature comes before anything else is read from the message, so that nothing unauthenticated
   // gets decoded or reaches the map checks. An unknown key_id and a wrong signature read the same.
   const platform::MapUploadCheck check = platform::authenticateMapUpload(keys_, config_.node_id, bytes);
-  if (check.result != platform::MapUploadAuth::kVerified && check.result != platform::MapUploadAuth::kWrongNode) {
+  if (check.result != platform::MapUploadAuth::kVerified &&
+      check.result != platform::MapUploadAuth::kWrongNode) {
     return UploadVerdict::refuse(map_ack_t::REASON_BAD_SIGNATURE, "signature does not verify");
   }
   *slot = check.slot;
@@ -205,7 +206,8 @@ UploadVerdict MapManagerImpl::verify(std::span<const std::uint8_t> bytes, int* s
   const std::int64_t last_seq = last_seq_[static_cast<std::size_t>(check.slot)];
   if (message_.sender_seq <= last_seq) {
     return UploadVerdict::refuse(map_ack_t::REASON_STALE_SEQUENCE, "sender_seq %lld not above %lld",
-                                 static_cast<long long>(message_.sender_seq), static_cast<long long>(last_seq));
+                                 static_cast<long long>(message_.sender_seq),
+                                 static_cast<long long>(last_seq));
   }
   if (message_.version <= version_.load()) {
     return UploadVerdict::refuse(map_ack_t::REASON_STALE_VERSION, "version %d not above %d in use",
@@ -225,7 +227,8 @@ void MapManagerImpl::startAck(std::span<const std::uint8_t> bytes, map_ack_t* ac
   }
   if (bytes.size() <= max_upload_bytes_) {
     platform::Digest256 digest{};
-    if (platform::sha256(bytes, &digest)) std::copy(digest.begin(), digest.end(), std::begin(ack->upload_sha256));
+    if (platform::sha256(bytes, &digest))
+      std::copy(digest.begin(), digest.end(), std::begin(ack->upload_sha256));
   }
 }
 

@@ -23,12 +23,12 @@ struct MapManagerConfig {
   /// Upload key file (platform/crypto/key_file.hpp; a path or credential:NAME); "" = no key is read and
   /// every upload is refused (and counted).
   std::string key_path;
-  std::int32_t key_id = 1;         ///< map_upload_t.key_id of that key, > 0
-  std::string next_key_path;       ///< a second key (key rotation), "" = none
-  std::int32_t next_key_id = 2;    ///< its key id, > 0 and not key_id
+  std::int32_t key_id = 1;                ///< map_upload_t.key_id of that key, > 0
+  std::string next_key_path;              ///< a second key (key rotation), "" = none
+  std::int32_t next_key_id = 2;           ///< its key id, > 0 and not key_id
   std::int32_t node_id = kDefaultNodeId;  ///< this node's id: uploads for another node are refused
-  std::size_t max_markers = 1024;  ///< map capacity, 1..map_upload_t::MAX_MARKERS
-  int max_acks_per_s = 10;         ///< uploads answered per second (token bucket of that many), 1..1000
+  std::size_t max_markers = 1024;         ///< map capacity, 1..map_upload_t::MAX_MARKERS
+  int max_acks_per_s = 10;  ///< uploads answered per second (token bucket of that many), 1..1000
 };
 
 /// The longest upload a node with map capacity `max_markers` decodes: the encoding of that many markers.
@@ -61,11 +61,11 @@ class MapManager {
   MapManager();
   ~MapManager();
 
-  /// Reads the keys (none when config.key_path is "") and the stored map (or the initial one), sizes everything, and fills `active` (which
-  /// must be init()ed with max_markers capacity) with the map to start with: the store's when the store
-  /// file exists, else the initial map file's, else an empty map (version 0). A store that cannot be
-  /// read or is damaged fails init (it is never used, nor silently replaced by the initial map, which
-  /// would let older uploads be replayed). On failure lastError() says what and where.
+  /// Reads the keys (none when config.key_path is "") and the stored map (or the initial one), sizes
+  /// everything, and fills `active` (which must be init()ed with max_markers capacity) with the map to start
+  /// with: the store's when the store file exists, else the initial map file's, else an empty map (version
+  /// 0). A store that cannot be read or is damaged fails init (it is never used, nor silently replaced by the
+  /// initial map, which would let older uploads be replayed). On failure lastError() says what and where.
   Status init(const MapManagerConfig& config, MarkerMap* active, std::int32_t* version);
   /// Verifies one upload (its encoded bytes) and fills the ack, signed when the upload's signature
   /// verified. False when the upload was dropped by the rate limit: no ack to send then.

@@ -141,14 +141,16 @@ bool NodeApp::openMap(std::string* error) {
   std::int32_t version = 0;
   const Status s = map_manager_->init(config_.map, &loaded, &version);
   if (!s.ok()) {
-    const int keys_configured = (config_.map.key_path.empty() ? 0 : 1) + (config_.map.next_key_path.empty() ? 0 : 1);
+    const int keys_configured =
+        (config_.map.key_path.empty() ? 0 : 1) + (config_.map.next_key_path.empty() ? 0 : 1);
     // A key that cannot be read (or is open to others) always stops the node; with the sim scene's map a
     // store problem only costs the uploads.
     if (!scene_map || map_manager_->keysLoaded() < keys_configured) {
       *error = "map: " + std::string(map_manager_->lastError());
       return false;
     }
-    init_warnings_ += "warning: map: " + std::string(map_manager_->lastError()) + "; the scene's map is used\n";
+    init_warnings_ +=
+        "warning: map: " + std::string(map_manager_->lastError()) + "; the scene's map is used\n";
     map_version_ = static_cast<std::int32_t>(map_.version());
     return true;
   }
@@ -331,11 +333,10 @@ std::string NodeApp::startLine() const {
   char fps[32];
   std::snprintf(fps, sizeof fps, "%.4g", source_->frameRate());
   return std::string("fidpose-node: node ") + std::to_string(config_.map.node_id) + ", backend " +
-         source_->name() + " " + std::to_string(source_->width()) +
-         "x" + std::to_string(source_->height()) + " @ " + fps + " fps, map version " +
-         std::to_string(map_version_) + " (" + std::to_string(map_.size()) + " markers), lcm " +
-         config_.lcm.url + ", channels " + link_.channels().pose + " " + link_.channels().detections + " " +
-         link_.channels().health +
+         source_->name() + " " + std::to_string(source_->width()) + "x" + std::to_string(source_->height()) +
+         " @ " + fps + " fps, map version " + std::to_string(map_version_) + " (" +
+         std::to_string(map_.size()) + " markers), lcm " + config_.lcm.url + ", channels " +
+         link_.channels().pose + " " + link_.channels().detections + " " + link_.channels().health +
          (uploads_enabled_ ? " " + link_.channels().map_upload + " -> " + link_.channels().map_ack : "");
 }
 

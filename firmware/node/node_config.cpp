@@ -119,8 +119,10 @@ void readKeyPath(ConfigFields* f, std::string_view key, const std::string& base_
   const bool present = f->has(key);
   f->text(key, &raw);
   if (!f->ok() || !present) return;
-  const bool credential = raw.compare(0, platform::kCredentialPrefix.size(), platform::kCredentialPrefix) == 0;
-  if (credential && (raw.size() == platform::kCredentialPrefix.size() || raw.find('/') != std::string::npos)) {
+  const bool credential =
+      raw.compare(0, platform::kCredentialPrefix.size(), platform::kCredentialPrefix) == 0;
+  if (credential &&
+      (raw.size() == platform::kCredentialPrefix.size() || raw.find('/') != std::string::npos)) {
     f->fail(key, "credential:NAME needs a credential name without '/' (systemd LoadCredential=NAME:PATH)");
     return;
   }

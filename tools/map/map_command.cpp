@@ -104,7 +104,8 @@ class AckWaiter {
              std::string(mapAckReasonName(ack.reason)) + ": " + std::string(platform::mapAckReasonText(ack));
     }
     std::fprintf(stderr, "fidpose map: ignored an unauthenticated ack (%s%s)\n", why.c_str(), says.c_str());
-    if (ignored_ == kReportedIgnored) std::fprintf(stderr, "fidpose map: (further ignored acks are counted)\n");
+    if (ignored_ == kReportedIgnored)
+      std::fprintf(stderr, "fidpose map: (further ignored acks are counted)\n");
   }
 
   [[nodiscard]] const std::optional<map_ack_t>& ack() const { return ack_; }
@@ -185,11 +186,12 @@ int runUpload(const ParsedArgs& args, const std::string& map_path) {
   }
   lcm_unsubscribe(lcm.get(), subscription);
   if (!waiter.ack()) {
-    std::fprintf(stderr,
-                 "fidpose map: error: no authenticated ack on %s within %.3g s (%d ignored; is node %d running, "
-                 "with prefix '%s', on this LCM URL, with this key?)\n",
-                 channels.map_ack.c_str(), timeout_s, waiter.ignored(), static_cast<int>(fields.node_id),
-                 args.value("prefix").value_or("").c_str());
+    std::fprintf(
+        stderr,
+        "fidpose map: error: no authenticated ack on %s within %.3g s (%d ignored; is node %d running, "
+        "with prefix '%s', on this LCM URL, with this key?)\n",
+        channels.map_ack.c_str(), timeout_s, waiter.ignored(), static_cast<int>(fields.node_id),
+        args.value("prefix").value_or("").c_str());
     return kExitTimeout;
   }
   const map_ack_t& ack = *waiter.ack();

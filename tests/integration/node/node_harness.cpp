@@ -54,8 +54,8 @@ std::string simNodeConfig(const fs::path& dir, const fs::path& scene, const std:
          "\", paced: true, loop: true, prerender_frames: 0, buffers: 4}\n"
          "detector: {dictionaries: [DICT_6X6_250], dots: false, max_candidates: 1024, max_markers: 64}\n"
          "map: {initial: \"" +
-         (dir / "initial.map.yaml").string() + "\", store: \"" + (dir / "map.store").string() + "\", key: \"" +
-         (dir / "map.key").string() + "\", max_markers: 1024" + map_extra +
+         (dir / "initial.map.yaml").string() + "\", store: \"" + (dir / "map.store").string() +
+         "\", key: \"" + (dir / "map.key").string() + "\", max_markers: 1024" + map_extra +
          "}\n"
          "lcm: {url: \"" +
          std::string(kTestLcmUrl) +

@@ -48,10 +48,12 @@ TEST_CASE("the shipped node-sim.yaml starts as it is, tracks, and refuses upload
   const fs::path dir = nodeScratchDir("example_sim");
   NodeListener listener;
   NodeProcess node(dir, shipped("node-sim.yaml"));
-  const bool got = listener.waitFor([&] { return countOk(listener.poses) >= 5 && !listener.health.empty(); }, 120s);
+  const bool got =
+      listener.waitFor([&] { return countOk(listener.poses) >= 5 && !listener.health.empty(); }, 120s);
   INFO(node.log());
   REQUIRE(got);
-  CHECK(node.log().find("warning: map.key is empty: no key is read, map uploads are refused") != std::string::npos);
+  CHECK(node.log().find("warning: map.key is empty: no key is read, map uploads are refused") !=
+        std::string::npos);
   uploadRefused(&listener);
   CHECK(node.stop() == 0);
 }
@@ -72,7 +74,8 @@ TEST_CASE("the shipped node-lcm.yaml starts as it is with its camera.yaml and ma
   image.scale = 1;
   image.num_bytes = 320 * 240;
   image.data.resize(320 * 240);
-  for (int i = 0; i < 320 * 240; ++i) image.data[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(i % 251);
+  for (int i = 0; i < 320 * 240; ++i)
+    image.data[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(i % 251);
   std::vector<std::uint8_t> wire(320 * 240 + 1024);
   for (int k = 0; k < 10; ++k) {
     image.frame_seq = k;

@@ -69,13 +69,15 @@ fs::path writeMap(const fs::path& dir, const fs::path& scene, int version) {
 
 std::vector<std::string> uploadArgs(const fs::path& key, int version, long long seq,
                                     std::vector<std::string> extra = {}) {
-  std::vector<std::string> args = {"--key", key.string(), "--map-version", std::to_string(version), "--seq",
-                                   std::to_string(seq), "--timeout", "3"};
+  std::vector<std::string> args = {"--key", key.string(),        "--map-version", std::to_string(version),
+                                   "--seq", std::to_string(seq), "--timeout",     "3"};
   args.insert(args.end(), extra.begin(), extra.end());
   return args;
 }
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 TEST_CASE("with no node running, forged acks are ignored and the tool times out", "[node][protocol]") {
   // The defect this protocol fixes: another process on the group answered "accepted" and the tool exited 0.
@@ -134,8 +136,9 @@ TEST_CASE("an upload for node A is refused by node B that shares the key", "[nod
   const UploadRun for_a = uploadWith(dir, map, uploadArgs(key, 2, 10), &listener);  // --node 1 (default)
   INFO(for_a.output << "\nnode: " << node_b.log());
   CHECK(for_a.rc == 4);
-  CHECK(contains(for_a.output, "ignored an unauthenticated ack (from node 2, not node 1; it says: refused, "
-                               "wrong node: signed for node 1, this is node 2"));
+  CHECK(contains(for_a.output,
+                 "ignored an unauthenticated ack (from node 2, not node 1; it says: refused, "
+                 "wrong node: signed for node 1, this is node 2"));
   REQUIRE(!listener.acks.empty());
   CHECK(listener.acks.back().reason == map_ack_t::REASON_WRONG_NODE);
   CHECK(listener.acks.back().active_version != 2);
@@ -227,7 +230,8 @@ TEST_CASE("an upload flood is answered at the ack rate, the excess dropped and c
   // Junk behind a map_upload_t fingerprint: cheap to refuse, but each refusal is an ack.
   std::vector<std::uint8_t> junk(108, 0);
   const std::uint64_t hash = static_cast<std::uint64_t>(map_upload_t::getHash());
-  for (int i = 0; i < 8; ++i) junk[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(hash >> (56 - 8 * i));
+  for (int i = 0; i < 8; ++i)
+    junk[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(hash >> (56 - 8 * i));
   listener.acks.clear();
   constexpr int kSent = 200;
   const auto start = std::chrono::steady_clock::now();
@@ -241,7 +245,9 @@ TEST_CASE("an upload flood is answered at the ack rate, the excess dropped and c
   // At most the bucket (10) plus 10 a second, and a margin for the time the last ack took to arrive.
   CHECK(listener.acks.size() >= 5);
   CHECK(static_cast<double>(listener.acks.size()) <= 10.0 + 10.0 * elapsed_s + 2.0);
-  const auto dropped = [&] { return listener.health.empty() ? 0 : listener.health.back().map_uploads_dropped; };
+  const auto dropped = [&] {
+    return listener.health.empty() ? 0 : listener.health.back().map_uploads_dropped;
+  };
   REQUIRE(listener.waitFor([&] { return dropped() >= 50; }, 5s));
   CHECK(dropped() + static_cast<std::int64_t>(listener.acks.size()) <= kSent);
   // Once the flood is over the node answers again: a valid upload is taken.
@@ -261,7 +267,8 @@ TEST_CASE("a key file open to others or owned by another user stops the node at 
     NodeProcess node(dir, simNodeConfig(dir, scene));
     CHECK(node.stop(10000ms, SIGCONT) == 1);
     INFO(node.log());
-    CHECK(contains(node.log(), "fidpose-node: map: key file '" + key.string() + "': permissions 0644 are too open"));
+    CHECK(contains(node.log(),
+                   "fidpose-node: map: key file '" + key.string() + "': permissions 0644 are too open"));
   }
   SECTION("another owner") {
     REQUIRE(::chown(key.c_str(), 4242, static_cast<gid_t>(-1)) == 0);

@@ -131,7 +131,8 @@ TEST_CASE("with no key, no key file is read and every upload is refused", "[firm
   CHECK(ackUnsigned(ack));
 }
 
-TEST_CASE("acks are rate-limited: uploads over the rate are dropped and counted", "[firmware_map][protocol]") {
+TEST_CASE("acks are rate-limited: uploads over the rate are dropped and counted",
+          "[firmware_map][protocol]") {
   const std::string dir = makeTempDir("rate");
   TestNode node(dir, 16);
   node.config.max_acks_per_s = 3;
@@ -149,6 +150,7 @@ TEST_CASE("acks are rate-limited: uploads over the rate are dropped and counted"
   CHECK(node.manager.uploadsDropped() == 8);
   // After a long quiet time the bucket holds at most its capacity.
   answered = 0;
-  for (int i = 0; i < 10; ++i) answered += node.manager.handleUpload(junk, &ack, t0 + 100'000'000'000) ? 1 : 0;
+  for (int i = 0; i < 10; ++i)
+    answered += node.manager.handleUpload(junk, &ack, t0 + 100'000'000'000) ? 1 : 0;
   CHECK(answered == 3);
 }

@@ -16,8 +16,8 @@
 #include "platform/crypto/hmac_sha256.hpp"
 #include "platform/crypto/map_upload_signature.hpp"
 #include "platform/lcm/channels.hpp"
-#include "platform/lcm/map_messages.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
+#include "platform/lcm/map_messages.hpp"
 #include "tools/map/map_command.hpp"
 #include "upload_fixture.hpp"
 
@@ -159,7 +159,8 @@ TEST_CASE("map upload exits with the node's verdict or a timeout", "[firmware_ma
     CHECK(err.find("ignored an unauthenticated ack (") != std::string::npos);
     CHECK(err.find(why) != std::string::npos);
   };
-  ignored({"--key", wrong_key, "--seq", "12", "--map-version", "4"}, "unsigned; it says: refused, bad signature");
+  ignored({"--key", wrong_key, "--seq", "12", "--map-version", "4"},
+          "unsigned; it says: refused, bad signature");
   ignored({"--key", key, "--seq", "13", "--map-version", "4", "--key-id", "2"}, "unsigned");
   ignored({"--key", key, "--seq", "13", "--map-version", "4", "--node", "2"}, "from node 1, not node 2");
   CHECK_FALSE(node.manager.takePending(&node.active, &node.version));
@@ -187,8 +188,9 @@ TEST_CASE("map upload ignores forged and replayed acks and times out", "[firmwar
       WARN("LCM multicast unavailable here: skipped");
       return;
     }
-    const std::vector<std::string> args = {"upload", map_path, "--url", kUrl, "--prefix", prefix, "--key",
-                                           node.config.key_path, "--seq", seq, "--timeout", "1"};
+    const std::vector<std::string> args = {"upload",   map_path, "--url",     kUrl,
+                                           "--prefix", prefix,   "--key",     node.config.key_path,
+                                           "--seq",    seq,      "--timeout", "1"};
     const auto [rc, err] = withStderr(dir + "/stderr.txt", [&] { return tools::mapSubcommand().run(args); });
     INFO(err);
     CHECK(rc == 4);
@@ -204,8 +206,9 @@ TEST_CASE("map upload ignores forged and replayed acks and times out", "[firmwar
     {
       Responder genuine(prefix, &node, Responder::Mode::kNode);
       if (!genuine.good()) return;
-      const std::vector<std::string> args = {"upload", map_path, "--url", kUrl, "--prefix", prefix, "--key",
-                                             node.config.key_path, "--seq", "20", "--timeout", "3"};
+      const std::vector<std::string> args = {"upload",   map_path, "--url",     kUrl,
+                                             "--prefix", prefix,   "--key",     node.config.key_path,
+                                             "--seq",    "20",     "--timeout", "3"};
       REQUIRE(tools::mapSubcommand().run(args) == 0);
       REQUIRE(genuine.lastAck().has_value());
       genuine_ack = *genuine.lastAck();

@@ -78,7 +78,8 @@ TEST_CASE("a map file built and signed by the tool is accepted by a node unchang
     CHECK_FALSE(checkMapAck(ack_bytes, key, other_seq, digest, &seen).empty());
     platform::Digest256 other_digest = digest;
     other_digest[0] ^= 1;
-    CHECK(checkMapAck(ack_bytes, key, fields, other_digest, &seen) == "answers another upload (SHA-256 differs)");
+    CHECK(checkMapAck(ack_bytes, key, fields, other_digest, &seen) ==
+          "answers another upload (SHA-256 differs)");
     CHECK(checkMapAck(std::span<const std::uint8_t>(ack_bytes).first(40), key, fields, digest, &seen)
               .find("does not decode") == 0);
   }
@@ -154,7 +155,8 @@ TEST_CASE("map upload input errors name the file before anything is sent", "[fir
   }
   SECTION("a key others can read") {
     REQUIRE(::chmod(key.c_str(), 0644) == 0);
-    CHECK_THROWS_WITH(runMap({"upload", map_path, "--key", key}), Catch::Contains("permissions 0644 are too open"));
+    CHECK_THROWS_WITH(runMap({"upload", map_path, "--key", key}),
+                      Catch::Contains("permissions 0644 are too open"));
   }
   SECTION("a map of version 0 without --map-version") {
     std::ofstream(dir + "/v0.yml") << "fidpose_map: 1\nname: x\nversion: 0\nmarkers: []\n";

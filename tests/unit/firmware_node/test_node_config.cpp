@@ -91,12 +91,14 @@ TEST_CASE("values are read into the config", "[firmware_node][config]") {
   CHECK_FALSE(config.pipeline.publish_detections);
 }
 
-TEST_CASE("the map upload keys are read: node id, two keys, credentials, the ack rate", "[firmware_node][config]") {
+TEST_CASE("the map upload keys are read: node id, two keys, credentials, the ack rate",
+          "[firmware_node][config]") {
   NodeConfig config;
   std::string error;
-  REQUIRE(parseNodeConfig("camera: {backend: sim}\nmap: {node_id: 12, key: credential:map-key, key_id: 4, "
-                          "next_key: next.hex, next_key_id: 5, max_acks_per_s: 3}\n",
-                          "/cfg", &config, &error));
+  REQUIRE(
+      parseNodeConfig("camera: {backend: sim}\nmap: {node_id: 12, key: credential:map-key, key_id: 4, "
+                      "next_key: next.hex, next_key_id: 5, max_acks_per_s: 3}\n",
+                      "/cfg", &config, &error));
   CHECK(config.map.node_id == 12);
   CHECK(config.map.key_path == "credential:map-key");  // resolved when the key is read, not here
   CHECK(config.map.key_id == 4);
@@ -112,10 +114,11 @@ TEST_CASE("the map upload keys are read: node id, two keys, credentials, the ack
   CHECK(parseError("camera: {backend: sim}\nmap: {key_id: 0}\n").rfind("map.key_id:", 0) == 0);
   CHECK(parseError("camera: {backend: sim}\nmap: {key: k, next_key: n, next_key_id: 1}\n")
             .rfind("map.next_key_id: must differ from key_id (1)", 0) == 0);
-  CHECK(parseError("camera: {backend: sim}\nmap: {key: \"credential:\"}\n").rfind("map.key: credential:NAME", 0) ==
-        0);
+  CHECK(parseError("camera: {backend: sim}\nmap: {key: \"credential:\"}\n")
+            .rfind("map.key: credential:NAME", 0) == 0);
   CHECK(parseError("camera: {backend: sim}\nmap: {key: credential:a/b}\n").rfind("map.key:", 0) == 0);
-  CHECK(parseError("camera: {backend: sim}\nmap: {max_acks_per_s: 0}\n").rfind("map.max_acks_per_s:", 0) == 0);
+  CHECK(parseError("camera: {backend: sim}\nmap: {max_acks_per_s: 0}\n").rfind("map.max_acks_per_s:", 0) ==
+        0);
 }
 
 TEST_CASE("unknown keys are errors naming the key", "[firmware_node][config]") {

@@ -42,9 +42,9 @@ TEST_CASE("HMAC-SHA256 over parts is the HMAC of their concatenation", "[platfor
   const std::vector<std::uint8_t> key = ascii("Jefe");
   const std::vector<std::uint8_t> data = ascii("what do ya want for nothing?");
   for (std::size_t cut = 0; cut <= data.size(); ++cut) {
-    const std::array<std::span<const std::uint8_t>, 3> parts{std::span<const std::uint8_t>(data).first(cut),
-                                                             std::span<const std::uint8_t>(),
-                                                             std::span<const std::uint8_t>(data).subspan(cut)};
+    const std::array<std::span<const std::uint8_t>, 3> parts{
+        std::span<const std::uint8_t>(data).first(cut), std::span<const std::uint8_t>(),
+        std::span<const std::uint8_t>(data).subspan(cut)};
     Digest256 tag{};
     REQUIRE(hmacSha256Parts(key, parts, &tag));
     CHECK(hex(tag) == "5bdcc146bf60754e6a042426089575c75a003f089d2739839dec58b964ec3843");

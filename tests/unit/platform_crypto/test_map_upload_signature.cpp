@@ -166,7 +166,8 @@ TEST_CASE("the key ring picks the key by key id and checks the node id", "[platf
   HmacKey zeros;
   REQUIRE(zeros.set(std::vector<std::uint8_t>(32, 0)).ok());
   CHECK(authenticateMapUpload(ring, 7, signedFor(9, 7, zeros)).result == MapUploadAuth::kBadSignature);
-  CHECK(authenticateMapUpload(ring, 7, std::vector<std::uint8_t>(10, 0)).result == MapUploadAuth::kNotAnUpload);
+  CHECK(authenticateMapUpload(ring, 7, std::vector<std::uint8_t>(10, 0)).result ==
+        MapUploadAuth::kNotAnUpload);
   ring.clear();
   CHECK(authenticateMapUpload(ring, 7, signedFor(1, 7, k1)).result == MapUploadAuth::kBadSignature);
 }
