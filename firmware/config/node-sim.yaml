@@ -18,7 +18,8 @@ detector:
 map:
   store: /tmp/fidpose-sim/map.store   # the map store: files map.store.a and map.store.b
   store_provision: auto               # a bench: an absent store starts empty (off: fidpose-node --provision)
-  key: ""                             # "" = map uploads refused (warned at start)
+  key: ""                             # "" = no key is read, map uploads refused (warned at start)
+  node_id: 1                          # the node id uploads must be signed for
   max_markers: 1024                   # map capacity, 1..1024
 lcm:
   url: "udpm://239.255.76.67:7667?ttl=0"   # ttl=0: messages stay on this host

@@ -36,15 +36,19 @@ std::filesystem::path nodeScratchDir(const std::string& name);
 /// quickly, written into `dir`; returns its path.
 std::filesystem::path writeFastScene(const std::filesystem::path& dir);
 
-/// A node config on the sim camera with `scene`, uploads enabled (key dir/map.key, writeKey), the scene's
-/// nominal map written to dir/initial.map.yaml as map.initial (with a key and no initial map the node would
-/// start from the map manager's empty map instead of the scene's), the store dir/map.store provisioned at
-/// the first start (a bench) unless `store_provision` is "off".
-std::string simConfig(const std::filesystem::path& dir, const std::filesystem::path& scene,
-                      const std::string& store_provision = "auto");
+/// The sim camera on `scene` with uploads enabled (key dir/map.key, see writeKey; store dir/map.store,
+/// provisioned at the first start, a bench, unless `store_provision` is "off"; the scene's nominal map as
+/// map.initial: with a key and no initial map the node starts from the map manager's empty map instead of
+/// the scene's), on kTestLcmUrl. `map_extra` is appended inside the map section's flow mapping
+/// (", node_id: 2").
+std::string simNodeConfig(const std::filesystem::path& dir, const std::filesystem::path& scene,
+                          const std::string& map_extra = "", const std::string& store_provision = "auto");
 
 /// Writes the tests' upload key (a fixed 32-byte key, mode 0600) to `path`.
 void writeKey(const std::filesystem::path& path);
+
+/// The whole text of a file (empty when missing).
+std::string readText(const std::filesystem::path& path);
 
 /// One running fidpose-node.
 class NodeProcess {

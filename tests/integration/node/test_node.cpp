@@ -57,7 +57,7 @@ TEST_CASE("the node with the sim camera publishes decodable poses that match the
   writeKey(dir / "map.key");
   const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
   NodeListener listener;
-  NodeProcess node(dir, simConfig(dir, scene));
+  NodeProcess node(dir, simNodeConfig(dir, scene));
   const bool got =
       listener.waitFor([&] { return listener.poses.size() >= 30 && !listener.health.empty(); }, 90s);
   INFO(node.log());
@@ -83,7 +83,7 @@ TEST_CASE("a signed map upload is taken and hostile uploads are refused while th
   writeKey(dir / "map.key");
   const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
   NodeListener listener;
-  NodeProcess node(dir, simConfig(dir, scene));
+  NodeProcess node(dir, simNodeConfig(dir, scene));
   REQUIRE(listener.waitFor([&] { return countOk(listener.poses) >= 3; }, 90s));
 
   // The scene's nominal map as version 2, sent with the upload tool.
@@ -128,19 +128,20 @@ TEST_CASE("a signed map upload is taken and hostile uploads are refused while th
     std::vector<std::uint8_t> forged = accepted_bytes;
     forged[forged.size() / 2] ^= 0x5a;
     CHECK(refusedWith(forged) == fidpose::map_ack_t::REASON_BAD_SIGNATURE);
-    // Oversized: past the node's 1 MiB upload limit, behind a map_upload_t fingerprint.
+    // Oversized: past the node's upload limit (the encoding of map.max_markers = 1024 markers), behind a
+    // map_upload_t fingerprint.
     std::vector<std::uint8_t> oversized((1u << 20) + 4096, 0);
     std::copy(accepted_bytes.begin(), accepted_bytes.begin() + 8, oversized.begin());
     CHECK(refusedWith(oversized) == fidpose::map_ack_t::REASON_TOO_LARGE);
-    // Malformed: the fingerprint followed by garbage. The node checks the signature before decoding, so
-    // garbage fails there; either refusal keeps the map.
+    // Malformed: the fingerprint followed by garbage. The node checks the count against the length before
+    // the signature, so garbage fails there (a count over MAX_MARKERS reads as too large); any refusal
+    // keeps the map.
     std::vector<std::uint8_t> malformed(200);
     std::mt19937 rng(5);
     for (auto& b : malformed) b = static_cast<std::uint8_t>(rng());
     std::copy(accepted_bytes.begin(), accepted_bytes.begin() + 8, malformed.begin());
     const std::int8_t reason = refusedWith(malformed);
-    CHECK((reason == fidpose::map_ack_t::REASON_MALFORMED ||
-           reason == fidpose::map_ack_t::REASON_BAD_SIGNATURE));
+    CHECK((reason == fidpose::map_ack_t::REASON_MALFORMED || reason == fidpose::map_ack_t::REASON_TOO_LARGE));
     // Too short to hold a fingerprint and a signature.
     CHECK(refusedWith(std::vector<std::uint8_t>(accepted_bytes.begin(), accepted_bytes.begin() + 12)) ==
           fidpose::map_ack_t::REASON_MALFORMED);

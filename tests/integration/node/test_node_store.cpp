@@ -35,7 +35,7 @@ TEST_CASE("a lost store refuses uploads while the node tracks, and no restart re
   const fs::path dir = nodeScratchDir("store_lost");
   const fs::path scene = writeFastScene(dir);
   writeKey(dir / "map.key");
-  std::string config = simConfig(dir, scene, "off");
+  std::string config = simNodeConfig(dir, scene, "", "off");
   const std::string store = (dir / "map.store").string();
   config.replace(config.find(store), store.size(), (dir / "state" / "map.store").string());
   std::ofstream(dir / "node.yaml") << config;
@@ -112,7 +112,8 @@ TEST_CASE("the node killed with SIGKILL during uploads restarts with the map it 
   writeKeyFile(dir.string(), "map.key", 0x42);
   platform::HmacKey key;
   makeKey(0x42, &key);
-  std::string config = simConfig(dir, scene, "off");
+  // Uploads follow each other as fast as the node acks them: the ack rate limit out of the way.
+  std::string config = simNodeConfig(dir, scene, ", max_acks_per_s: 1000", "off");
   const std::string period = "health_period_s: 1.0";
   config.replace(config.find(period), period.size(), "health_period_s: 0.2");
   const std::string store = (dir / "map.store").string();

@@ -232,7 +232,7 @@ TEST_CASE("poses of an LCM log are paired with the truth of their scene frame an
   CHECK(s.position_mm[2]->rms == Approx(3.0).margin(0.5));
 }
 
-TEST_CASE("an LCM log cut inside its last event is read up to it with a warning; corruption is refused",
+TEST_CASE("an LCM log cut inside its last event is read up to it with a warning, and corruption is refused",
           "[tools][lcm_log]") {
   const fs::path dir = tempDir("damage");
   const LoopTruth truth = LoopTruth::fromScene(kScene);
