@@ -209,7 +209,9 @@ TEST_CASE("images round trip over lcm and hostile ones are skipped", "[platform_
 
   SECTION("extreme sequence numbers from the wire count no gap by overflow") {
     for (const std::int64_t seq : {INT64_MAX, INT64_MIN, INT64_MIN + 3}) {
-      const auto b = encode(makeImage(seq, 64, 48, 64));
+      fidpose::image_t m = makeImage(1, 64, 48, 64);
+      m.frame_seq = seq;  // only the sequence is extreme (makeImage derives time and pixels from it)
+      const auto b = encode(m);
       lcm_source->onMessage(b.data(), b.size());
       REQUIRE(source->acquire(0, &f).ok());
       CHECK(f.sequence == static_cast<std::uint64_t>(seq));
