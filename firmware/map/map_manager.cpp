@@ -23,6 +23,7 @@
 #include "platform/lcm/fixed_encoder.hpp"
 #include "platform/lcm/map_messages.hpp"
 #include "platform/lcm/message_rules.hpp"
+#include "platform/thread/pi_mutex.hpp"
 
 namespace fidpose::node {
 namespace {
@@ -86,7 +87,9 @@ class MapManagerImpl {
   std::array<std::int64_t, platform::kMaxMapKeys> last_seq_{};
   std::atomic<std::int32_t> version_{0};  ///< version of the newest accepted map (in use or pending)
 
-  std::mutex pending_mutex_;  ///< guards pending_*; the frame path only try_locks it
+  /// Guards pending_*. The frame path only try_locks it; priority-inheriting all the same, as every lock
+  /// the real-time thread shares is.
+  platform::PiMutex pending_mutex_;
   MarkerMap pending_;
   bool pending_ready_ = false;
   std::int32_t pending_version_ = 0;
@@ -141,7 +144,7 @@ Status MapManagerImpl::init(const MapManagerConfig& config, MarkerMap* active, s
   version_.store(static_cast<std::int32_t>(active->version()));
   *version = version_.load();
   {
-    const std::lock_guard<std::mutex> lock(pending_mutex_);
+    const std::lock_guard<platform::PiMutex> lock(pending_mutex_);
     pending_ready_ = false;
   }
   initialised_ = true;
@@ -334,7 +337,7 @@ bool MapManagerImpl::handle(std::span<const std::uint8_t> bytes, map_ack_t* ack,
   if (verdict.accepted()) {
     last_seq_[static_cast<std::size_t>(slot)] = message_.sender_seq;
     version_.store(message_.version);
-    const std::lock_guard<std::mutex> lock(pending_mutex_);
+    const std::lock_guard<platform::PiMutex> lock(pending_mutex_);
     pending_.swap(candidate_);
     pending_version_ = message_.version;
     pending_ready_ = true;
@@ -350,7 +353,7 @@ bool MapManagerImpl::handle(std::span<const std::uint8_t> bytes, map_ack_t* ack,
 }
 
 bool MapManagerImpl::take(MarkerMap* active, std::int32_t* version) {
-  std::unique_lock<std::mutex> lock(pending_mutex_, std::try_to_lock);
+  std::unique_lock<platform::PiMutex> lock(pending_mutex_, std::try_to_lock);
   if (!lock.owns_lock() || !pending_ready_) return false;
   active->swap(pending_);
   *version = pending_version_;
