@@ -63,7 +63,7 @@ run_node_demo() {
   dictionaries=${dictionaries:-DICT_6X6_250}
   scene_frames=$(sed -n 's/^ *frames: *\([0-9]*\).*/\1/p' "$scene" | sort -n | tail -n 1)
   poses=${poses:-$((2 * ${scene_frames:-60}))}
-  rm -rf "$out/report" "$out/run.lcmlog" "$out/map.store"
+  rm -rf "$out/report" "$out/run.lcmlog" "$out/map.store" "$out/map.store.a" "$out/map.store.b"
   mkdir -p "$out"
   cat >"$out/node.yaml" <<CONFIG
 # fidpose-node configuration written by tools/demo.sh: the sim camera on $scene
@@ -71,7 +71,7 @@ camera:
   backend: sim
   sim: {scene: "$scene_abs", paced: true, loop: true, prerender_frames: ${scene_frames:-60}, buffers: 4}
 detector: {dictionaries: [${dictionaries//,/, }], dots: false, max_candidates: 1024, max_markers: 64}
-map: {store: "$(realpath "$out")/map.store", max_markers: 1024}
+map: {store: "$(realpath "$out")/map.store", store_provision: auto, max_markers: 1024}
 lcm: {url: "$url", prefix: ""}
 tracking: {window_frames: 8}
 pipeline: {ring_frames: 2, health_period_s: 1.0}

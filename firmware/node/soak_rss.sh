@@ -15,7 +15,7 @@ cat > "$work/soak.yaml" <<YAML
 camera:
   backend: sim
   sim: {scene: "", paced: false, loop: true, prerender_frames: 64, buffers: 4}
-map: {store: $work/map.store, key: ""}
+map: {store: $work/map.store, store_provision: auto, key: ""}
 lcm: {url: "udpm://239.255.76.67:7667?ttl=0", prefix: SOAK}
 pipeline: {ring_frames: 2, health_period_s: 1.0}
 YAML

@@ -103,7 +103,7 @@ std::string nodeConfigText(const std::string& scene_path, const std::string& sto
     << "\", paced: " << (paced ? "true" : "false") << ", loop: true, prerender_frames: " << prerender_frames
     << ", buffers: 4}\n";
   s << "detector: {dictionaries: [DICT_6X6_250], max_markers: 64}\n";
-  s << "map: {store: \"" << store_path << "\", key: \"\"}\n";
+  s << "map: {store: \"" << store_path << "\", store_provision: auto, key: \"\"}\n";
   s << "lcm: {url: \"udpm://239.255.76.67:7667?ttl=0\", prefix: \"BENCH\"}\n";
   s << "tracking: {window_frames: 8" << (tracking_extra[0] != '\0' ? ", " : "") << tracking_extra << "}\n";
   s << "pipeline: {ring_frames: 2}\n";

@@ -1,6 +1,7 @@
 // The shipped firmware/config/node-v4l2.yaml run as it is for a few frames, on a fake of the V4L2 kernel
 // interface standing in for /dev/video0 (tests/unit/platform_capture_v4l2) and with its key read as the
-// systemd credential map-key (what LoadCredential= in firmware/systemd/fidpose-node.service provides).
+// systemd credential map-key (what LoadCredential= in firmware/systemd/fidpose-node.service provides) and
+// its map store provisioned as fidpose-node --provision does.
 // node-sim.yaml and node-lcm.yaml run with the real node in tests/integration/node.
 #include <catch2/catch.hpp>
 
@@ -10,6 +11,7 @@
 #include <thread>
 
 #include "fake_v4l2_device.hpp"
+#include "firmware/map/map_store_files.hpp"
 #include "firmware/node/node_app.hpp"
 #include "firmware/node/node_config.hpp"
 #include "platform/clock/monotonic_clock.hpp"
@@ -31,6 +33,18 @@ TEST_CASE("the shipped node-v4l2.yaml runs as it is on a fake V4L2 device", "[fi
   const std::string credentials = test::makeTempDir("credentials");
   test::writeKeyFile(credentials, "map-key", 0x42);
   ::setenv("CREDENTIALS_DIRECTORY", credentials.c_str(), 1);
+
+  // Its store, /var/lib/fidpose/map.store, is provisioned on the target (fidpose-node --provision); here
+  // the same provisioning goes into a scratch folder (the one change to the shipped config).
+  CHECK_FALSE(config.map.store_provision_auto);
+  config.map.store_path = test::makeTempDir("v4l2-state") + "/map.store";
+  {
+    MapStore store;
+    store.init(config.map.store_path, nullptr);
+    SequenceFloors floors;
+    floors.raiseAll(1000);
+    REQUIRE(store.provision(floors, false, nullptr, &error).ok());
+  }
 
   test::FakeV4l2Device device(test::FakeV4l2Spec{});  // /dev/video0, GREY, 1280x960 at 30 fps
   NodeApp app;
