@@ -55,7 +55,8 @@ class BenchStream {
         "\"\n"
         "detector: {dictionaries: [DICT_6X6_250], dots: false, max_candidates: 1024, max_markers: 64}\n"
         "map: {initial: \"" +
-        (dir / "mockup.map.yaml").string() + "\", store: \"" + (dir / "map.store").string() + "\", key: \"" +
+        (dir / "mockup.map.yaml").string() + "\", store: \"" + (dir / "map.store").string() +
+        "\", store_provision: auto, key: \"" +
         (dir / "map.key").string() +
         "\", max_markers: 1024}\n"
         "lcm: {url: \"" +
