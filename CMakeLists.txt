@@ -23,8 +23,9 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG" CACHE STRING "Flags for Release" FORC
 # What to build. A cross build of the core leaves the host-only parts (OpenCV, Ceres, LCM) out.
 option(FIDPOSE_CORE_ONLY "Build only the core library and its unit tests (cross builds)" OFF)
 option(FIDPOSE_BUILD_TESTS "Build the tests" ON)
-option(FIDPOSE_WERROR "Treat warnings as errors in the core" ON)
+option(FIDPOSE_WERROR "Treat warnings as errors in every target" ON)
 set(FIDPOSE_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+option(FIDPOSE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; the fuzz preset)" OFF)
 # Where the shared test data lives (read-only, outside the repository).
 set(FIDPOSE_TESTDATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/testdata" CACHE PATH "Shared test data")
 
@@ -42,9 +43,44 @@ endif()
 
 
 set(FIDPOSE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# Warnings are errors in every target of the project (each target chooses which warnings it turns on).
+if(FIDPOSE_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+# Hardening of every program and library, host and cross (tests/hardening checks the built binaries):
+# stack protector and stack-clash probes, full RELRO (-z now), PIE, and the architecture's control-flow
+# protection (Intel CET: IBT + shadow stack; Arm: PAC + BTI). _FORTIFY_SOURCE needs the optimiser, so not
+# in Debug (-O0) builds; nor under the sanitizers, which check the same accesses more precisely and whose
+# interceptors the fortified _chk entry points would bypass.
+include(CheckPIESupported)
+check_pie_supported(LANGUAGES CXX)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fstack-protector-strong -fstack-clash-protection)
+if(NOT FIDPOSE_SANITIZE AND NOT FIDPOSE_FUZZ)
+  add_compile_options($<$<CONFIG:Release,RelWithDebInfo,MinSizeRel>:-U_FORTIFY_SOURCE>
+    $<$<CONFIG:Release,RelWithDebInfo,MinSizeRel>:-D_FORTIFY_SOURCE=2>)
+endif()
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
+  add_compile_options(-fcf-protection=full)
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+  add_compile_options(-mbranch-protection=standard)
+endif()
+add_link_options(-Wl,-z,relro,-z,now)
+
 if(FIDPOSE_SANITIZE)
   add_compile_options(-fsanitize=${FIDPOSE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${FIDPOSE_SANITIZE})
+endif()
+# The fuzz build (tests/fuzz): every object carries libFuzzer's coverage instrumentation; the fuzz
+# targets link libFuzzer itself.
+if(FIDPOSE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FIDPOSE_FUZZ needs clang with libFuzzer (the fuzz preset: clang++-15, Debian's "
+      "clang-15 and libfuzzer-15-dev)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  add_compile_definitions(FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
