@@ -60,3 +60,21 @@ foreach(dir ${FIDPOSE_TEST_DIRS})
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The hardening flags, checked on the built programs (readelf); the libFuzzer targets (fuzz preset).
+add_subdirectory(hardening)
+add_subdirectory(fuzz)
+
+# The ThreadSanitizer build (tsan preset) builds and runs only the tests of the threaded parts: the node
+# (pipeline, real-time thread, LCM link, uploads), the map manager, LCM and the node end to end. The test
+# preset "tsan" selects the same programs by name.
+if(FIDPOSE_SANITIZE STREQUAL "thread")
+  set(tsan_targets)
+  foreach(target test_firmware_node test_firmware_node_lcm test_firmware_node_app test_firmware_node_upload
+      test_firmware_map test_map_upload_tool test_platform_lcm test_node_integration)
+    if(TARGET ${target})
+      list(APPEND tsan_targets ${target})
+    endif()
+  endforeach()
+  add_custom_target(fidpose_tsan_tests DEPENDS ${tsan_targets})
+endif()

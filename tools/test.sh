@@ -5,8 +5,13 @@
 #                 STATISTICAL accuracy runs (tests/CMakeLists.txt); any report fails the test
 #                 (ASAN_OPTIONS/UBSAN_OPTIONS are set by the sanitize test preset in CMakePresets.json)
 #   aarch64       the core and its unit tests, cross-compiled, run under qemu-aarch64-static
+#   tsan          the tests of the threaded parts (node, pipeline, LCM, map uploads, the node end to end)
+#                 under ThreadSanitizer; only their programs are built (tests/CMakeLists.txt)
+#   fuzz          the libFuzzer targets (clang-15), each run for a short fixed budget (tests/fuzz/run.sh;
+#                 tests/fuzz/README.md for long runs)
+# Every phase also runs test_hardening where it is built (tests/hardening: PIE, RELRO, -z now, ...).
 #
-#   bash tools/test.sh                 all three phases
+#   bash tools/test.sh                 all five phases
 #   bash tools/test.sh sanitize ...    only the named presets
 #
 # Installs the Debian packages first (tools/setup/install-deps.sh). Prints ctest's summary for each phase
@@ -18,7 +23,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 root=$(pwd)
 jobs=${FIDPOSE_JOBS:-2}
 presets=("$@")
-if [ ${#presets[@]} -eq 0 ]; then presets=(host-release sanitize aarch64); fi
+if [ ${#presets[@]} -eq 0 ]; then presets=(host-release sanitize aarch64 tsan fuzz); fi
 
 if ! bash tools/setup/install-deps.sh; then
   echo "test.sh: installing the dependencies failed" >&2
@@ -34,7 +39,7 @@ fi
 timeout_for() {
   case "$1" in
     aarch64) echo 1800 ;;
-    sanitize) echo 1200 ;;
+    sanitize | tsan) echo 1200 ;;
     *) echo 600 ;;
   esac
 }

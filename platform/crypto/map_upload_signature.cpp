@@ -27,6 +27,11 @@ bool verifyMapUpload(const HmacKey& key, std::span<const std::uint8_t> encoded) 
   const std::span<const std::uint8_t> signed_bytes = mapUploadSignedBytes(encoded);
   const std::span<const std::uint8_t> signature = mapUploadSignature(encoded);
   if (signed_bytes.empty() || signature.empty() || key.empty()) return false;
+#ifdef FIDPOSE_FUZZ_SKIP_HMAC
+  // Fuzz builds only (the fuzz preset, tests/fuzz/CMakeLists.txt): any signature passes, so that the
+  // fuzzer reaches the checks behind this one.
+  return true;
+#endif
   Digest256 tag{};
   if (!hmacSha256(key.bytes(), signed_bytes, &tag)) return false;
   return constantTimeEqual(tag, signature);

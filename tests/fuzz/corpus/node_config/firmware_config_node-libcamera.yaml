@@ -1,0 +1,40 @@
+# fidpose-node on a libcamera camera (a Raspberry Pi camera module on the CSI connector).
+# Relative paths are resolved against this file's folder.
+camera:
+  backend: libcamera
+  libcamera:
+    camera_id: ""           # "" = the first camera libcamera lists
+    width: 1280
+    height: 960
+    fps: 30
+    pixel_format: ""        # R8, YUV420, NV12, YUYV, or "" to let the node choose
+    buffers: 4              # 2..32 (>= pipeline.ring_frames + 2)
+    reopen_interval_ms: 500 # after a disconnect, how often to ask for the camera again (10..60000)
+calibration: camera.yaml    # required
+detector:
+  dictionaries: [DICT_APRILTAG_36h11]
+  dots: false
+  max_candidates: 1024
+  max_markers: 64
+map:
+  initial: map.yaml         # required
+  store: /var/lib/fidpose/map.store
+  key: /etc/fidpose/map.key
+  max_markers: 1024
+lcm:
+  url: "udpm://239.255.76.67:7667?ttl=1"
+  prefix: "CAM1"            # channels CAM1_FIDPOSE_POSE, ... (several nodes on one network)
+tracking:
+  window_frames: 8
+  accel_psd: 1e-3
+  angular_accel_psd: 1e-3
+  max_coast_frames: 5
+  roi_margin_px: 24
+pipeline:
+  ring_frames: 2
+  rt_priority: 50
+  cpu: -1
+  mlockall: true
+  health_period_s: 1.0
+  thumbnail_period_s: 0
+  publish_detections: true

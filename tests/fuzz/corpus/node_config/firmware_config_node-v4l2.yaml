@@ -1,0 +1,43 @@
+# fidpose-node on a V4L2 camera (a USB or CSI camera with a /dev/video* node), deployed as
+# /etc/fidpose/node.yaml for firmware/systemd/fidpose-node.service.
+# Relative paths are resolved against this file's folder.
+camera:
+  backend: v4l2
+  v4l2:
+    device: /dev/video0
+    width: 1280             # requested size, 16..8192; the driver's nearest is taken and printed at start
+    height: 960
+    fps: 30                 # requested rate (0 = the driver's default)
+    pixel_format: GREY      # GREY, Y16, Y10, YUYV, NV12, or "" for the first of these the camera offers
+    buffers: 4              # mmap buffers, 2..32 (>= pipeline.ring_frames + 2)
+    exposure_us: -1         # manual exposure, microseconds (-1 = the camera's automatic)
+    gain: -1                # analogue gain (-1 = automatic)
+calibration: camera.yaml    # OpenCV FileStorage or ROS camera_info YAML; required
+detector:
+  dictionaries: [DICT_6X6_250]
+  dots: false
+  max_candidates: 1024
+  max_markers: 64
+map:
+  initial: map.yaml                    # the map used until an upload is accepted; required
+  store: /var/lib/fidpose/map.store    # the accepted upload, persisted atomically
+  key: /etc/fidpose/map.key            # HMAC-SHA256 key of map uploads ("" = uploads refused)
+  max_markers: 1024
+lcm:
+  url: "udpm://239.255.76.67:7667?ttl=1"   # ttl=1: reach the ground station on the local network
+  prefix: ""
+tracking:
+  window_frames: 8
+  accel_psd: 1e-3
+  angular_accel_psd: 1e-3
+  max_coast_frames: 5
+  roi_margin_px: 24
+pipeline:
+  ring_frames: 2
+  rt_priority: 50           # needs LimitRTPRIO (the systemd unit gives it); refused with a warning otherwise
+  cpu: 3                    # pin processing to a core kept free of other work
+  mlockall: true            # needs LimitMEMLOCK=infinity; refused with a warning otherwise
+  health_period_s: 1.0
+  thumbnail_period_s: 2.0   # a thumbnail every 2 s on FIDPOSE_IMAGE
+  thumbnail_scale: 4        # downscale factor of the thumbnails
+  publish_detections: true

@@ -1,0 +1,19 @@
+// The node's config reader (firmware/node/node_config.hpp) on arbitrary text: never crashes; a refusal
+// leaves the config as it was and names the key.
+#include <string>
+
+#include "firmware/node/node_config.hpp"
+#include "fuzz_input.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace fidpose;
+  node::NodeConfig config;
+  config.map.store_path = "untouched";
+  std::string error;
+  const bool ok = node::parseNodeConfig(fuzz::asText(data, size), "/base", &config, &error);
+  if (!ok) {
+    FUZZ_CHECK(!error.empty());
+    FUZZ_CHECK(config.map.store_path == "untouched");
+  }
+  return 0;
+}
