@@ -33,22 +33,28 @@ check_program() {
     fail "$f: not built"
     return
   fi
-  readelf -h "$f" | grep -Eq 'Type:[[:space:]]+DYN' || fail "$f: not a position-independent executable (ELF type not DYN)"
-  local dyn
+  # Each readelf output is read whole first: grep -q would end a pipe early (SIGPIPE under pipefail).
+  local header dyn segments symbols
+  header=$(readelf -h "$f")
   dyn=$(readelf -d -W "$f")
+  segments=$(readelf -l -W "$f")
+  symbols=$(readelf --dyn-syms -W "$f")
+  grep -Eq 'Type:[[:space:]]+DYN' <<<"$header" || fail "$f: not a position-independent executable (ELF type not DYN)"
   grep -Eq '\(FLAGS\)[[:space:]].*BIND_NOW|\(FLAGS_1\)[[:space:]].*Flags:.* NOW' <<<"$dyn" ||
     fail "$f: no BIND_NOW (link with -z now)"
   grep -Eq '\(FLAGS_1\)[[:space:]].*PIE' <<<"$dyn" || fail "$f: FLAGS_1 lacks PIE"
   grep -q 'TEXTREL' <<<"$dyn" && fail "$f: has text relocations"
-  readelf -l -W "$f" | grep -q 'GNU_RELRO' || fail "$f: no GNU_RELRO segment (link with -z relro)"
-  readelf --dyn-syms -W "$f" | grep -q '__stack_chk_fail' || fail "$f: no __stack_chk_fail (stack protector)"
+  grep -q 'GNU_RELRO' <<<"$segments" || fail "$f: no GNU_RELRO segment (link with -z relro)"
+  grep -q '__stack_chk_fail' <<<"$symbols" || fail "$f: no __stack_chk_fail (stack protector)"
 }
 
 check_fortified() {
   local f=$1
   check_program "$f"
   [ -f "$f" ] || return
-  readelf --dyn-syms -W "$f" | grep -Eq ' __[a-z0-9_]+_chk(@|$)' ||
+  local symbols
+  symbols=$(readelf --dyn-syms -W "$f")
+  grep -Eq ' __[a-z0-9_]+_chk(@|$)' <<<"$symbols" ||
     fail "$f: no fortified __*_chk function imported (_FORTIFY_SOURCE)"
 }
 
