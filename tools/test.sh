@@ -69,7 +69,12 @@ run_phase() {
     return 1
   fi
   local built=$SECONDS
-  ctest --preset "$preset" -j "$jobs" --timeout "$(timeout_for "$preset")" >"$log" 2>&1
+  # ThreadSanitizer needs the address-space layout it expects: without address randomisation (setarch -R)
+  # it also works on kernels whose vm.mmap_rnd_bits is too high for GCC 12's TSan ("unexpected memory
+  # mapping").
+  local runner=()
+  if [ "$preset" = tsan ] && setarch "$(uname -m)" -R true 2>/dev/null; then runner=(setarch "$(uname -m)" -R); fi
+  "${runner[@]}" ctest --preset "$preset" -j "$jobs" --timeout "$(timeout_for "$preset")" >"$log" 2>&1
   local rc=$?
   # The failing tests' output, then ctest's summary lines.
   if [ $rc -ne 0 ]; then

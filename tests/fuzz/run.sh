@@ -3,7 +3,7 @@
 #
 #   bash tests/fuzz/run.sh                    every target, the short budget CI gives each (15 s)
 #   bash tests/fuzz/run.sh --long [TARGET...] every (or each named) target to 10^7 executions
-#   bash tests/fuzz/run.sh --time S | --runs N [TARGET...]   a budget of your own
+#   bash tests/fuzz/run.sh --time S | --runs N [TARGET...]   a budget of your own (both: whichever ends first)
 #   --build DIR   the fuzz build to use (default build/fuzz; cmake --preset fuzz && cmake --build --preset fuzz)
 #   --nice        run at nice 10 (a long run beside other work)
 #
@@ -18,14 +18,15 @@ set -uo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
 build=$root/build/fuzz
-budget=(-max_total_time=15)
+runs=()
+time_limit=()
 niceness=()
 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --long) budget=(-runs=10000000) ;;
-    --time) budget=(-max_total_time="$2"); shift ;;
-    --runs) budget=(-runs="$2"); shift ;;
+    --long) runs=(-runs=10000000) ;;
+    --time) time_limit=(-max_total_time="$2"); shift ;;
+    --runs) runs=(-runs="$2"); shift ;;
     --build) build=$2; shift ;;
     --nice) niceness=(nice -n 10) ;;
     -h | --help) sed -n '2,16p' "${BASH_SOURCE[0]}"; exit 0 ;;
@@ -34,6 +35,8 @@ while [ $# -gt 0 ]; do
   esac
   shift
 done
+budget=("${runs[@]}" "${time_limit[@]}")
+if [ ${#budget[@]} -eq 0 ]; then budget=(-max_total_time=15); fi
 if [ ${#targets[@]} -eq 0 ]; then
   for dir in "$here"/corpus/*/; do targets+=("$(basename "$dir")"); done
 fi
