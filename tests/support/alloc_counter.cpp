@@ -1,15 +1,16 @@
-// Replaces the global allocation functions with counting ones. Under AddressSanitizer the sanitizer owns
-// malloc, so only operator new is counted there (it still sees every C++ allocation of the core).
+// Replaces the global allocation functions with counting ones. Under AddressSanitizer and ThreadSanitizer
+// the sanitizer owns malloc, so only operator new is counted there (it still sees every C++ allocation of
+// the core).
 #include "support/alloc_counter.hpp"
 
 #include <atomic>
 #include <cstdlib>
 #include <new>
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define FIDPOSE_COUNT_MALLOC 0
 #elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
 #define FIDPOSE_COUNT_MALLOC 0
 #endif
 #endif
