@@ -36,6 +36,13 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
 else()
   set(FIDPOSE_TEST_OPT "")
 endif()
+# GCC 12 reports a false -Wrestrict inside std::string's insert and replace when it inlines them at -O3
+# (GCC bug 105329), which is how test code compiles where it keeps the build's flags (aarch64, above); off
+# for that test code.
+set(FIDPOSE_TEST_WARNINGS -Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13 AND NOT FIDPOSE_TEST_OPT)
+  list(APPEND FIDPOSE_TEST_WARNINGS -Wno-restrict)
+endif()
 function(fidpose_add_test)
   cmake_parse_arguments(T "HOST;NATIVE;STATISTICAL" "NAME" "SOURCES;LIBS" ${ARGN})
   if((T_HOST AND FIDPOSE_CORE_ONLY) OR ((T_NATIVE OR T_STATISTICAL) AND CMAKE_CROSSCOMPILING)
@@ -49,7 +56,7 @@ function(fidpose_add_test)
   target_link_libraries(${T_NAME} PRIVATE fidpose_test_main ${T_LIBS})
   target_include_directories(${T_NAME} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${T_NAME} PRIVATE ${FIDPOSE_TEST_DEFINES})
-  target_compile_options(${T_NAME} PRIVATE -Wall -Wextra ${FIDPOSE_TEST_OPT})
+  target_compile_options(${T_NAME} PRIVATE ${FIDPOSE_TEST_WARNINGS} ${FIDPOSE_TEST_OPT})
   catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}:" DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -67,7 +74,9 @@ add_subdirectory(fuzz)
 
 # The ThreadSanitizer build (tsan preset) builds and runs only the tests of the threaded parts: the node
 # (pipeline, real-time thread, LCM link, uploads), the map manager, LCM and the node end to end. The test
-# preset "tsan" selects the same programs by name.
+# preset "tsan" selects the same programs by name, less the map crash test (it kills a single-threaded child
+# at random moments and expects a minimum of progress, which the child under TSan, several times slower to
+# start, does not make; the sanitize and host builds run it).
 if(FIDPOSE_SANITIZE STREQUAL "thread")
   set(tsan_targets)
   foreach(target test_firmware_node test_firmware_node_lcm test_firmware_node_app test_firmware_node_upload
