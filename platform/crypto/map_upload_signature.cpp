@@ -47,6 +47,11 @@ Status signMapUpload(const HmacKey& key, std::span<std::uint8_t> encoded) {
 }
 
 bool verifyMapUpload(const HmacKey& key, std::span<const std::uint8_t> encoded) {
+#ifdef FIDPOSE_FUZZ_SKIP_HMAC
+  // Fuzz builds only (the fuzz preset, tests/fuzz/CMakeLists.txt): any signature of a long enough upload
+  // passes, so that the fuzzer reaches the checks behind this one.
+  if (!mapUploadSignedBytes(encoded).empty() && !key.empty()) return true;
+#endif
   return verifyLabelled(key, kMapUploadLabel, mapUploadSignedBytes(encoded), mapUploadSignature(encoded));
 }
 
