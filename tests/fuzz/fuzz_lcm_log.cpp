@@ -30,6 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string path = "/proc/self/fd/" + std::to_string(fd);
   const std::string channel = data[0] % 2 == 0 ? "" : "FIDPOSE_POSE";
   std::int64_t handed = 0;
+  std::string warning;
   try {
     const std::int64_t events = readLcmLog(path, channel, [&](const LcmLogEvent& event) {
       ++handed;
@@ -37,7 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       FUZZ_CHECK(static_cast<std::size_t>(event.offset) + 24 + event.channel.size() + event.data.size() <=
                  size - 1);
       if (!channel.empty()) FUZZ_CHECK(event.channel == channel);
-    });
+    }, &warning);
     FUZZ_CHECK(handed <= events);
   } catch (const ToolError&) {}
   return 0;

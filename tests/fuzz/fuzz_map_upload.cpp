@@ -1,8 +1,9 @@
 // The node's map upload handler (firmware/map/map_manager.hpp handleUpload) on arbitrary messages. The
 // fuzz build compiles platform/crypto with FIDPOSE_FUZZ_SKIP_HMAC, so that a message with any signature
 // passes the HMAC check and every check behind it (decode, counts, values, sequence, version, duplicates,
-// capacity, the store write) sees fuzzer-made maps. Each input meets a fresh node (empty store on a tmpfs
-// folder, key id 1, room for 64 markers) and is handled twice. It must never crash; a refusal is a
+// capacity, the store write) sees fuzzer-made maps (those signed for node 1 under key id 1: the fuzz build
+// skips only the HMAC itself). Each input meets a fresh node (a store provisioned empty on a tmpfs folder,
+// key id 1, node id 1, room for 64 markers, the ack rate out of the way) and is handled twice. It must never crash; a refusal is a
 // refusal (nothing pending); an accepted map is pending with the ack's version; the same bytes again are
 // refused (no replay).
 #include <sys/stat.h>
@@ -41,9 +42,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   config.store_path = nodeDir() + "/map.store";
   config.key_path = nodeDir() + "/key.hex";
   config.key_id = 1;
+  config.node_id = 1;
   config.max_markers = kMaxMarkers;
-  config.max_upload_bytes = 1 << 16;
-  std::remove(config.store_path.c_str());
+  config.max_acks_per_s = 1000;
+  config.store_provision_auto = true;
+  std::remove((config.store_path + ".a").c_str());
+  std::remove((config.store_path + ".b").c_str());
 
   node::MapManager manager;
   MarkerMap active;
@@ -53,7 +57,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   const std::span<const std::uint8_t> bytes(data, size);
   map_ack_t ack{};
-  manager.handleUpload(bytes, &ack);
+  FUZZ_CHECK(manager.handleUpload(bytes, &ack));  // a fresh node's bucket holds a token
   FUZZ_CHECK(ack.accepted == 0 || ack.accepted == 1);
   FUZZ_CHECK((ack.accepted == 1) == (ack.reason == map_ack_t::REASON_ACCEPTED));
   MarkerMap taken;
@@ -67,7 +71,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
 
   map_ack_t replay{};
-  manager.handleUpload(bytes, &replay);
+  FUZZ_CHECK(manager.handleUpload(bytes, &replay));
   FUZZ_CHECK(replay.accepted == 0);
   FUZZ_CHECK(!manager.takePending(&taken, &taken_version));
   return 0;

@@ -72,6 +72,7 @@ fidpose::map_upload_t upload(int markers, std::int64_t seq, std::int32_t version
   u.utime = 1700000000000000;
   u.sender_seq = seq;
   u.key_id = 1;
+  u.node_id = 1;
   u.version = version;
   u.num_markers = markers;
   u.markers.resize(static_cast<std::size_t>(markers));
@@ -137,7 +138,7 @@ void messageSeeds() {
     write(t, "upload_3_markers", encode(upload(3, 6, 3)));
   }
   b = encode(upload(2, 7, 4));
-  putBig32(&b, 32, 0x7FFFFFFF);  // num_markers
+  putBig32(&b, 36, 0x7FFFFFFF);  // num_markers
   write("map_upload", "hostile_count", b);
   map_upload_t dup = upload(2, 8, 5);
   dup.markers[1].id = 0;
@@ -163,9 +164,22 @@ void mapSeeds() {
   write("marker_map", "grid_2x3", text);
   write("marker_map", "hostile_nested", std::string(300, '[') + std::string(300, ']'));
   write("marker_map", "hostile_huge_number", "version: 1e999\nmarkers: []\n");
-  const std::string store = fidpose::node::encodeMapStore(map, 1734567890123456);
-  write("map_store", "store_grid_2x3", std::string(1, '\0') + store);
-  write("map_store", "map_grid_2x3", std::string(1, '\1') + text);
+  // A generation holding a (fuzz-signed) upload of three markers, and a provisioned one without.
+  const Bytes bytes = encode(upload(3, 1734567890123456, 7));
+  fidpose::node::StoreGeneration generation;
+  generation.generation = 12;
+  generation.floors.raiseAll(1734000000000000);
+  generation.upload_key_id = 1;
+  generation.upload_seq = 1734567890123456;
+  (void)generation.floors.raise(1, generation.upload_seq);
+  generation.upload.assign(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  const std::string store = fidpose::node::encodeStoreGeneration(generation);
+  write("map_store", "store_upload_3", std::string(1, '\0') + store);
+  fidpose::node::StoreGeneration provisioned;
+  provisioned.generation = 1;
+  provisioned.floors.raiseAll(5);
+  write("map_store", "store_provisioned", std::string(1, '\0') + fidpose::node::encodeStoreGeneration(provisioned));
+  write("map_store", "upload_3", std::string(1, '\1') + generation.upload);
   std::string damaged = store;
   damaged[damaged.size() - 3] ^= 1;
   write("map_store", "hostile_damaged_map", std::string(1, '\0') + damaged);
