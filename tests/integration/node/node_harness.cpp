@@ -73,6 +73,36 @@ std::string simNodeConfig(const fs::path& dir, const fs::path& scene, const std:
          "pipeline: {ring_frames: 2, health_period_s: 1.0}\n";
 }
 
+std::string lcmBenchConfig(const fs::path& dir, const fs::path& scene, int max_width, int max_height,
+                           double health_period_s) {
+  writeKey(dir / "map.key");
+  const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
+  const scenario::SceneSpec& spec = *truth.scene();
+  std::ofstream(dir / "camera.yaml") << tools::cameraFileText(spec.camera.pipeline_camera);
+  std::ofstream(dir / "mockup.map.yaml") << tools::targetMapText(spec.targets[0]);
+  std::ostringstream health;
+  health << health_period_s;
+  return "camera:\n"
+         "  backend: lcm\n"
+         "  lcm: {channel: FIDPOSE_IMAGE, max_width: " +
+         std::to_string(max_width) + ", max_height: " + std::to_string(max_height) +
+         ", buffers: 4}\n"
+         "calibration: \"" +
+         (dir / "camera.yaml").string() +
+         "\"\n"
+         "detector: {dictionaries: [DICT_6X6_250], dots: false, max_candidates: 1024, max_markers: 64}\n"
+         "map: {initial: \"" +
+         (dir / "mockup.map.yaml").string() + "\", store: \"" + (dir / "map.store").string() +
+         "\", store_provision: auto, key: \"" + (dir / "map.key").string() +
+         "\", max_markers: 1024}\n"
+         "lcm: {url: \"" +
+         std::string(kTestLcmUrl) +
+         "\", prefix: \"\"}\n"
+         "tracking: {window_frames: 8}\n"
+         "pipeline: {ring_frames: 2, health_period_s: " +
+         health.str() + "}\n";
+}
+
 std::string readText(const fs::path& path) {
   std::ifstream in(path);
   std::stringstream s;

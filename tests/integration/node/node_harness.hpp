@@ -44,6 +44,13 @@ std::filesystem::path writeFastScene(const std::filesystem::path& dir);
 std::string simNodeConfig(const std::filesystem::path& dir, const std::filesystem::path& scene,
                           const std::string& map_extra = "", const std::string& store_provision = "auto");
 
+/// A node on the lcm camera backend (a HIL bench: frames on FIDPOSE_IMAGE up to max_width x max_height)
+/// with the scene's calibration and nominal map written to dir/camera.yaml and dir/mockup.map.yaml, the
+/// tests' key at dir/map.key (writeKey) and the store dir/map.store provisioned at the first start, on
+/// kTestLcmUrl, health every `health_period_s`.
+std::string lcmBenchConfig(const std::filesystem::path& dir, const std::filesystem::path& scene, int max_width,
+                           int max_height, double health_period_s);
+
 /// Writes the tests' upload key (a fixed 32-byte key, mode 0600) to `path`.
 void writeKey(const std::filesystem::path& path);
 

@@ -160,29 +160,9 @@ TEST_CASE("a signed map upload is taken and hostile uploads are refused while th
 TEST_CASE("frames published on the image channel are tracked", "[node]") {
   const fs::path dir = nodeScratchDir("image");
   const fs::path scene = writeFastScene(dir);
-  writeKey(dir / "map.key");
+  const std::string config = lcmBenchConfig(dir, scene, 2208, 1242, 1.0);
   const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
   const scenario::SceneSpec& spec = *truth.scene();
-  std::ofstream(dir / "camera.yaml") << tools::cameraFileText(spec.camera.pipeline_camera);
-  std::ofstream(dir / "mockup.map.yaml") << tools::targetMapText(spec.targets[0]);
-  const std::string config =
-      "camera:\n"
-      "  backend: lcm\n"
-      "  lcm: {channel: FIDPOSE_IMAGE, max_width: 2208, max_height: 1242, buffers: 4}\n"
-      "calibration: \"" +
-      (dir / "camera.yaml").string() +
-      "\"\n"
-      "detector: {dictionaries: [DICT_6X6_250], dots: false, max_candidates: 1024, max_markers: 64}\n"
-      "map: {initial: \"" +
-      (dir / "mockup.map.yaml").string() + "\", store: \"" + (dir / "map.store").string() +
-      "\", store_provision: auto, key: \"" +
-      (dir / "map.key").string() +
-      "\", max_markers: 1024}\n"
-      "lcm: {url: \"" +
-      std::string(kTestLcmUrl) +
-      "\", prefix: \"\"}\n"
-      "tracking: {window_frames: 8}\n"
-      "pipeline: {ring_frames: 2, health_period_s: 1.0}\n";
   NodeListener listener;
   NodeProcess node(dir, config);
   // Let the node subscribe (its first health message says it runs).

@@ -40,30 +40,9 @@ class BenchStream {
  public:
   BenchStream(const fs::path& dir, int frames) {
     const fs::path scene = writeFastScene(dir);
-    std::ofstream(dir / "map.key") << "00112233445566778899aabbccddeeff00112233445566778899aabbccddeeff\n";
-    fs::permissions(dir / "map.key", fs::perms::owner_read | fs::perms::owner_write);
+    config_ = lcmBenchConfig(dir, scene, 1280, 960, 0.5);
     const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
     const scenario::SceneSpec& spec = *truth.scene();
-    std::ofstream(dir / "camera.yaml") << tools::cameraFileText(spec.camera.pipeline_camera);
-    std::ofstream(dir / "mockup.map.yaml") << tools::targetMapText(spec.targets[0]);
-    config_ =
-        "camera:\n"
-        "  backend: lcm\n"
-        "  lcm: {channel: FIDPOSE_IMAGE, max_width: 1280, max_height: 960, buffers: 4}\n"
-        "calibration: \"" +
-        (dir / "camera.yaml").string() +
-        "\"\n"
-        "detector: {dictionaries: [DICT_6X6_250], dots: false, max_candidates: 1024, max_markers: 64}\n"
-        "map: {initial: \"" +
-        (dir / "mockup.map.yaml").string() + "\", store: \"" + (dir / "map.store").string() +
-        "\", store_provision: auto, key: \"" +
-        (dir / "map.key").string() +
-        "\", max_markers: 1024}\n"
-        "lcm: {url: \"" +
-        std::string(kTestLcmUrl) +
-        "\", prefix: \"\"}\n"
-        "tracking: {window_frames: 8}\n"
-        "pipeline: {ring_frames: 2, health_period_s: 0.5}\n";
     scenario::ScenarioRenderer renderer;
     REQUIRE(renderer.init(spec).ok());
     width_ = spec.camera.camera.width;
