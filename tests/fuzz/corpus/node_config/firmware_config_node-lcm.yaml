@@ -7,16 +7,17 @@ camera:
     max_width: 2208         # larger images are refused and counted as capture errors
     max_height: 1242
     buffers: 4              # received-frame buffers, 2..32 (>= pipeline.ring_frames + 2)
-calibration: camera.yaml    # the bench camera's calibration; required
+calibration: camera.yaml    # the bench camera's calibration (this folder's example); required
 detector:
   dictionaries: [DICT_6X6_250]
   dots: false
   max_candidates: 1024
   max_markers: 64
 map:
-  initial: map.yaml         # required
+  initial: map.yaml         # this folder's example map; required
   store: /tmp/fidpose-bench/map.store
-  key: ""                   # uploads refused on the bench
+  store_provision: auto     # a bench: an absent store starts empty
+  key: ""                   # no key is read: uploads are refused (and counted) on the bench
   max_markers: 1024
 lcm:
   url: "udpm://239.255.76.67:7667?ttl=0"
@@ -35,3 +36,7 @@ pipeline:
   health_period_s: 1.0
   thumbnail_period_s: 0
   publish_detections: true
+  # A frame's utime outside [receive - past, receive + future] is replaced by the receive time (counted in
+  # health's frames_restamped): a bench on another host's clock gets every frame restamped.
+  timestamp_window_past_ms: 1000
+  timestamp_window_future_ms: 10

@@ -18,8 +18,9 @@ detector:
   max_markers: 64
 map:
   initial: map.yaml         # required
-  store: /var/lib/fidpose/map.store
-  key: /etc/fidpose/map.key
+  store: /var/lib/fidpose/map.store   # provision it once: fidpose-node --provision
+  node_id: 1                # uploads for another node id are refused
+  key: credential:map-key   # under firmware/systemd/fidpose-node.service (LoadCredential=map-key:...)
   max_markers: 1024
 lcm:
   url: "udpm://239.255.76.67:7667?ttl=1"
@@ -38,3 +39,5 @@ pipeline:
   health_period_s: 1.0
   thumbnail_period_s: 0
   publish_detections: true
+  timestamp_window_past_ms: 1000  # a sensor stamp outside [receive - 1 s, receive + 10 ms] is replaced
+  timestamp_window_future_ms: 10

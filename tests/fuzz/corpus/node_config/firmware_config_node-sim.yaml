@@ -16,8 +16,10 @@ detector:
   max_candidates: 1024           # quadrilateral candidates per frame (more are dropped, counted)
   max_markers: 64                # decoded markers per frame (more are dropped, counted)
 map:
-  store: /tmp/fidpose-sim/map.store   # where an accepted upload is persisted (atomically)
-  key: ""                             # "" = map uploads refused (warned at start)
+  store: /tmp/fidpose-sim/map.store   # the map store: files map.store.a and map.store.b
+  store_provision: auto               # a bench: an absent store starts empty (off: fidpose-node --provision)
+  key: ""                             # "" = no key is read, map uploads refused (warned at start)
+  node_id: 1                          # the node id uploads must be signed for
   max_markers: 1024                   # map capacity, 1..1024
 lcm:
   url: "udpm://239.255.76.67:7667?ttl=0"   # ttl=0: messages stay on this host
@@ -37,3 +39,5 @@ pipeline:
   health_period_s: 1.0      # FIDPOSE_HEALTH period
   thumbnail_period_s: 0     # FIDPOSE_IMAGE thumbnail period (0 = none)
   publish_detections: true  # FIDPOSE_DETECTIONS every frame
+  timestamp_window_past_ms: 1000  # not applied to sim (its stamps follow the scene's clock); v4l2,
+  timestamp_window_future_ms: 10  #   libcamera and lcm replace a stamp outside the window by the receive time

@@ -20,9 +20,15 @@ detector:
   max_markers: 64
 map:
   initial: map.yaml                    # the map used until an upload is accepted; required
-  store: /var/lib/fidpose/map.store    # the accepted upload, persisted atomically
-  key: /etc/fidpose/map.key            # HMAC-SHA256 key of map uploads ("" = uploads refused)
+  store: /var/lib/fidpose/map.store    # the map store (.a/.b); provision it: fidpose-node --provision
+  store_provision: off                 # off: a missing store stops the start (no replay after a loss)
+  node_id: 1                           # this node's id: uploads signed for another node are refused
+  key: credential:map-key              # upload key: systemd's LoadCredential=map-key:/etc/fidpose/map.key
+  key_id: 1                            #   (or a path; "" = no key, uploads refused)
+  # next_key: credential:map-next-key  # a second key during a rotation, with its own key id
+  # next_key_id: 2
   max_markers: 1024
+  max_acks_per_s: 10                   # uploads answered per second (more are dropped, counted)
 lcm:
   url: "udpm://239.255.76.67:7667?ttl=1"   # ttl=1: reach the ground station on the local network
   prefix: ""
@@ -41,3 +47,5 @@ pipeline:
   thumbnail_period_s: 2.0   # a thumbnail every 2 s on FIDPOSE_IMAGE
   thumbnail_scale: 4        # downscale factor of the thumbnails
   publish_detections: true
+  timestamp_window_past_ms: 1000  # a driver stamp outside [receive - 1 s, receive + 10 ms] is replaced
+  timestamp_window_future_ms: 10  #   by the receive time (health's frames_restamped)
