@@ -235,9 +235,12 @@ TEST_CASE("an upload flood is answered at the ack rate, the excess dropped and c
   listener.acks.clear();
   constexpr int kSent = 200;
   const auto start = std::chrono::steady_clock::now();
+  // About a millisecond apart: LCM's own upload queue (2 messages) then rarely overflows, so that the node
+  // sees, and counts, what its ack rate drops (what LCM drops in a burst it never sees). The acks wait in
+  // the listener's socket meanwhile (its waitFor may block for a while when nothing arrives).
   for (int i = 0; i < kSent; ++i) {
     listener.publish(listener.channels().map_upload, junk);
-    if (i % 20 == 19) listener.waitFor([] { return false; }, 10ms);
+    std::this_thread::sleep_for(1ms);
   }
   listener.waitFor([] { return false; }, 1500ms);
   const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
