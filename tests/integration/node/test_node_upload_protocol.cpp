@@ -97,15 +97,7 @@ TEST_CASE("with no node running, forged acks are ignored and the tool times out"
       for (int signed_ack = 0; signed_ack < 2; ++signed_ack) {
         // Everything a forger can copy: the sequence, the version, the node id and the upload's digest.
         map_ack_t ack{};
-        ack.sender_seq = header.sender_seq;
-        ack.version = header.version;
-        ack.accepted = 1;
-        ack.active_version = header.version;
-        ack.node_id = header.node_id;
-        platform::Digest256 digest{};
-        REQUIRE(platform::sha256(upload, &digest));
-        std::copy(digest.begin(), digest.end(), std::begin(ack.upload_sha256));
-        platform::setMapAckReasonText("accepted", &ack);
+        REQUIRE(forgedAcceptedAck(upload, &ack));
         if (signed_ack == 1) REQUIRE(platform::signMapAck(guessed, header.key_id, &ack).ok());
         std::vector<std::uint8_t> bytes(platform::MessageRules<map_ack_t>::encodedSize());
         REQUIRE(platform::encodeInto(ack, bytes).ok());

@@ -73,16 +73,7 @@ class Responder {
       ack = replay_;  // a genuine ack of an earlier upload, whatever is asked now
     } else {
       platform::MapUploadHeader header;
-      if (!platform::readMapUploadHeader(upload, &header)) return;
-      ack.sender_seq = header.sender_seq;
-      ack.version = header.version;
-      ack.accepted = 1;
-      ack.active_version = header.version;
-      ack.node_id = header.node_id;
-      platform::Digest256 digest{};
-      REQUIRE(platform::sha256(upload, &digest));
-      std::copy(digest.begin(), digest.end(), std::begin(ack.upload_sha256));
-      platform::setMapAckReasonText("accepted", &ack);
+      if (!platform::readMapUploadHeader(upload, &header) || !test::forgedAcceptedAck(upload, &ack)) return;
       if (mode_ == Mode::kForgeOtherKey) {
         platform::HmacKey other;
         test::makeKey(0x99, &other);

@@ -15,6 +15,7 @@
 #include "platform/crypto/hmac_sha256.hpp"
 #include "platform/crypto/map_upload_signature.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
+#include "platform/lcm/map_messages.hpp"
 #include "platform/lcm/message_rules.hpp"
 
 namespace fidpose::test {
@@ -159,6 +160,22 @@ map_ack_t TestNode::upload(const std::vector<std::uint8_t>& bytes) {
   map_ack_t ack{};
   if (!manager.handleUpload(bytes, &ack)) throw std::runtime_error("upload dropped by the rate limit");
   return ack;
+}
+
+bool forgedAcceptedAck(std::span<const std::uint8_t> upload, map_ack_t* ack) {
+  platform::MapUploadHeader header;
+  if (!platform::readMapUploadHeader(upload, &header)) return false;
+  *ack = map_ack_t{};
+  ack->sender_seq = header.sender_seq;
+  ack->version = header.version;
+  ack->accepted = 1;
+  ack->active_version = header.version;
+  ack->node_id = header.node_id;
+  platform::Digest256 digest{};
+  if (!platform::sha256(upload, &digest)) return false;
+  std::copy(digest.begin(), digest.end(), std::begin(ack->upload_sha256));
+  platform::setMapAckReasonText("accepted", ack);
+  return true;
 }
 
 }  // namespace fidpose::test

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,10 @@ bool ackDigestOf(const map_ack_t& ack, const std::vector<std::uint8_t>& bytes);
 
 /// The encoding of `upload` signed with `key`.
 std::vector<std::uint8_t> signUpload(const map_upload_t& upload, const platform::HmacKey& key);
+
+/// An unsigned "accepted" ack carrying everything a forger on the group can copy from the encoded upload
+/// `upload`: its sequence, version and node id, and its SHA-256. False when `upload` has no readable header.
+bool forgedAcceptedAck(std::span<const std::uint8_t> upload, map_ack_t* ack);
 
 /// The encoding of `upload` without a valid signature (all zeros).
 std::vector<std::uint8_t> encodeUnsigned(const map_upload_t& upload);
