@@ -51,6 +51,7 @@ class DetectorImpl {
   static bool onContour(void* self, const ContourPoint* points, int count);
   bool reachesCutEdge(const ContourPoint* points, int count) const;
   bool decodeQuad(const Quad& quad, MarkerDetection* out);
+  bool cornersInside(const MarkerDetection& det) const;
   /// `white_level` (optional) receives the matched marker's white cells over its surround
   /// (inksConsistent).
   bool decodeCoded(const Point2 corners[4], MarkerDetection* out, int* grid_used,
@@ -299,6 +300,16 @@ bool DetectorImpl::decodeCoded(const Point2 corners[4], MarkerDetection* out, in
   return found;
 }
 
+bool DetectorImpl::cornersInside(const MarkerDetection& det) const {
+  const double lo = params_.min_border_px;
+  const double hi_x = image_.width - 1 - params_.min_border_px;
+  const double hi_y = image_.height - 1 - params_.min_border_px;
+  for (const Point2& c : det.corners) {
+    if (!(c.x >= lo && c.y >= lo && c.x <= hi_x && c.y <= hi_y)) return false;
+  }
+  return true;
+}
+
 bool DetectorImpl::decodeQuad(const Quad& quad, MarkerDetection* out) {
   int grid = 0;
   double white_level = 1.0;
@@ -320,6 +331,12 @@ bool DetectorImpl::decodeQuad(const Quad& quad, MarkerDetection* out) {
     const std::int64_t t0 = now();
     refineCorners(image_, grid, out, undistortion_.active() ? &undistortion_ : nullptr, white_level);
     timings_.refine_ns += now() - t0;
+    // The quad's corners keep min_border_px inside the image; a refined corner beyond that bound was
+    // fitted from sides the image cuts off, and its place is not measured: the marker is refused.
+    if (!cornersInside(*out)) {
+      ++stats_.rejected_outside;
+      return false;
+    }
     // A code that needed corrections when read through the pixel-level corners is read again through
     // the refined ones, which place the cells better; it is kept only when it reads as the same marker
     // in the same orientation. Small, steep markers misread as another id are caught here.

@@ -78,6 +78,7 @@ struct DetectorStats {
   int rejected_decode = 0;        ///< quads that decoded to nothing (rejected_reread included)
   int rejected_corrections = 0;   ///< codes whose corrections would flip confidently read bits
   int rejected_reread = 0;        ///< corrected codes that did not read the same through refined corners
+  int rejected_outside = 0;       ///< markers whose refined corners left the image (min_border_px applies)
 };
 
 class DetectorImpl;

@@ -1,7 +1,8 @@
 // The marker detector (detect/detector.hpp) on arbitrary small images: never crashes, never reads
-// outside the image, and what it reports lies inside it. The input: width and height (1..64 each),
-// row padding (0..7), a mode byte (dictionary, dot markers, corner refinement, region of interest), the
-// region (4 bytes), then the pixels (rows of `stride` bytes; missing bytes are mid-grey).
+// outside the image, and the corners it reports lie inside it (min_border_px from its edge). The input:
+// width and height (1..64 each), row padding (0..7), a mode byte (dictionary, dot markers, corner
+// refinement, region of interest), the region (4 bytes), then the pixels (rows of `stride` bytes;
+// missing bytes are mid-grey).
 #include <cmath>
 #include <map>
 #include <memory>
@@ -62,7 +63,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (const MarkerDetection& m : det.markers()) {
     for (const Point2& c : m.corners) {
       FUZZ_CHECK(std::isfinite(c.x) && std::isfinite(c.y));
-      FUZZ_CHECK(c.x >= -1.0 && c.x <= width + 1.0 && c.y >= -1.0 && c.y <= height + 1.0);
+      // The quad filter's bound (DetectorParams::min_border_px, 1 px by default), refined corners included.
+      FUZZ_CHECK(c.x >= 1.0 && c.x <= width - 2.0 && c.y >= 1.0 && c.y <= height - 2.0);
     }
   }
   return 0;
