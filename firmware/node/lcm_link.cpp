@@ -10,16 +10,18 @@
 
 namespace fidpose::node {
 
-LcmLink::~LcmLink() {
+LcmLink::~LcmLink() { close(); }
+
+void LcmLink::close() {
+  if (processing_lcm_ != nullptr && processing_lcm_ != lcm_) lcm_destroy(processing_lcm_);
   if (lcm_ != nullptr) lcm_destroy(lcm_);
+  processing_lcm_ = nullptr;
+  lcm_ = nullptr;
 }
 
 Status LcmLink::init(const std::string& url, const platform::ChannelNames& channels,
                      std::size_t max_image_bytes, std::string* error) {
-  if (lcm_ != nullptr) {
-    lcm_destroy(lcm_);
-    lcm_ = nullptr;
-  }
+  close();
   Status s = pose_encoder.init(platform::MessageRules<pose_t>::encodedSize());
   if (s.ok()) s = detections_encoder.init(platform::MessageRules<detections_t>::encodedSize());
   if (s.ok()) s = health_encoder.init(platform::MessageRules<health_t>::encodedSize());
@@ -33,6 +35,16 @@ Status LcmLink::init(const std::string& url, const platform::ChannelNames& chann
   if (lcm_ == nullptr) {
     *error = "cannot open LCM at '" + url + "' (is there a multicast route? see firmware/README.md)";
     return Status::failure(StatusCode::kUnavailable, "lcm_create failed");
+  }
+  if (url.rfind("memq", 0) == 0) {
+    processing_lcm_ = lcm_;
+  } else {
+    processing_lcm_ = lcm_create(url.c_str());
+    if (processing_lcm_ == nullptr) {
+      close();
+      *error = "cannot open the processing thread's LCM instance at '" + url + "'";
+      return Status::failure(StatusCode::kUnavailable, "lcm_create failed");
+    }
   }
   channels_ = channels;
   return Status::success();
@@ -67,9 +79,10 @@ int LcmLink::handle(int timeout_ms) {
   return lcm_handle_timeout(lcm_, timeout_ms);
 }
 
-bool LcmLink::publishBytes(const std::string& channel, std::span<const std::uint8_t> bytes) {
-  if (lcm_ == nullptr || bytes.empty() ||
-      lcm_publish(lcm_, channel.c_str(), bytes.data(), static_cast<unsigned int>(bytes.size())) != 0) {
+bool LcmLink::publishBytes(const std::string& channel, std::span<const std::uint8_t> bytes, Lane lane) {
+  _lcm_t* const lcm = lane == Lane::kProcessing ? processing_lcm_ : lcm_;
+  if (lcm == nullptr || bytes.empty() ||
+      lcm_publish(lcm, channel.c_str(), bytes.data(), static_cast<unsigned int>(bytes.size())) != 0) {
     failures_.fetch_add(1, std::memory_order_relaxed);
     return false;
   }

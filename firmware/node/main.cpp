@@ -66,7 +66,8 @@ int provisionStore(const std::string& config_path, const fidpose::node::NodeConf
     std::fprintf(stderr, "fidpose-node: config '%s': %s\n", config_path.c_str(), error.c_str());
     return 1;
   }
-  std::fprintf(stdout, "fidpose-node: map store '%s' provisioned: no upload yet, sequence floor %lld for every key",
+  std::fprintf(stdout,
+               "fidpose-node: map store '%s' provisioned: no upload yet, sequence floor %lld for every key",
                config.map.store_path.c_str(), static_cast<long long>(written.allKeys()));
   for (std::size_t i = 0; i < written.size(); ++i) {
     std::fprintf(stdout, ", %lld for key id %d", static_cast<long long>(written.ownFloor(i)),
@@ -101,8 +102,8 @@ int main(int argc, char** argv) {
     } else if (arg == "--seq-floor" && i + 1 < argc) {
       const char* text = argv[++i];
       if (!parseSeqFloor(text, &seq_floor)) {
-        std::fprintf(stderr, "fidpose-node: --seq-floor: expected a non-negative integer or 'now', not '%s'\n",
-                     text);
+        std::fprintf(stderr,
+                     "fidpose-node: --seq-floor: expected a non-negative integer or 'now', not '%s'\n", text);
         return 2;
       }
       have_floor = true;
@@ -127,8 +128,10 @@ int main(int argc, char** argv) {
   }
 
   if (provision != have_floor || (force && !provision)) {
-    std::fprintf(stderr, "fidpose-node: --provision needs --seq-floor N|now (and --seq-floor and --force go "
-                         "with --provision)\n%s", kUsage);
+    std::fprintf(stderr,
+                 "fidpose-node: --provision needs --seq-floor N|now (and --seq-floor and --force go "
+                 "with --provision)\n%s",
+                 kUsage);
     return 2;
   }
 

@@ -142,8 +142,8 @@ bool NodeApp::openMap(std::string* error) {
   std::int32_t version = 0;
   const Status s = map_manager_->init(config_.map, &loaded, &version);
   if (!s.ok()) {
-    const std::string why = map_manager_->lastError().empty() ? statusText(s)
-                                                              : std::string(map_manager_->lastError());
+    const std::string why =
+        map_manager_->lastError().empty() ? statusText(s) : std::string(map_manager_->lastError());
     // With uploads on, a store that is missing or unusable stops every backend's start (sim too): a node
     // must not take uploads, or run a map, without its replay floors.
     *error = "map: " + why;
@@ -247,9 +247,11 @@ bool NodeApp::start(std::string* warnings, std::string* error) {
   start_ns_ = platform::monotonicNs();
   next_health_ns_ = start_ns_ + static_cast<std::int64_t>(config_.pipeline.health_period_s * 1e9);
   stats_.start(start_ns_);
-  // A first health message before any frame: it tells listeners the node is starting, and the first publish
-  // of an LCM instance sets up its sender (it allocates), which must not happen on the frame path.
+  // A first health message before any frame: it tells listeners the node is starting. It goes out on both
+  // lanes, because the first publish of an LCM instance sets up its sender (it allocates), which must not
+  // happen on the frame path (the processing lane) nor later on the main and receive threads (shared).
   publishHealth(start_ns_);
+  link_.publish(health_, &link_.health_encoder, link_.channels().health, LcmLink::Lane::kProcessing);
   const Status s = pipeline_.start(warnings);
   if (!s.ok()) {
     *error = std::string("camera.backend ") + cameraBackendName(config_.camera.backend) +
@@ -291,7 +293,8 @@ void NodeApp::onUpload(std::span<const std::uint8_t> bytes, void* user) {
   if (!self->map_manager_->handleUpload(bytes, &self->ack_)) return;
   auto& counter = self->ack_.accepted ? self->stats_.map_uploads_accepted : self->stats_.map_uploads_rejected;
   counter.fetch_add(1, std::memory_order_relaxed);
-  self->link_.publish(self->ack_, &self->link_.ack_encoder, self->link_.channels().map_ack);
+  self->link_.publish(self->ack_, &self->link_.ack_encoder, self->link_.channels().map_ack,
+                      LcmLink::Lane::kShared);
 }
 
 void NodeApp::tick(std::int64_t now_ns) {
@@ -336,7 +339,7 @@ void NodeApp::publishHealth(std::int64_t now_ns) {
   h.node_id = config_.map.node_id;
   h.map_keys_loaded = static_cast<std::int8_t>(map_manager_ ? map_manager_->keysLoaded() : 0);
   h.map_uploads_dropped = map_manager_ ? static_cast<std::int64_t>(map_manager_->uploadsDropped()) : 0;
-  link_.publish(h, &link_.health_encoder, link_.channels().health);
+  link_.publish(h, &link_.health_encoder, link_.channels().health, LcmLink::Lane::kShared);
 }
 
 std::string NodeApp::startLine() const {

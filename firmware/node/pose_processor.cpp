@@ -122,20 +122,21 @@ void PoseProcessor::process(const platform::CapturedFrame& frame, const FrameTim
   info.cpu_us = static_cast<std::int32_t>(
       std::clamp<std::int64_t>((threadCpuNs() - times.cpu_start_ns) / 1000, 0, INT32_MAX));
   fillPose(out, info, influence_, &pose_);
-  link_->publish(pose_, &link_->pose_encoder, link_->channels().pose);
+  link_->publish(pose_, &link_->pose_encoder, link_->channels().pose, LcmLink::Lane::kProcessing);
   if (out.status == TrackStatus::kOk) stats_->poses_ok.fetch_add(1, std::memory_order_relaxed);
 
   if (config_.publish_detections) {
     const int left_out = fillDetections(markers, count, t_us, info.frame_seq, &detections_);
     stats_->markers_dropped.fetch_add(static_cast<std::uint64_t>(left_out), std::memory_order_relaxed);
-    link_->publish(detections_, &link_->detections_encoder, link_->channels().detections);
+    link_->publish(detections_, &link_->detections_encoder, link_->channels().detections,
+                   LcmLink::Lane::kProcessing);
   }
   // Timed on the monotonic hand-out clock: a sim source's capture stamps follow its scene.
   const std::int64_t ready_us = frame.t_ready_ns / 1000;
   if (config_.thumbnail_period_s > 0.0 && ready_us >= next_thumbnail_us_) {
     next_thumbnail_us_ = saturatingAdd(ready_us, static_cast<std::int64_t>(config_.thumbnail_period_s * 1e6));
     if (fillThumbnail(frame.image, config_.thumbnail_scale, t_us, info.frame_seq, &thumbnail_)) {
-      link_->publish(thumbnail_, &link_->image_encoder, link_->channels().image);
+      link_->publish(thumbnail_, &link_->image_encoder, link_->channels().image, LcmLink::Lane::kProcessing);
     }
   }
   if (overflows > 0) stats_->capacity_overflows.fetch_add(overflows, std::memory_order_relaxed);

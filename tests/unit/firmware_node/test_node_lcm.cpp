@@ -50,12 +50,13 @@ class PublishingProcessor : public FrameProcessor {
     info.status = pose_t::STATUS_OK;
     info.map_version = 2;
     fillPose(out, info, std::nullopt, &pose_);
-    link_->publish(pose_, &link_->pose_encoder, link_->channels().pose);
+    link_->publish(pose_, &link_->pose_encoder, link_->channels().pose, LcmLink::Lane::kProcessing);
     fillDetections(detections_, 3, info.utime, info.frame_seq, &dets_);
-    link_->publish(dets_, &link_->detections_encoder, link_->channels().detections);
+    link_->publish(dets_, &link_->detections_encoder, link_->channels().detections,
+                   LcmLink::Lane::kProcessing);
     // Every 50th frame processed (not by sequence: the ring may drop a frame when processing falls behind).
     if (processed_++ % 50 == 0 && fillThumbnail(frame.image, 2, info.utime, info.frame_seq, &thumbnail_)) {
-      link_->publish(thumbnail_, &link_->image_encoder, link_->channels().image);
+      link_->publish(thumbnail_, &link_->image_encoder, link_->channels().image, LcmLink::Lane::kProcessing);
     }
   }
 
@@ -128,6 +129,8 @@ TEST_CASE("published pose detections and thumbnails decode at the receiver", "[f
   LcmLink link;
   std::string error;
   REQUIRE(link.init(kUrl, channels, 160 * 120, &error).ok());
+  // The processing thread's messages go out on an LCM instance no other thread touches.
+  CHECK(link.lanesSeparate());
 
   lcm_t* rx = lcm_create(kUrl);
   REQUIRE(rx != nullptr);
@@ -166,6 +169,20 @@ TEST_CASE("published pose detections and thumbnails decode at the receiver", "[f
   CHECK(received.last_seq >= 299);
 }
 
+TEST_CASE("a memq URL keeps both lanes on one instance, where a subscriber sees them",
+          "[firmware_node][lcm]") {
+  platform::ChannelNames channels;
+  REQUIRE(platform::makeChannelNames("TESTMEMQ", &channels).ok());
+  LcmLink link;
+  std::string error;
+  REQUIRE(link.init("memq://", channels, 16, &error).ok());
+  CHECK_FALSE(link.lanesSeparate());
+  pose_t pose{};
+  CHECK(link.publish(pose, &link.pose_encoder, channels.pose, LcmLink::Lane::kProcessing));
+  CHECK(link.publish(pose, &link.pose_encoder, channels.pose, LcmLink::Lane::kShared));
+  CHECK(link.publishFailures() == 0);
+}
+
 TEST_CASE("publishing over LCM allocates nothing per frame over 10000 frames",
           "[firmware_node][lcm][alloc]") {
   if (!test::allocationCountingActive()) {
@@ -185,9 +202,11 @@ TEST_CASE("publishing over LCM allocates nothing per frame over 10000 frames",
   PublishingProcessor processor(&link);
   NodeStats stats;
   Pipeline pipeline;
-  // As the node does at start: the first publish of an LCM instance sets up its sender (allocates).
+  // As the node does at start: the first publish of an LCM instance sets up its sender (allocates), so
+  // each lane publishes once before the frames.
   health_t health{};
-  REQUIRE(link.publish(health, &link.health_encoder, channels.health));
+  REQUIRE(link.publish(health, &link.health_encoder, channels.health, LcmLink::Lane::kShared));
+  REQUIRE(link.publish(health, &link.health_encoder, channels.health, LcmLink::Lane::kProcessing));
   PipelineConfig config;
   config.max_frames = 10'000;
   REQUIRE(pipeline.init(config, &source, &processor, &stats).ok());
