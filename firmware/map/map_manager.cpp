@@ -315,13 +315,6 @@ void MapManagerImpl::startAck(std::span<const std::uint8_t> bytes, map_ack_t* ac
 }
 
 bool MapManagerImpl::handle(std::span<const std::uint8_t> bytes, map_ack_t* ack, std::int64_t now_ns) {
-  {
-    const std::lock_guard<std::mutex> lock(bucket_mutex_);
-    if (!bucket_.take(now_ns)) {
-      dropped_.fetch_add(1, std::memory_order_relaxed);
-      return false;
-    }
-  }
   startAck(bytes, ack);
   std::unique_lock<std::mutex> busy(handle_mutex_, std::try_to_lock);
   UploadVerdict verdict;
@@ -341,6 +334,16 @@ bool MapManagerImpl::handle(std::span<const std::uint8_t> bytes, map_ack_t* ack,
     pending_.swap(candidate_);
     pending_version_ = message_.version;
     pending_ready_ = true;
+  }
+  // Every upload is verified (a flood of refusals must not keep a valid upload from being checked), but
+  // only the rate lets refusals be answered: an accepted upload, which needs a key and a fresh sequence, is
+  // always acked and takes a token when there is one.
+  {
+    const std::lock_guard<std::mutex> lock(bucket_mutex_);
+    if (!bucket_.take(now_ns) && !verdict.accepted()) {
+      dropped_.fetch_add(1, std::memory_order_relaxed);
+      return false;
+    }
   }
   ack->accepted = verdict.accepted();
   ack->reason = verdict.reason;

@@ -34,7 +34,7 @@ struct MapManagerConfig {
   std::int32_t next_key_id = 2;           ///< its key id, > 0 and not key_id
   std::int32_t node_id = kDefaultNodeId;  ///< this node's id: uploads for another node are refused
   std::size_t max_markers = 1024;         ///< map capacity, 1..map_upload_t::MAX_MARKERS
-  int max_acks_per_s = 10;  ///< uploads answered per second (token bucket of that many), 1..1000
+  int max_acks_per_s = 10;  ///< refusals answered per second (token bucket of that many), 1..1000
 };
 
 /// The longest upload a node with map capacity `max_markers` decodes: the encoding of that many markers.
@@ -47,9 +47,10 @@ class MapManagerImpl;
 /// limits, finite values, unique ids), persists an accepted map atomically, hands it to the frame path,
 /// which swaps it in at a frame boundary, and signs its ack.
 ///
-/// Before anything else, a token bucket of max_acks_per_s tokens (refilled at that rate) takes one token
-/// per upload; an upload without a token is dropped unanswered and counted (uploadsDropped()).
-/// Checks, in order, each with its map_ack_t reason: length over maxUploadBytes(max_markers) (TOO_LARGE)
+/// Every upload is verified. A token bucket of max_acks_per_s tokens (refilled at that rate) takes one
+/// token per answer: a refusal without a token is counted (refused, and in uploadsDropped()) but not
+/// answered; an accepted upload is always answered. So a flood of junk neither draws an ack per message
+/// nor keeps a valid upload from being checked and acked. Checks, in order, each with its map_ack_t reason: length over maxUploadBytes(max_markers) (TOO_LARGE)
 /// or under an empty upload, wrong fingerprint, num_markers disagreeing with the length (MALFORMED) --
 /// all before the HMAC; key_id not held or HMAC mismatch (BAD_SIGNATURE, one text for both); node_id not
 /// config.node_id (WRONG_NODE) -- nothing unauthenticated is decoded; decodeChecked (MALFORMED);
@@ -76,7 +77,7 @@ class MapManager {
   /// previous one (storeFellBack(), warning()). On failure lastError() says what and where.
   Status init(const MapManagerConfig& config, MarkerMap* active, std::int32_t* version);
   /// Verifies one upload (its encoded bytes) and fills the ack, signed when the upload's signature
-  /// verified. False when the upload was dropped by the rate limit: no ack to send then.
+  /// verified. False when a refusal is over the ack rate: no ack to send then.
   bool handleUpload(std::span<const std::uint8_t> bytes, map_ack_t* ack);
   /// As handleUpload, with the time (monotonic nanoseconds) the rate limit counts from.
   bool handleUpload(std::span<const std::uint8_t> bytes, map_ack_t* ack, std::int64_t now_ns);
@@ -92,7 +93,7 @@ class MapManager {
   [[nodiscard]] bool storeFellBack() const;
   /// A store write failed after its rename: uploads are refused until restart (health_t.map_store_in_doubt).
   [[nodiscard]] bool storeInDoubt() const;
-  /// Uploads dropped unanswered by the rate limit since init.
+  /// Refusals left unanswered by the ack rate limit since init.
   [[nodiscard]] std::uint64_t uploadsDropped() const;
   /// Keys held (0..2).
   [[nodiscard]] int keysLoaded() const;

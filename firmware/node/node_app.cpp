@@ -289,8 +289,11 @@ PendingMapHook NodeApp::pendingHook() {
 
 void NodeApp::onUpload(std::span<const std::uint8_t> bytes, void* user) {
   auto* self = static_cast<NodeApp*>(user);
-  // Dropped by the rate limit (counted by the map manager): no ack.
-  if (!self->map_manager_->handleUpload(bytes, &self->ack_)) return;
+  // A refusal over the ack rate (counted as dropped by the map manager): refused, not answered.
+  if (!self->map_manager_->handleUpload(bytes, &self->ack_)) {
+    self->stats_.map_uploads_rejected.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
   auto& counter = self->ack_.accepted ? self->stats_.map_uploads_accepted : self->stats_.map_uploads_rejected;
   counter.fetch_add(1, std::memory_order_relaxed);
   self->link_.publish(self->ack_, &self->link_.ack_encoder, self->link_.channels().map_ack,

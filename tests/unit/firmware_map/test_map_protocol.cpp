@@ -131,7 +131,7 @@ TEST_CASE("with no key, no key file is read and every upload is refused", "[firm
   CHECK(ackUnsigned(ack));
 }
 
-TEST_CASE("acks are rate-limited: uploads over the rate are dropped and counted",
+TEST_CASE("acks are rate-limited: refusals over the rate are counted and not answered",
           "[firmware_map][protocol]") {
   const std::string dir = makeTempDir("rate");
   TestNode node(dir, 16);
@@ -148,6 +148,22 @@ TEST_CASE("acks are rate-limited: uploads over the rate are dropped and counted"
   CHECK(node.manager.handleUpload(junk, &ack, t0 + 340'000'000));
   CHECK_FALSE(node.manager.handleUpload(junk, &ack, t0 + 340'000'000));
   CHECK(node.manager.uploadsDropped() == 8);
+  // With the bucket empty, a valid upload is still checked, taken and answered.
+  platform::HmacKey key;
+  makeKey(0x42, &key);
+  const std::vector<std::uint8_t> valid = signUpload(makeUpload(4, 0, 100, 3), key);
+  REQUIRE(node.manager.handleUpload(valid, &ack, t0 + 340'000'000));
+  CHECK(ack.accepted);
+  CHECK(ackSignedWith(ack, key, 1));
+  MarkerMap taken;
+  REQUIRE(taken.init(16).ok());
+  std::int32_t version = -1;
+  CHECK(node.manager.takePending(&taken, &version));
+  CHECK(version == 3);
+  // Its replay is refused, and without a token not answered.
+  CHECK_FALSE(node.manager.handleUpload(valid, &ack, t0 + 340'000'000));
+  CHECK(node.manager.uploadsDropped() == 9);
+  CHECK_FALSE(node.manager.takePending(&taken, &version));
   // After a long quiet time the bucket holds at most its capacity.
   answered = 0;
   for (int i = 0; i < 10; ++i)
