@@ -6,6 +6,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <time.h>
+
+#include <atomic>
 #include <fstream>
 #include <span>
 #include <sstream>
@@ -15,6 +18,7 @@
 #include "platform/lcm/fixed_encoder.hpp"
 #include "platform/lcm/member_subscription.hpp"
 #include "platform/lcm/message_rules.hpp"
+#include "scenario/scenario_renderer.hpp"
 #include "tools/eval/lcm_log_truth.hpp"
 #include "tools/sim/scene_output.hpp"
 
@@ -74,7 +78,8 @@ std::string simNodeConfig(const fs::path& dir, const fs::path& scene, const std:
 }
 
 std::string lcmBenchConfig(const fs::path& dir, const fs::path& scene, int max_width, int max_height,
-                           double health_period_s) {
+                           double health_period_s, const std::string& map_extra, const std::string& prefix,
+                           const std::string& image_channel) {
   writeKey(dir / "map.key");
   const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
   const scenario::SceneSpec& spec = *truth.scene();
@@ -84,8 +89,9 @@ std::string lcmBenchConfig(const fs::path& dir, const fs::path& scene, int max_w
   health << health_period_s;
   return "camera:\n"
          "  backend: lcm\n"
-         "  lcm: {channel: FIDPOSE_IMAGE, max_width: " +
-         std::to_string(max_width) + ", max_height: " + std::to_string(max_height) +
+         "  lcm: {channel: " +
+         image_channel + ", max_width: " + std::to_string(max_width) +
+         ", max_height: " + std::to_string(max_height) +
          ", buffers: 4}\n"
          "calibration: \"" +
          (dir / "camera.yaml").string() +
@@ -93,11 +99,12 @@ std::string lcmBenchConfig(const fs::path& dir, const fs::path& scene, int max_w
          "detector: {dictionaries: [DICT_6X6_250], dots: false, max_candidates: 1024, max_markers: 64}\n"
          "map: {initial: \"" +
          (dir / "mockup.map.yaml").string() + "\", store: \"" + (dir / "map.store").string() +
-         "\", store_provision: auto, key: \"" + (dir / "map.key").string() +
-         "\", max_markers: 1024}\n"
+         "\", store_provision: auto, key: \"" + (dir / "map.key").string() + "\", max_markers: 1024" +
+         map_extra +
+         "}\n"
          "lcm: {url: \"" +
-         std::string(kTestLcmUrl) +
-         "\", prefix: \"\"}\n"
+         std::string(kTestLcmUrl) + "\", prefix: \"" + prefix +
+         "\"}\n"
          "tracking: {window_frames: 8}\n"
          "pipeline: {ring_frames: 2, health_period_s: " +
          health.str() + "}\n";
@@ -249,6 +256,79 @@ int runProgram(const std::vector<std::string>& argv, const fs::path& log) {
   int status = 0;
   ::waitpid(pid, &status, 0);
   return exitCode(status);
+}
+
+UploadRun uploadWith(const fs::path& dir, const fs::path& map, const std::vector<std::string>& args,
+                     NodeListener* listener, const std::function<void()>& answer) {
+  std::vector<std::string> argv = {FIDPOSE_CLI_BINARY, "map", "upload", map.string(), "--url", kTestLcmUrl};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const fs::path log = dir / "upload.log";
+  std::atomic<bool> done{false};
+  UploadRun run;
+  std::thread child([&] {
+    run.rc = runProgram(argv, log);
+    done = true;
+  });
+  while (!done) {
+    listener->waitFor([] { return false; }, std::chrono::milliseconds(20));
+    if (answer) answer();
+  }
+  child.join();
+  run.output = readText(log);
+  return run;
+}
+
+fs::path writeMap(const fs::path& dir, const fs::path& scene, int version) {
+  const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
+  const std::string text = tools::targetMapText(truth.scene()->targets[0]);
+  const fs::path path = dir / ("map_v" + std::to_string(version) + ".yaml");
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::int64_t monotonicUs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
+}
+
+void paceFrame(std::chrono::steady_clock::time_point t0, int k) {
+  std::this_thread::sleep_until(t0 + std::chrono::microseconds(33'333) * k);
+}
+
+BenchStream::BenchStream(const fs::path& dir, int frames, const std::string& map_extra) {
+  scene_ = writeFastScene(dir);
+  config_ = lcmBenchConfig(dir, scene_, 1280, 960, 0.5, map_extra);
+  const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene_.string());
+  const scenario::SceneSpec& spec = *truth.scene();
+  scenario::ScenarioRenderer renderer;
+  if (!renderer.init(spec).ok()) throw std::runtime_error("bench stream: cannot render the scene");
+  width_ = spec.camera.camera.width;
+  height_ = spec.camera.camera.height;
+  if (width_ > 1280 || height_ > 960)
+    throw std::runtime_error("bench stream: the scene's frames are too large");
+  for (int k = 0; k < frames; ++k) {
+    std::vector<std::uint8_t> pixels(static_cast<std::size_t>(width_) * height_);
+    if (!renderer.renderFrame(k).ok() ||
+        !renderer.exposeFrame(0, ImageViewMut{pixels.data(), width_, height_, width_}).ok())
+      throw std::runtime_error("bench stream: cannot render frame " + std::to_string(k));
+    pixels_.push_back(std::move(pixels));
+  }
+  image_.width = width_;
+  image_.height = height_;
+  image_.stride = width_;
+  image_.pixel_format = fidpose::image_t::FORMAT_GRAY8;
+  image_.scale = 1;
+  image_.num_bytes = width_ * height_;
+  wire_.resize(static_cast<std::size_t>(width_) * height_ + 1024);
+}
+
+bool BenchStream::publish(lcm_t* lcm, std::int64_t seq, std::int64_t utime) {
+  image_.data = pixels_[static_cast<std::size_t>(seq) % pixels_.size()];
+  image_.frame_seq = seq;
+  image_.utime = utime;
+  const platform::EncodeResult r = platform::encodeInto(image_, std::span<std::uint8_t>(wire_));
+  return r.ok() && lcm_publish(lcm, "FIDPOSE_IMAGE", wire_.data(), static_cast<unsigned>(r.size)) == 0;
 }
 
 int countOk(const std::vector<fidpose::pose_t>& poses) {

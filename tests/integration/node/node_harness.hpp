@@ -16,9 +16,11 @@
 #include <string>
 #include <vector>
 
+#include <lcm/lcm.h>
 #include <lcm/lcm-cpp.hpp>
 
 #include "fidpose/health_t.hpp"
+#include "fidpose/image_t.hpp"
 #include "fidpose/map_ack_t.hpp"
 #include "fidpose/pose_t.hpp"
 #include "platform/lcm/channels.hpp"
@@ -48,8 +50,12 @@ std::string simNodeConfig(const std::filesystem::path& dir, const std::filesyste
 /// with the scene's calibration and nominal map written to dir/camera.yaml and dir/mockup.map.yaml, the
 /// tests' key at dir/map.key (writeKey) and the store dir/map.store provisioned at the first start, on
 /// kTestLcmUrl, health every `health_period_s`.
-std::string lcmBenchConfig(const std::filesystem::path& dir, const std::filesystem::path& scene, int max_width,
-                           int max_height, double health_period_s);
+/// `map_extra` is appended inside the map section (", node_id: 2"), `prefix` is the node's channel prefix
+/// and `image_channel` the channel it takes frames from.
+std::string lcmBenchConfig(const std::filesystem::path& dir, const std::filesystem::path& scene,
+                           int max_width, int max_height, double health_period_s,
+                           const std::string& map_extra = "", const std::string& prefix = "",
+                           const std::string& image_channel = "FIDPOSE_IMAGE");
 
 /// Writes the tests' upload key (a fixed 32-byte key, mode 0600) to `path`.
 void writeKey(const std::filesystem::path& path);
@@ -117,6 +123,52 @@ class NodeListener {
 
 /// Runs a program with arguments, waits for it, returns its exit status; its output goes to `log`.
 int runProgram(const std::vector<std::string>& argv, const std::filesystem::path& log);
+
+/// The result of one `fidpose map upload` run: its exit status and its output.
+struct UploadRun {
+  int rc = -1;
+  std::string output;
+};
+
+/// Runs `fidpose map upload MAP --url kTestLcmUrl ARGS...` while `listener` keeps receiving (and `answer`,
+/// when given, is called after every receive pass: a forger's turn).
+UploadRun uploadWith(const std::filesystem::path& dir, const std::filesystem::path& map,
+                     const std::vector<std::string>& args, NodeListener* listener,
+                     const std::function<void()>& answer = {});
+
+/// A map file of the scene's nominal map as dir/map_v<version>.yaml; returns its path.
+std::filesystem::path writeMap(const std::filesystem::path& dir, const std::filesystem::path& scene,
+                               int version);
+
+/// CLOCK_MONOTONIC in microseconds: the clock a bench sender stamps frames with.
+std::int64_t monotonicUs();
+
+/// Sleeps until `t0 + k` frame periods of 30 Hz, so a stream keeps its rate whatever publishing costs.
+void paceFrame(std::chrono::steady_clock::time_point t0, int k);
+
+/// A bench camera: the fast mock-up scene's first `frames` frames rendered once, published as image_t on
+/// FIDPOSE_IMAGE by frame_seq and utime on demand, and the config of a node on the lcm backend taking
+/// them (lcmBenchConfig, health every 0.5 s, `map_extra` in its map section).
+class BenchStream {
+ public:
+  BenchStream(const std::filesystem::path& dir, int frames, const std::string& map_extra = "");
+
+  [[nodiscard]] const std::string& config() const { return config_; }
+  [[nodiscard]] const std::filesystem::path& scene() const { return scene_; }
+
+  /// Publishes scene frame (seq mod frames) with `utime` through `lcm` (lcm_publish is thread-safe); false
+  /// when it could not (checked by the caller's thread: Catch's assertions are for the test's thread only).
+  bool publish(lcm_t* lcm, std::int64_t seq, std::int64_t utime);
+
+ private:
+  std::filesystem::path scene_;
+  std::string config_;
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<std::vector<std::uint8_t>> pixels_;
+  fidpose::image_t image_{};
+  std::vector<std::uint8_t> wire_;
+};
 
 /// Poses with status OK among `poses`.
 int countOk(const std::vector<fidpose::pose_t>& poses);

@@ -5,85 +5,20 @@
 #include <catch2/catch.hpp>
 
 #include <lcm/lcm.h>
-#include <time.h>
 
 #include <atomic>
 #include <climits>
-#include <fstream>
 #include <map>
 #include <random>
-#include <span>
 #include <thread>
 
-#include "fidpose/image_t.hpp"
 #include "node_harness.hpp"
-#include "platform/lcm/fixed_encoder.hpp"
-#include "scenario/scenario_renderer.hpp"
-#include "tools/eval/lcm_log_truth.hpp"
-#include "tools/sim/scene_output.hpp"
 
 namespace fidpose::test {
 namespace {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
-
-std::int64_t monotonicUs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
-}
-
-// The mock-up scene's frames rendered once, encoded as image_t by frame_seq and utime on demand, and the
-// node's config on the lcm backend with the scene's calibration and map.
-class BenchStream {
- public:
-  BenchStream(const fs::path& dir, int frames) {
-    const fs::path scene = writeFastScene(dir);
-    config_ = lcmBenchConfig(dir, scene, 1280, 960, 0.5);
-    const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
-    const scenario::SceneSpec& spec = *truth.scene();
-    scenario::ScenarioRenderer renderer;
-    REQUIRE(renderer.init(spec).ok());
-    width_ = spec.camera.camera.width;
-    height_ = spec.camera.camera.height;
-    REQUIRE(width_ <= 1280);
-    REQUIRE(height_ <= 960);
-    for (int k = 0; k < frames; ++k) {
-      std::vector<std::uint8_t> pixels(static_cast<std::size_t>(width_) * height_);
-      REQUIRE(renderer.renderFrame(k).ok());
-      REQUIRE(renderer.exposeFrame(0, ImageViewMut{pixels.data(), width_, height_, width_}).ok());
-      pixels_.push_back(std::move(pixels));
-    }
-    image_.width = width_;
-    image_.height = height_;
-    image_.stride = width_;
-    image_.pixel_format = fidpose::image_t::FORMAT_GRAY8;
-    image_.scale = 1;
-    image_.num_bytes = width_ * height_;
-    wire_.resize(static_cast<std::size_t>(width_) * height_ + 1024);
-  }
-
-  [[nodiscard]] const std::string& config() const { return config_; }
-
-  /// Publishes scene frame (seq mod frames) with `utime` through `lcm` (thread-safe publish); false when it
-  /// could not (checked by the caller's thread: Catch's assertions are for the test's thread only).
-  bool publish(lcm_t* lcm, std::int64_t seq, std::int64_t utime) {
-    image_.data = pixels_[static_cast<std::size_t>(seq) % pixels_.size()];
-    image_.frame_seq = seq;
-    image_.utime = utime;
-    const platform::EncodeResult r = platform::encodeInto(image_, std::span<std::uint8_t>(wire_));
-    return r.ok() && lcm_publish(lcm, "FIDPOSE_IMAGE", wire_.data(), static_cast<unsigned>(r.size)) == 0;
-  }
-
- private:
-  std::string config_;
-  int width_ = 0;
-  int height_ = 0;
-  std::vector<std::vector<std::uint8_t>> pixels_;
-  fidpose::image_t image_{};
-  std::vector<std::uint8_t> wire_;
-};
 
 // One frame of the test stream: what its stamp is.
 enum class Stamp { kValid, kPlusHour, kMinusHour, kRepeated, kMax, kMin };
@@ -100,11 +35,6 @@ std::vector<Stamp> timeFaultSchedule() {
   event(Stamp::kMax, 1);
   event(Stamp::kMin, 1);
   return s;
-}
-
-// Sleeps until `t0 + k` frame periods of 30 Hz, so the stream keeps its rate whatever publishing costs.
-void paceFrame(std::chrono::steady_clock::time_point t0, int k) {
-  std::this_thread::sleep_until(t0 + std::chrono::microseconds(33'333) * k);
 }
 
 }  // namespace

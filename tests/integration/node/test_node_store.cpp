@@ -126,7 +126,8 @@ TEST_CASE("the node killed with SIGKILL during uploads restarts with the map it 
   {
     std::ofstream(dir / "node.yaml") << config;
     const std::string node_yaml = (dir / "node.yaml").string();
-    CHECK(runProgram({FIDPOSE_NODE_BINARY, "--config", node_yaml, "--frames", "1"}, dir / "refused.log") == 1);
+    CHECK(runProgram({FIDPOSE_NODE_BINARY, "--config", node_yaml, "--frames", "1"}, dir / "refused.log") ==
+          1);
     INFO(readFile((dir / "refused.log").string()));
     CHECK(readFile((dir / "refused.log").string()).find("is not provisioned") != std::string::npos);
     REQUIRE(runProgram({FIDPOSE_NODE_BINARY, "--config", node_yaml, "--provision", "--seq-floor", "0"},
@@ -141,8 +142,8 @@ TEST_CASE("the node killed with SIGKILL during uploads restarts with the map it 
   NodeListener listener;
   std::mt19937 rng(20261213);
   std::uniform_int_distribution<int> delay_ms(0, 400);
-  std::int64_t acked = 0;   // the store's sequence as last verified, then every accepted upload's
-  std::int64_t floor = 0;   // the store's replay floor as last verified
+  std::int64_t acked = 0;      // the store's sequence as last verified, then every accepted upload's
+  std::int64_t floor = 0;      // the store's replay floor as last verified
   std::int64_t in_flight = 0;  // the sequence last sent
   int lives = 0;
   int kills_during_write = 0;

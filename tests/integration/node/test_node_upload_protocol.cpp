@@ -30,43 +30,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-/// The result of one `fidpose map upload` run: its exit status and its output.
-struct UploadRun {
-  int rc = -1;
-  std::string output;
-};
-
-/// Runs `fidpose map upload MAP --url kTestLcmUrl ARGS...` while `listener` keeps receiving (and `answer`,
-/// when given, is called after every receive pass: a forger's turn).
-UploadRun uploadWith(const fs::path& dir, const fs::path& map, const std::vector<std::string>& args,
-                     NodeListener* listener, const std::function<void()>& answer = {}) {
-  std::vector<std::string> argv = {FIDPOSE_CLI_BINARY, "map", "upload", map.string(), "--url", kTestLcmUrl};
-  argv.insert(argv.end(), args.begin(), args.end());
-  const fs::path log = dir / "upload.log";
-  std::atomic<bool> done{false};
-  UploadRun run;
-  std::thread child([&] {
-    run.rc = runProgram(argv, log);
-    done = true;
-  });
-  while (!done) {
-    listener->waitFor([] { return false; }, 20ms);
-    if (answer) answer();
-  }
-  child.join();
-  run.output = readText(log);
-  return run;
-}
-
-/// A map file of the scene's nominal map, version `version`.
-fs::path writeMap(const fs::path& dir, const fs::path& scene, int version) {
-  const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
-  std::string text = tools::targetMapText(truth.scene()->targets[0]);
-  const fs::path path = dir / ("map_v" + std::to_string(version) + ".yaml");
-  std::ofstream(path) << text;
-  return path;
-}
-
 std::vector<std::string> uploadArgs(const fs::path& key, int version, long long seq,
                                     std::vector<std::string> extra = {}) {
   std::vector<std::string> args = {"--key", key.string(),        "--map-version", std::to_string(version),
