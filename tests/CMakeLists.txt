@@ -73,16 +73,17 @@ add_subdirectory(hardening)
 add_subdirectory(fuzz)
 
 # The ThreadSanitizer build (tsan preset) builds and runs only the tests of the threaded parts: the node
-# (pipeline, real-time thread, LCM link, uploads), the map manager and LCM, in-process. (The end-to-end node
-# tests run the node as a child program and need the whole CLI built under TSan; they are left to the host
-# and sanitizer builds for now.) The test
-# preset "tsan" selects the same programs by name, less the map crash test (it kills a single-threaded child
-# at random moments and expects a minimum of progress, which the child under TSan, several times slower to
-# start, does not make; the sanitize and host builds run it).
+# (pipeline, real-time thread, LCM link, uploads), the map manager and LCM, in-process; and fidpose-node
+# itself, which the end-to-end upload and soak tests run as a child (test_node_integration_tsan_node,
+# tests/integration/node/CMakeLists.txt: the host-release build's test program and CLI, which are not
+# threaded parts, on this build's node). The test preset "tsan" selects the same programs by name, less the
+# map crash test (it kills a single-threaded child at random moments and expects a minimum of progress,
+# which the child under TSan, several times slower to start, does not make; the sanitize and host builds
+# run it).
 if(FIDPOSE_SANITIZE STREQUAL "thread")
   set(tsan_targets)
   foreach(target test_firmware_node test_firmware_node_lcm test_firmware_node_app test_firmware_node_upload
-      test_firmware_node_examples test_firmware_map test_platform_lcm)
+      test_firmware_node_examples test_firmware_map test_platform_lcm fidpose-node)
     if(TARGET ${target})
       list(APPEND tsan_targets ${target})
     endif()

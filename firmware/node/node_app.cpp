@@ -345,13 +345,15 @@ void NodeApp::publishHealth(std::int64_t now_ns) {
   link_.publish(h, &link_.health_encoder, link_.channels().health, LcmLink::Lane::kShared);
 }
 
+// Called on the main thread while the pipeline runs: the map is the processing thread's, so its version and
+// size come from the statistics (atomics the processing thread sets at init and at each swap).
 std::string NodeApp::startLine() const {
   char fps[32];
   std::snprintf(fps, sizeof fps, "%.4g", source_->frameRate());
   return std::string("fidpose-node: node ") + std::to_string(config_.map.node_id) + ", backend " +
          source_->name() + " " + std::to_string(source_->width()) + "x" + std::to_string(source_->height()) +
-         " @ " + fps + " fps, map version " + std::to_string(map_version_) + " (" +
-         std::to_string(map_.size()) + " markers), lcm " + config_.lcm.url + ", channels " +
+         " @ " + fps + " fps, map version " + std::to_string(stats_.map_version.load()) + " (" +
+         std::to_string(stats_.map_markers.load()) + " markers), lcm " + config_.lcm.url + ", channels " +
          link_.channels().pose + " " + link_.channels().detections + " " + link_.channels().health +
          (uploads_enabled_ ? " " + link_.channels().map_upload + " -> " + link_.channels().map_ack : "");
 }

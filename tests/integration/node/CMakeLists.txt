@@ -41,3 +41,17 @@ target_compile_definitions(test_node_integration PRIVATE
   FIDPOSE_NODE_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
 add_dependencies(test_node_integration fidpose-node fidpose)
 fidpose_add_netns_test(NAME test_node_integration COMMAND $<TARGET_FILE:test_node_integration>)
+
+# The tsan phase (FIDPOSE_SANITIZE=thread): the upload protocol and hostile soak tests of the host-release
+# build (FIDPOSE_HOST_TEST_BUILD; its test program and CLI are not built under TSan) run on this build's
+# fidpose-node, which halts on the first report (TSAN_OPTIONS below), so a race fails the test. Skipped,
+# saying why, when that build is not there (tools/test.sh builds host-release first).
+if(FIDPOSE_SANITIZE STREQUAL "thread")
+  set(FIDPOSE_HOST_TEST_BUILD "${PROJECT_SOURCE_DIR}/build/host-release" CACHE PATH
+    "the host-release build whose node integration tests the tsan phase runs on its own node")
+  set(host_tests ${FIDPOSE_HOST_TEST_BUILD}/tests/integration/node/test_node_integration)
+  add_test(NAME test_node_integration_tsan_node
+    COMMAND bash -c "if [ ! -x '${host_tests}' ]; then echo 'test_node_integration_tsan_node: no host-release build at ${FIDPOSE_HOST_TEST_BUILD} (bash tools/test.sh host-release tsan): skipped'; exit 77; fi; exec bash '${FIDPOSE_NETNS_RUN}' '${host_tests}' '[protocol],[soak]'")
+  set_tests_properties(test_node_integration_tsan_node PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1200 RUN_SERIAL TRUE
+    ENVIRONMENT "FIDPOSE_TEST_NODE_BINARY=$<TARGET_FILE:fidpose-node>;FIDPOSE_SOAK_PHASE_S=10;TSAN_OPTIONS=halt_on_error=1:exitcode=66:second_deadlock_stack=1:history_size=4")
+endif()

@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <fstream>
 #include <span>
 #include <sstream>
@@ -24,6 +25,19 @@
 
 namespace fidpose::test {
 namespace fs = std::filesystem;
+
+std::string nodeBinary() {
+  const char* other = std::getenv("FIDPOSE_TEST_NODE_BINARY");
+  return other != nullptr && *other != '\0' ? std::string(other) : std::string(FIDPOSE_NODE_BINARY);
+}
+
+bool nodeTimed() {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  return false;
+#else
+  return nodeBinary() == FIDPOSE_NODE_BINARY;
+#endif
+}
 
 fs::path nodeScratchDir(const std::string& name) {
   const fs::path dir = fs::path(FIDPOSE_NODE_SCRATCH_DIR) / std::to_string(::getpid()) / name;
@@ -160,7 +174,7 @@ NodeProcess::NodeProcess(const fs::path& dir, const std::string& config_yaml,
     : log_path_(dir / "node.log") {
   const fs::path config = dir / "node.yaml";
   std::ofstream(config) << config_yaml;
-  std::vector<std::string> argv = {FIDPOSE_NODE_BINARY, "--config", config.string()};
+  std::vector<std::string> argv = {nodeBinary(), "--config", config.string()};
   argv.insert(argv.end(), extra_args.begin(), extra_args.end());
   pid_ = spawn(argv, log_path_);
 }

@@ -31,6 +31,14 @@ namespace fidpose::test {
 /// a few full bench frames (each about 1.2 MB of datagrams).
 inline const char* const kTestLcmUrl = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
 
+/// The fidpose-node these tests run: $FIDPOSE_TEST_NODE_BINARY when set (the tsan phase runs them on a
+/// ThreadSanitizer build of the node), else this build's.
+std::string nodeBinary();
+
+/// True when the node is this optimised build's own, so that its timing can be held to a bound; false under
+/// a sanitizer or with a node from another build.
+bool nodeTimed();
+
 /// A fresh folder for one test under the build tree.
 std::filesystem::path nodeScratchDir(const std::string& name);
 

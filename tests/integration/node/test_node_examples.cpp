@@ -98,7 +98,7 @@ TEST_CASE("the shipped node-v4l2.yaml and node-libcamera.yaml pass --check-confi
   const fs::path dir = nodeScratchDir("example_check");
   for (const char* name : {"node-v4l2.yaml", "node-libcamera.yaml", "node-sim.yaml", "node-lcm.yaml"}) {
     INFO(name);
-    CHECK(runProgram({FIDPOSE_NODE_BINARY, "--config", (kConfigDir / name).string(), "--check-config"},
+    CHECK(runProgram({nodeBinary(), "--config", (kConfigDir / name).string(), "--check-config"},
                      dir / "check.log") == 0);
   }
   WARN("node-libcamera.yaml: no libcamera camera on this machine: checked only, not run");

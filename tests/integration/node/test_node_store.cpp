@@ -40,7 +40,7 @@ TEST_CASE("a lost store refuses uploads while the node tracks, and no restart re
   config.replace(config.find(store), store.size(), (dir / "state" / "map.store").string());
   std::ofstream(dir / "node.yaml") << config;
   const std::string node_yaml = (dir / "node.yaml").string();
-  REQUIRE(runProgram({FIDPOSE_NODE_BINARY, "--config", node_yaml, "--provision", "--seq-floor", "0"},
+  REQUIRE(runProgram({nodeBinary(), "--config", node_yaml, "--provision", "--seq-floor", "0"},
                      dir / "provision.log") == 0);
   const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
   const fs::path map = dir / "mockup.map.yaml";
@@ -79,9 +79,9 @@ TEST_CASE("a lost store refuses uploads while the node tracks, and no restart re
     CHECK(listener.health.back().map_store_in_doubt == 0);
     CHECK(node.stop() == 0);
   }
-  CHECK(runProgram({FIDPOSE_NODE_BINARY, "--config", node_yaml, "--frames", "1"}, dir / "refused.log") == 1);
+  CHECK(runProgram({nodeBinary(), "--config", node_yaml, "--frames", "1"}, dir / "refused.log") == 1);
   CHECK(readFile((dir / "refused.log").string()).find("provision it again") != std::string::npos);
-  REQUIRE(runProgram({FIDPOSE_NODE_BINARY, "--config", node_yaml, "--provision", "--seq-floor", "10"},
+  REQUIRE(runProgram({nodeBinary(), "--config", node_yaml, "--provision", "--seq-floor", "10"},
                      dir / "provision.log") == 0);
   listener.waitFor([] { return false; }, 300ms);  // what the stopped node sent is still queued: drained
   listener.poses.clear();
@@ -126,11 +126,11 @@ TEST_CASE("the node killed with SIGKILL during uploads restarts with the map it 
   {
     std::ofstream(dir / "node.yaml") << config;
     const std::string node_yaml = (dir / "node.yaml").string();
-    CHECK(runProgram({FIDPOSE_NODE_BINARY, "--config", node_yaml, "--frames", "1"}, dir / "refused.log") ==
+    CHECK(runProgram({nodeBinary(), "--config", node_yaml, "--frames", "1"}, dir / "refused.log") ==
           1);
     INFO(readFile((dir / "refused.log").string()));
     CHECK(readFile((dir / "refused.log").string()).find("is not provisioned") != std::string::npos);
-    REQUIRE(runProgram({FIDPOSE_NODE_BINARY, "--config", node_yaml, "--provision", "--seq-floor", "0"},
+    REQUIRE(runProgram({nodeBinary(), "--config", node_yaml, "--provision", "--seq-floor", "0"},
                        dir / "provision.log") == 0);
   }
   constexpr int kMarkers = 300;
