@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 
 #include <fcntl.h>
@@ -55,6 +56,19 @@ SlotRead readSlot(platform::StoreSyscalls& sys, const std::string& path) {
   return slot;
 }
 
+/// True when `path` holds a store of the single-file format before the two generations ("fidpose_map_store
+/// 1", then "sender_seq N"); `sender_seq` receives its N.
+bool singleFileStore(platform::StoreSyscalls& sys, const std::string& path, std::int64_t* sender_seq) {
+  std::string bytes;
+  if (!platform::readFileBytes(sys, path, kMaxStoreBytes, &bytes).ok()) return false;
+  constexpr std::string_view kHead = "fidpose_map_store 1\nsender_seq ";
+  if (bytes.compare(0, kHead.size(), kHead) != 0) return false;
+  const char* first = bytes.data() + kHead.size();
+  const char* last = bytes.data() + bytes.size();
+  const auto [ptr, ec] = std::from_chars(first, last, *sender_seq);
+  return ec == std::errc() && ptr != last && *ptr == '\n' && *sender_seq >= 0;
+}
+
 /// 'path' (GCC 12 misreads "'" + std::string as an overlapping copy).
 std::string quoted(const std::string& path) {
   std::string text;
@@ -103,6 +117,12 @@ Status MapStore::load(StoredUploadCheck check, void* user, MapStoreLoad* out, st
     if (fd < 0) {
       *error = "map store '" + path_ + "': its directory '" + dir + "' cannot be opened: " + errnoText(-fd) +
                " (a lost store is not a fresh one: provision it again with fidpose-node --provision)";
+    } else if (std::int64_t old_seq = 0; singleFileStore(*sys_, path_, &old_seq)) {
+      *error = "map store '" + path_ + "' is in the old single-file format (sender_seq " +
+               std::to_string(old_seq) +
+               "), which is not carried over (its map is not signed): provision the new store with fidpose-node "
+               "--provision --config FILE --seq-floor " +
+               std::to_string(old_seq) + " (or now), upload the map again, then remove the old file";
     } else {
       *error = "map store '" + path_ + "' is not provisioned (neither " + slotPath(0) + " nor " + slotPath(1) +
                " exists): run fidpose-node --provision --config FILE (firmware/README.md)";

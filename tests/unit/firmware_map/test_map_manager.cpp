@@ -181,6 +181,16 @@ TEST_CASE("a store that is not provisioned fails init and nothing is replayed", 
     CHECK(error.find("--provision") != std::string::npos);
     CHECK(node.active.empty());  // not the initial map either
   }
+  SECTION("a store of the old single-file format names its sequence and the way over") {
+    std::ofstream(dir + "/map.store") << "fidpose_map_store 1\nsender_seq 4711\nversion 3\nmap_bytes 0\n";
+    TestNode node(dir);
+    node.config.store_provision_auto = false;
+    CHECK(node.init().code == StatusCode::kNotFound);
+    const std::string error(node.manager.lastError());
+    INFO(error);
+    CHECK(error.find("is in the old single-file format (sender_seq 4711)") != std::string::npos);
+    CHECK(error.find("--provision --config FILE --seq-floor 4711") != std::string::npos);
+  }
   SECTION("the store's directory vanished") {
     TestNode node(dir);
     node.config.store_provision_auto = false;
