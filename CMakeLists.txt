@@ -26,8 +26,9 @@ option(FIDPOSE_BUILD_TESTS "Build the tests" ON)
 option(FIDPOSE_WERROR "Treat warnings as errors in every target" ON)
 set(FIDPOSE_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 option(FIDPOSE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; the fuzz preset)" OFF)
-# Where the shared test data lives (read-only, outside the repository).
-set(FIDPOSE_TESTDATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/testdata" CACHE PATH "Shared test data")
+# The test data (tests/data/README.md): in the repository. (A plain variable: it also shadows the cache
+# entry that build folders configured before the data moved in still hold.)
+set(FIDPOSE_TESTDATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/tests/data")
 
 include(GNUInstallDirs)
 

@@ -9,16 +9,21 @@ if(CMAKE_CROSSCOMPILING AND NOT CMAKE_CROSSCOMPILING_EMULATOR)
     "tools/setup/install-deps.sh); or configure with -DFIDPOSE_BUILD_TESTS=OFF")
 endif()
 
+# The repository's paths (support/test_paths.hpp), in one object, so that no other test source carries an
+# absolute path and the compiler cache hits across clones.
+add_library(fidpose_test_paths STATIC support/test_paths.cpp)
+target_include_directories(fidpose_test_paths PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(fidpose_test_paths PRIVATE FIDPOSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FIDPOSE_TESTDATA_DIR="${FIDPOSE_TESTDATA_DIR}")
+
 add_library(fidpose_test_main STATIC support/catch_main.cpp)
-target_link_libraries(fidpose_test_main PUBLIC Catch2::Catch2)
+target_link_libraries(fidpose_test_main PUBLIC Catch2::Catch2 fidpose_test_paths)
 # Catch's runner is the single largest file of the build (half a minute at -O3 -g); it needs neither.
 target_compile_options(fidpose_test_main PRIVATE -O1 -g0)
 
 # Counts heap allocations (operator new and malloc) for the fixed-memory tests.
 add_library(fidpose_alloc_counter STATIC support/alloc_counter.cpp)
 target_include_directories(fidpose_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-
-set(FIDPOSE_TEST_DEFINES FIDPOSE_TESTDATA_DIR="${FIDPOSE_TESTDATA_DIR}")
 
 # fidpose_add_test(NAME name SOURCES ... [LIBS ...] [HOST] [NATIVE] [STATISTICAL]); LIBS defaults to
 # fidpose::core.
@@ -55,7 +60,6 @@ function(fidpose_add_test)
   endif()
   target_link_libraries(${T_NAME} PRIVATE fidpose_test_main ${T_LIBS})
   target_include_directories(${T_NAME} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
-  target_compile_definitions(${T_NAME} PRIVATE ${FIDPOSE_TEST_DEFINES})
   target_compile_options(${T_NAME} PRIVATE ${FIDPOSE_TEST_WARNINGS} ${FIDPOSE_TEST_OPT})
   catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}:" DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -31,7 +31,7 @@ fidpose_tool_library(NAME fidpose_tool_bench DIR bench
 # `fidpose bench --monte-carlo`'s default scene: the bench scenes of the source tree.
 target_compile_definitions(fidpose_tool_bench PRIVATE FIDPOSE_BENCH_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/sim/scenes")
 fidpose_tool_library(NAME fidpose_tool_demo DIR demo LIBS fidpose_tools_common)
-# The demo's default data folder: the shared test data next to the source tree.
+# The demo's default data folder: the repository's test data (tests/data).
 target_compile_definitions(fidpose_tool_demo PRIVATE FIDPOSE_DEMO_TESTDATA_DIR="${FIDPOSE_TESTDATA_DIR}")
 fidpose_tool_library(NAME fidpose_tool_sim DIR sim LIBS fidpose_tools_common)
 fidpose_tool_library(NAME fidpose_tool_eval DIR eval

@@ -30,11 +30,6 @@ if ! bash tools/setup/install-deps.sh; then
   exit 1
 fi
 
-testdata=$(cd "$root/.." && pwd)/shared/testdata
-if [ ! -d "$testdata" ]; then
-  echo "test.sh: warning: shared test data not found at $testdata; tests that need it will fail" >&2
-fi
-
 # Per-test time limits (seconds): qemu runs the cross-built tests several times slower.
 timeout_for() {
   case "$1" in

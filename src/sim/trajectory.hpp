@@ -56,7 +56,7 @@ Pose poseFromXyzMmAlphaBetaGammaDeg(double x_mm, double y_mm, double z_mm, doubl
                                     double gamma_deg);
 
 /// The 13 evaluation poses of the platform centre with respect to the base, T_B_P, of the
-/// Stewart-platform paper's Table 2 (../shared/reference/stewart_poses.csv), in its order.
+/// Stewart-platform paper's Table 2, in its order.
 std::vector<Pose> stewartPaperPoses();
 
 /// The five ISO 9283 test poses in the measuring plane of a box (a cube in the standard) centred at

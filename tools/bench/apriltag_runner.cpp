@@ -1,7 +1,7 @@
 // AprilTag 3 (Debian's libapriltag) as a benchmark baseline.
 //
 // Corner order. OpenCV's DICT_APRILTAG_36h11 markers are the official AprilTag images rotated by 180
-// degrees (../shared/testdata/README.md), and the two libraries also go round the quad in opposite
+// degrees (tests/data/README.md), and the two libraries also go round the quad in opposite
 // directions: OpenCV's corners run clockwise on screen (TL, TR, BR, BL as printed), AprilTag's p[k] are
 // H * (-1, 1), (1, 1), (1, -1), (-1, -1) and run counter-clockwise on screen. Together: AprilTag corner k
 // is OpenCV corner (1 - k) mod 4 (0<->1, 2<->3); the plain rotation (k + 2) % 4 alone does not hold.

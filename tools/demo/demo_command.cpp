@@ -16,7 +16,7 @@
 #include "tools/demo/photo_check.hpp"
 
 #ifndef FIDPOSE_DEMO_TESTDATA_DIR
-#define FIDPOSE_DEMO_TESTDATA_DIR "../shared/testdata"
+#define FIDPOSE_DEMO_TESTDATA_DIR "tests/data"
 #endif
 
 namespace fidpose::tools {
@@ -33,7 +33,7 @@ per photograph the markers found and the comparison with DIR/real/expected.json 
 unexpected detections, largest corner coordinate deviation against the stated tolerance); for the
 synthetic scene recall, false positives and corner RMS against the exact truth.
 
-  --testdata DIR  the shared test data (default: )" FIDPOSE_DEMO_TESTDATA_DIR R"()
+  --testdata DIR  the test data (default: )" FIDPOSE_DEMO_TESTDATA_DIR R"()
   --out DIR       where the overlays go (default: out/demo)
   -h, --help      this text
 

@@ -11,7 +11,7 @@
 
 namespace fidpose::tools {
 
-/// What a photograph is expected to show (../shared/testdata/real/expected.json).
+/// What a photograph is expected to show (tests/data/real/expected.json).
 struct PhotoExpectation {
   DictionaryId dictionary = DictionaryId::DICT_6X6_250;
   std::vector<LabelledQuad> markers;

@@ -2,7 +2,7 @@
 """Converts OpenCV's predefined dictionary dump into the C++ tables of src/dict/.
 
 Usage: gen_dictionaries.py [INPUT] [OUTPUT]
-  INPUT   the dump (default ../shared/testdata/dictionaries/opencv_predefined.txt next to the repository)
+  INPUT   the dump (default tests/data/dictionaries/opencv_predefined.txt in the repository)
   OUTPUT  the generated source (default src/dict/predefined_codes.cpp in the repository)
 
 The dump has one header line per dictionary
@@ -20,7 +20,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.normpath(os.path.join(HERE, "..", ".."))
 DEFAULT_INPUT = os.path.normpath(
-    os.path.join(REPO, "..", "shared", "testdata", "dictionaries", "opencv_predefined.txt"))
+    os.path.join(REPO, "tests", "data", "dictionaries", "opencv_predefined.txt"))
 DEFAULT_OUTPUT = os.path.join(REPO, "src", "dict", "predefined_codes.cpp")
 EXPECTED_COUNT = 22
 

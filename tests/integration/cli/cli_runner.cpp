@@ -1,4 +1,5 @@
 #include "cli_runner.hpp"
+#include "support/test_paths.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -78,6 +79,6 @@ std::vector<tools::JsonValue> jsonLines(const std::string& text) {
   return out;
 }
 
-std::filesystem::path realDir() { return std::filesystem::path(FIDPOSE_TESTDATA_DIR) / "real"; }
+std::filesystem::path realDir() { return fidpose::test::testDataDir() / "real"; }
 
 }  // namespace fidpose::test

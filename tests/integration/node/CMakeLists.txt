@@ -36,8 +36,6 @@ target_compile_options(test_node_integration PRIVATE -Wall -Wextra)
 target_compile_definitions(test_node_integration PRIVATE
   FIDPOSE_NODE_BINARY="$<TARGET_FILE:fidpose-node>"
   FIDPOSE_CLI_BINARY="$<TARGET_FILE:fidpose>"
-  FIDPOSE_SCENES_DIR="${PROJECT_SOURCE_DIR}/tools/sim/scenes"
-  FIDPOSE_NODE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/firmware/config"
   FIDPOSE_NODE_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
 add_dependencies(test_node_integration fidpose-node fidpose)
 fidpose_add_netns_test(NAME test_node_integration COMMAND $<TARGET_FILE:test_node_integration>)

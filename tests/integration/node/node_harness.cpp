@@ -20,6 +20,7 @@
 #include "platform/lcm/member_subscription.hpp"
 #include "platform/lcm/message_rules.hpp"
 #include "scenario/scenario_renderer.hpp"
+#include "support/test_paths.hpp"
 #include "tools/eval/lcm_log_truth.hpp"
 #include "tools/sim/scene_output.hpp"
 
@@ -53,7 +54,7 @@ void writeKey(const fs::path& path) {
 }
 
 fs::path writeFastScene(const fs::path& dir) {
-  std::ifstream in(std::string(FIDPOSE_SCENES_DIR) + "/mockup_rotation.yaml");
+  std::ifstream in((fidpose::test::sourceDir() / "tools/sim/scenes").string() + "/mockup_rotation.yaml");
   std::stringstream text;
   text << in.rdbuf();
   std::string s = text.str();

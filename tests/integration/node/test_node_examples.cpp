@@ -12,6 +12,7 @@
 #include "platform/lcm/fixed_encoder.hpp"
 #include "platform/lcm/map_messages.hpp"
 #include "scenario/scenario_renderer.hpp"
+#include "support/test_paths.hpp"
 #include "tools/eval/lcm_log_truth.hpp"
 #include "upload_fixture.hpp"
 
@@ -21,7 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-const fs::path kConfigDir = FIDPOSE_NODE_CONFIG_DIR;
+const fs::path kConfigDir = fidpose::test::sourceDir() / "firmware/config";
 
 /// The shipped file's text.
 std::string shipped(const std::string& name) { return readText(kConfigDir / name); }

@@ -2,7 +2,6 @@
 fidpose_add_test(NAME test_camera
   SOURCES test_pinhole_radtan.cpp test_camera_model.cpp test_yaml_subset.cpp test_calibration_text.cpp
   LIBS fidpose::camera)
-target_compile_definitions(test_camera PRIVATE FIDPOSE_CAMERA_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # The models against OpenCV's cv::projectPoints and cv::fisheye::projectPoints; FileStorage files read back.
 fidpose_add_test(NAME test_camera_opencv HOST SOURCES test_camera_opencv.cpp

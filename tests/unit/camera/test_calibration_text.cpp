@@ -1,4 +1,5 @@
 #include "camera/calibration_text.hpp"
+#include "support/test_paths.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -24,9 +25,11 @@ std::string slurp(const std::string& path) {
 }
 
 std::string tutorialText() {
-  return slurp(std::string(FIDPOSE_TESTDATA_DIR) + "/real/tutorial_camera_params.yml");
+  return slurp(fidpose::test::testDataDir().string() + "/real/tutorial_camera_params.yml");
 }
-std::string dataText(const char* name) { return slurp(std::string(FIDPOSE_CAMERA_DATA_DIR) + "/" + name); }
+std::string dataText(const char* name) {
+  return slurp((fidpose::test::sourceDir() / "tests/unit/camera/data").string() + "/" + name);
+}
 
 /// A valid ROS file in which `from` is replaced by `to`.
 std::string rosWith(const std::string& from, const std::string& to) {

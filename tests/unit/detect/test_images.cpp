@@ -16,13 +16,14 @@
 
 #include "detect/detector.hpp"
 #include "detect/quad_fit.hpp"
+#include "support/test_paths.hpp"
 
 namespace fs = std::filesystem;
 using namespace fidpose;
 
 namespace {
 
-const fs::path kTestdata = FIDPOSE_TESTDATA_DIR;
+const fs::path kTestdata = fidpose::test::testDataDir();
 
 ImageView viewOf(const cv::Mat& m) { return {m.data, m.cols, m.rows, static_cast<std::ptrdiff_t>(m.step)}; }
 

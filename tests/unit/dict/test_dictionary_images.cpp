@@ -13,6 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "dict/dictionary.hpp"
+#include "support/test_paths.hpp"
 #include "unit/dict/dict_test_util.hpp"
 
 namespace fidpose {
@@ -30,7 +31,7 @@ struct MarkerFile {
 // Every "<DICT>_id<N>.png" of the marker folder whose <DICT> is a known dictionary name.
 std::vector<MarkerFile> markerFiles() {
   std::vector<MarkerFile> files;
-  const std::filesystem::path dir = std::filesystem::path(FIDPOSE_TESTDATA_DIR) / "markers";
+  const std::filesystem::path dir = fidpose::test::testDataDir() / "markers";
   if (!std::filesystem::is_directory(dir)) return files;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     const std::string stem = entry.path().stem().string();

@@ -5,8 +5,6 @@ fidpose_add_test(NAME test_firmware_node HOST
   SOURCES test_node_config.cpp test_frame_ring.cpp test_pipeline.cpp test_latency_histogram.cpp test_messages.cpp
     test_realtime.cpp test_frame_time.cpp
   LIBS fidpose::node_app fidpose_alloc_counter)
-target_compile_definitions(test_firmware_node PRIVATE
-  FIDPOSE_NODE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/firmware/config")
 # Joins a private network namespace (unshare) for LCM multicast: its own program.
 fidpose_add_test(NAME test_firmware_node_lcm HOST
   SOURCES test_node_lcm.cpp
@@ -32,6 +30,4 @@ if(TARGET fidpose_platform_v4l2 AND TARGET fidpose_map_upload_fixture)
     LIBS fidpose::node_app fidpose::platform_v4l2 fidpose_map_upload_fixture)
   target_include_directories(test_firmware_node_examples PRIVATE ${FAKE_V4L2_DIR}
     ${PROJECT_SOURCE_DIR}/tests/unit/firmware_map)
-  target_compile_definitions(test_firmware_node_examples PRIVATE
-    FIDPOSE_NODE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/firmware/config")
 endif()

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "firmware/node/node_config.hpp"
+#include "support/test_paths.hpp"
 
 using namespace fidpose;
 using namespace fidpose::node;
@@ -23,7 +24,7 @@ const char* kMinimalSim = "camera: {backend: sim}\n";
 }  // namespace
 
 TEST_CASE("every example config parses", "[firmware_node][config]") {
-  const std::string dir = FIDPOSE_NODE_CONFIG_DIR;
+  const std::string dir = (fidpose::test::sourceDir() / "firmware/config").string();
   for (const char* name : {"node-sim.yaml", "node-v4l2.yaml", "node-libcamera.yaml", "node-lcm.yaml"}) {
     INFO(name);
     NodeConfig config;
@@ -177,8 +178,9 @@ TEST_CASE("bad values are errors naming the key and the range", "[firmware_node]
   CHECK(parseError("camera: {backend: sim}\nmap: {store: \"\"}\n").rfind("map.store: must not be empty", 0) ==
         0);
   CHECK(parseError("camera: {backend: sim}\nmap: {max_markers: 5000}\n").rfind("map.max_markers:", 0) == 0);
-  CHECK(parseError("camera: {backend: sim}\nmap: {store_provision: yes}\n").rfind("map.store_provision:", 0) ==
-        0);
+  CHECK(
+      parseError("camera: {backend: sim}\nmap: {store_provision: yes}\n").rfind("map.store_provision:", 0) ==
+      0);
   CHECK(parseError("camera: {backend: sim}\npipeline: [1, 2]\n").rfind("pipeline: must be a mapping", 0) ==
         0);
   CHECK(parseError("camera: {backend: sim}\npipeline: {ring_frames: 3}\n")

@@ -16,6 +16,7 @@
 #include "firmware/node/node_config.hpp"
 #include "platform/clock/monotonic_clock.hpp"
 #include "support/private_network.hpp"
+#include "support/test_paths.hpp"
 #include "upload_fixture.hpp"
 
 using namespace fidpose;
@@ -28,7 +29,8 @@ TEST_CASE("the shipped node-v4l2.yaml runs as it is on a fake V4L2 device", "[fi
   }
   NodeConfig config;
   std::string error;
-  REQUIRE(loadNodeConfig(std::string(FIDPOSE_NODE_CONFIG_DIR) + "/node-v4l2.yaml", &config, &error));
+  REQUIRE(loadNodeConfig((fidpose::test::sourceDir() / "firmware/config").string() + "/node-v4l2.yaml",
+                         &config, &error));
   CHECK(config.map.key_path == "credential:map-key");
   const std::string credentials = test::makeTempDir("credentials");
   test::writeKeyFile(credentials, "map-key", 0x42);
@@ -70,7 +72,8 @@ TEST_CASE("the shipped node-v4l2.yaml runs as it is on a fake V4L2 device", "[fi
 TEST_CASE("the shipped node-libcamera.yaml parses (no camera here to run it)", "[firmware_node][examples]") {
   NodeConfig config;
   std::string error;
-  REQUIRE(loadNodeConfig(std::string(FIDPOSE_NODE_CONFIG_DIR) + "/node-libcamera.yaml", &config, &error));
+  REQUIRE(loadNodeConfig((fidpose::test::sourceDir() / "firmware/config").string() + "/node-libcamera.yaml",
+                         &config, &error));
   CHECK(config.map.key_path == "credential:map-key");
   WARN("node-libcamera.yaml: no libcamera camera on this machine (and no fake of it): parsed, not run");
 }

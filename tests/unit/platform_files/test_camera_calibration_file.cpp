@@ -6,6 +6,7 @@
 #include <string>
 
 #include "scratch_dir.hpp"
+#include "support/test_paths.hpp"
 
 using fidpose::CameraCalibration;
 using fidpose::LensModel;
@@ -15,7 +16,7 @@ TEST_CASE("loadCameraCalibration reads OpenCV and ROS files", "[platform][files]
   CameraCalibration cal;
   std::string error;
   SECTION("the OpenCV tutorial file with the image size given") {
-    const std::string path = std::string(FIDPOSE_TESTDATA_DIR) + "/real/tutorial_camera_params.yml";
+    const std::string path = fidpose::test::testDataDir().string() + "/real/tutorial_camera_params.yml";
     CHECK_FALSE(loadCameraCalibration(path, &cal, &error));
     CHECK(error ==
           "'" + path +
@@ -25,7 +26,7 @@ TEST_CASE("loadCameraCalibration reads OpenCV and ROS files", "[platform][files]
     CHECK(cal.camera.coefficientCount() == 5);
   }
   SECTION("the hand-written files") {
-    const std::string data = FIDPOSE_CAMERA_DATA_DIR;
+    const std::string data = (fidpose::test::sourceDir() / "tests/unit/camera/data").string();
     REQUIRE(loadCameraCalibration(data + "/ros_plumb_bob.yaml", &cal, &error));
     CHECK(cal.camera.width() == 1280);
     REQUIRE(loadCameraCalibration(data + "/ros_equidistant.yaml", &cal, &error));

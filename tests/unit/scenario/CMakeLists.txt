@@ -1,4 +1,3 @@
 fidpose_add_test(NAME test_scenario
   SOURCES test_yaml_tree.cpp test_scene_file.cpp test_scene_frames.cpp
   LIBS fidpose::scenario fidpose_alloc_counter)
-target_compile_definitions(test_scenario PRIVATE FIDPOSE_SCENES_DIR="${PROJECT_SOURCE_DIR}/tools/sim/scenes")

@@ -9,6 +9,7 @@
 
 #include "geometry/so3.hpp"
 #include "scenario/scene_file.hpp"
+#include "support/test_paths.hpp"
 
 using namespace fidpose;
 using namespace fidpose::scenario;
@@ -16,7 +17,7 @@ using namespace fidpose::scenario;
 namespace {
 
 std::string readScene(const std::string& name) {
-  std::ifstream in(std::string(FIDPOSE_SCENES_DIR) + "/" + name);
+  std::ifstream in((fidpose::test::sourceDir() / "tools/sim/scenes").string() + "/" + name);
   REQUIRE(in.good());
   std::stringstream ss;
   ss << in.rdbuf();

@@ -9,5 +9,4 @@ fidpose_add_test(NAME test_tools HOST SOURCES test_svg_plot.cpp test_report_tabl
 fidpose_add_test(NAME test_tools_lcm HOST SOURCES test_lcm_log.cpp test_monitor_session.cpp
   LIBS fidpose_tool_eval fidpose_tool_monitor fidpose::metrology)
 if(TARGET test_tools_lcm)
-  target_compile_definitions(test_tools_lcm PRIVATE FIDPOSE_SCENES_DIR="${PROJECT_SOURCE_DIR}/tools/sim/scenes")
 endif()

@@ -16,6 +16,7 @@
 #include "metrology/pose_errors.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
 #include "platform/lcm/message_rules.hpp"
+#include "support/test_paths.hpp"
 #include "tools/common/tool_error.hpp"
 #include "tools/eval/eval_command.hpp"
 #include "tools/eval/lcm_log_poses.hpp"
@@ -27,7 +28,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kScene = std::string(FIDPOSE_SCENES_DIR) + "/mockup_rotation.yaml";
+const std::string kScene =
+    (fidpose::test::sourceDir() / "tools/sim/scenes").string() + "/mockup_rotation.yaml";
 
 fs::path tempDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("fidpose_test_lcm_log_" + name);
@@ -246,10 +248,13 @@ TEST_CASE("an LCM log cut inside its last event is read up to it with a warning,
   REQUIRE(whole > 2);
   std::int64_t last_offset = 0;
   std::string last_channel;
-  readLcmLog(good.string(), "", [&](const LcmLogEvent& e) {
-    last_offset = e.offset;
-    last_channel = e.channel;
-  }, &warning);
+  readLcmLog(
+      good.string(), "",
+      [&](const LcmLogEvent& e) {
+        last_offset = e.offset;
+        last_channel = e.channel;
+      },
+      &warning);
 
   SECTION("cut inside the last message, at every length of it") {
     const fs::path cut = dir / "cut.lcmlog";
@@ -259,7 +264,8 @@ TEST_CASE("an LCM log cut inside its last event is read up to it with a warning,
       fs::copy_file(good, cut);
       fs::resize_file(cut, length);
       std::int64_t seen = 0;
-      const std::int64_t events = readLcmLog(cut.string(), "", [&](const LcmLogEvent&) { ++seen; }, &warning);
+      const std::int64_t events = readLcmLog(
+          cut.string(), "", [&](const LcmLogEvent&) { ++seen; }, &warning);
       INFO("cut at " << length << " of " << size << " bytes");
       CHECK(events == whole - 1);
       CHECK(seen == whole - 1);
@@ -297,9 +303,12 @@ TEST_CASE("an LCM log cut inside its last event is read up to it with a warning,
     const fs::path bad = dir / "bad.lcmlog";
     fs::copy_file(good, bad);
     std::int64_t tenth = 0;
-    readLcmLog(good.string(), "", [&](const LcmLogEvent& e) {
-      if (e.event_number == 10) tenth = e.offset;
-    }, &warning);
+    readLcmLog(
+        good.string(), "",
+        [&](const LcmLogEvent& e) {
+          if (e.event_number == 10) tenth = e.offset;
+        },
+        &warning);
     REQUIRE(tenth > 0);
     {
       // Over the 10th event's header: garbage where its sync word should be.
@@ -315,7 +324,8 @@ TEST_CASE("an LCM log cut inside its last event is read up to it with a warning,
     const fs::path text = dir / "text.lcmlog";
     std::ofstream(text) << "hello\n";
     CHECK_THROWS_WITH(readLcmLog(text.string(), "", noop, &warning), Catch::Contains("not an LCM log"));
-    CHECK_THROWS_WITH(readLcmLog((dir / "missing").string(), "", noop, &warning), Catch::Contains("cannot open"));
+    CHECK_THROWS_WITH(readLcmLog((dir / "missing").string(), "", noop, &warning),
+                      Catch::Contains("cannot open"));
   }
   SECTION("a message on the pose channel that is not a pose") {
     const fs::path wrong = dir / "wrong.lcmlog";

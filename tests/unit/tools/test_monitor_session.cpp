@@ -7,12 +7,14 @@
 #include <string>
 #include <vector>
 
+#include "support/test_paths.hpp"
 #include "tools/monitor/monitor_session.hpp"
 
 namespace fidpose::tools {
 namespace {
 
-const std::string kScene = std::string(FIDPOSE_SCENES_DIR) + "/mockup_rotation.yaml";
+const std::string kScene =
+    (fidpose::test::sourceDir() / "tools/sim/scenes").string() + "/mockup_rotation.yaml";
 
 fidpose::pose_t okPose(const Pose& T, std::int64_t seq, int latency_us) {
   fidpose::pose_t m{};

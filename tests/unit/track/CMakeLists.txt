@@ -4,5 +4,4 @@ fidpose_add_test(NAME test_track_alloc SOURCES test_tracker_alloc.cpp LIBS fidpo
 fidpose_add_test(NAME test_track_rendered SOURCES test_tracker_rendered.cpp
   LIBS fidpose::track fidpose::scenario fidpose::detect STATISTICAL)
 if(TARGET test_track_rendered)
-  target_compile_definitions(test_track_rendered PRIVATE FIDPOSE_SCENES_DIR="${PROJECT_SOURCE_DIR}/tools/sim/scenes")
 endif()

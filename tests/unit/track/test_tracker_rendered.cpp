@@ -10,6 +10,7 @@
 #include "image/image_buffer.hpp"
 #include "scenario/scenario_renderer.hpp"
 #include "scenario/scene_file.hpp"
+#include "support/test_paths.hpp"
 #include "track_stats.hpp"
 
 using namespace fidpose;
@@ -17,7 +18,7 @@ using namespace fidpose::test;
 
 TEST_CASE("on rendered frames of the mock-up the window is at least as accurate as frame by frame",
           "[track][rendered]") {
-  std::ifstream in(std::string(FIDPOSE_SCENES_DIR) + "/mockup_rotation.yaml");
+  std::ifstream in((fidpose::test::sourceDir() / "tools/sim/scenes").string() + "/mockup_rotation.yaml");
   REQUIRE(in.good());
   std::stringstream text;
   text << in.rdbuf();

@@ -1,0 +1,9 @@
+#include "support/test_paths.hpp"
+
+namespace fidpose::test {
+
+std::filesystem::path sourceDir() { return FIDPOSE_SOURCE_DIR; }
+
+std::filesystem::path testDataDir() { return FIDPOSE_TESTDATA_DIR; }
+
+}  // namespace fidpose::test
