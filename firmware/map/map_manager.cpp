@@ -179,7 +179,8 @@ Status MapManagerImpl::loadStore(MarkerMap* active, std::string* error) {
     // A bench's explicit choice (map.store_provision: auto): an absent store starts empty, floor 0.
     s = store_.provision(SequenceFloors{}, false, nullptr, error);
     if (!s.ok()) return s;
-    addWarning(&warning_, "map store '" + config_.store_path + "' provisioned empty (map.store_provision: auto)");
+    addWarning(&warning_,
+               "map store '" + config_.store_path + "' provisioned empty (map.store_provision: auto)");
     s = store_.load(check, this, &load, error);
   }
   if (!s.ok()) return s;
@@ -224,7 +225,8 @@ bool MapManagerImpl::storedUploadUsable(std::span<const std::uint8_t> bytes, Mar
   // version is the one it had when accepted. Its signature is checked again: the file proves nothing.
   // A key since removed from the config (revoked) no longer vouches for it.
   if (bytes.size() > max_upload_bytes_ ||
-      platform::authenticateMapUpload(keys_, config_.node_id, bytes).result != platform::MapUploadAuth::kVerified ||
+      platform::authenticateMapUpload(keys_, config_.node_id, bytes).result !=
+          platform::MapUploadAuth::kVerified ||
       !platform::decodeChecked(bytes, max_upload_bytes_, &message_).ok() || message_.version <= 0) {
     return false;
   }

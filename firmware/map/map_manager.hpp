@@ -9,8 +9,8 @@
 #include "core/status.hpp"
 #include "fidpose/map_ack_t.hpp"
 #include "map/marker_map.hpp"
-#include "platform/store/store_syscalls.hpp"
 #include "platform/lcm/map_messages.hpp"
+#include "platform/store/store_syscalls.hpp"
 
 namespace fidpose::node {
 
@@ -50,16 +50,16 @@ class MapManagerImpl;
 /// Every upload is verified. A token bucket of max_acks_per_s tokens (refilled at that rate) takes one
 /// token per answer: a refusal without a token is counted (refused, and in uploadsDropped()) but not
 /// answered; an accepted upload is always answered. So a flood of junk neither draws an ack per message
-/// nor keeps a valid upload from being checked and acked. Checks, in order, each with its map_ack_t reason: length over maxUploadBytes(max_markers) (TOO_LARGE)
-/// or under an empty upload, wrong fingerprint, num_markers disagreeing with the length (MALFORMED) --
-/// all before the HMAC; key_id not held or HMAC mismatch (BAD_SIGNATURE, one text for both); node_id not
-/// config.node_id (WRONG_NODE) -- nothing unauthenticated is decoded; decodeChecked (MALFORMED);
-/// version <= 0 (INVALID_VALUES); sender_seq not above the last accepted for that key (STALE_SEQUENCE);
-/// version not above the newest accepted (STALE_VERSION); a marker's values (INVALID_VALUES); a repeated
-/// id (DUPLICATE_MARKER); the store write (STORAGE_FAILED). A refusal changes nothing held. The ack
-/// echoes sender_seq and version from the wire whenever the fixed fields are there, carries the node id
-/// and the upload's SHA-256, and is signed with the upload's key when its signature verified (unsigned,
-/// key_id 0, otherwise: map_ack_t.lcm).
+/// nor keeps a valid upload from being checked and acked. Checks, in order, each with its map_ack_t reason:
+/// length over maxUploadBytes(max_markers) (TOO_LARGE) or under an empty upload, wrong fingerprint,
+/// num_markers disagreeing with the length (MALFORMED) -- all before the HMAC; key_id not held or HMAC
+/// mismatch (BAD_SIGNATURE, one text for both); node_id not config.node_id (WRONG_NODE) -- nothing
+/// unauthenticated is decoded; decodeChecked (MALFORMED); version <= 0 (INVALID_VALUES); sender_seq not above
+/// the last accepted for that key (STALE_SEQUENCE); version not above the newest accepted (STALE_VERSION); a
+/// marker's values (INVALID_VALUES); a repeated id (DUPLICATE_MARKER); the store write (STORAGE_FAILED). A
+/// refusal changes nothing held. The ack echoes sender_seq and version from the wire whenever the fixed
+/// fields are there, carries the node id and the upload's SHA-256, and is signed with the upload's key when
+/// its signature verified (unsigned, key_id 0, otherwise: map_ack_t.lcm).
 ///
 /// Threads: handleUpload() runs on the LCM receive thread (off the frame path, may allocate);
 /// takePending() runs on the frame path and never blocks or allocates.
@@ -68,13 +68,14 @@ class MapManager {
   MapManager();
   ~MapManager();
 
-  /// Reads the keys (none when config.key_path and next_key_path are "") and the map store, sizes everything, and fills `active` (which must be init()ed with
-  /// max_markers capacity) with the map to start with: the newest stored upload whose signature verifies
-  /// again, else (a provisioned store without an upload) the initial map file's, else an empty map
-  /// (version 0). The replay floors come from the store. A store that is missing (not provisioned, unless
-  /// config.store_provision_auto) or has no usable generation fails init: it is never replaced by the
-  /// initial map, which would let older uploads be replayed. A damaged newest generation falls back to the
-  /// previous one (storeFellBack(), warning()). On failure lastError() says what and where.
+  /// Reads the keys (none when config.key_path and next_key_path are "") and the map store, sizes everything,
+  /// and fills `active` (which must be init()ed with max_markers capacity) with the map to start with: the
+  /// newest stored upload whose signature verifies again, else (a provisioned store without an upload) the
+  /// initial map file's, else an empty map (version 0). The replay floors come from the store. A store that
+  /// is missing (not provisioned, unless config.store_provision_auto) or has no usable generation fails init:
+  /// it is never replaced by the initial map, which would let older uploads be replayed. A damaged newest
+  /// generation falls back to the previous one (storeFellBack(), warning()). On failure lastError() says what
+  /// and where.
   Status init(const MapManagerConfig& config, MarkerMap* active, std::int32_t* version);
   /// Verifies one upload (its encoded bytes) and fills the ack, signed when the upload's signature
   /// verified. False when a refusal is over the ack rate: no ack to send then.

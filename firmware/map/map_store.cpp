@@ -97,7 +97,8 @@ std::string encodeStoreGeneration(const StoreGeneration& g) {
   header += "generation " + std::to_string(g.generation) + "\n";
   header += "floor_all " + std::to_string(g.floors.allKeys()) + "\n";
   for (std::size_t i = 0; i < g.floors.size(); ++i) {
-    header += "floor " + std::to_string(g.floors.keyId(i)) + " " + std::to_string(g.floors.ownFloor(i)) + "\n";
+    header +=
+        "floor " + std::to_string(g.floors.keyId(i)) + " " + std::to_string(g.floors.ownFloor(i)) + "\n";
   }
   header += "upload " + std::to_string(g.upload_key_id) + " " + std::to_string(g.upload_seq) + " " +
             std::to_string(g.upload.size()) + "\n";

@@ -32,11 +32,11 @@ inline constexpr int kMapStoreFormatVersion = 2;
 
 /// The contents of one generation.
 struct StoreGeneration {
-  std::uint64_t generation = 0;   ///< 1.. ; the higher of two valid generations is the newer
-  SequenceFloors floors;          ///< replay floors, including this upload's own sequence
-  std::int32_t upload_key_id = 0; ///< map_upload_t.key_id of the upload (0 when none)
-  std::int64_t upload_seq = 0;    ///< map_upload_t.sender_seq of the upload (0 when none)
-  std::string upload;             ///< the signed upload bytes as received; empty when none
+  std::uint64_t generation = 0;    ///< 1.. ; the higher of two valid generations is the newer
+  SequenceFloors floors;           ///< replay floors, including this upload's own sequence
+  std::int32_t upload_key_id = 0;  ///< map_upload_t.key_id of the upload (0 when none)
+  std::int64_t upload_seq = 0;     ///< map_upload_t.sender_seq of the upload (0 when none)
+  std::string upload;              ///< the signed upload bytes as received; empty when none
 
   bool operator==(const StoreGeneration&) const = default;
 };

@@ -118,14 +118,15 @@ Status MapStore::load(StoredUploadCheck check, void* user, MapStoreLoad* out, st
       *error = "map store '" + path_ + "': its directory '" + dir + "' cannot be opened: " + errnoText(-fd) +
                " (a lost store is not a fresh one: provision it again with fidpose-node --provision)";
     } else if (std::int64_t old_seq = 0; singleFileStore(*sys_, path_, &old_seq)) {
-      *error = "map store '" + path_ + "' is in the old single-file format (sender_seq " +
-               std::to_string(old_seq) +
-               "), which is not carried over (its map is not signed): provision the new store with fidpose-node "
-               "--provision --config FILE --seq-floor " +
-               std::to_string(old_seq) + " (or now), upload the map again, then remove the old file";
+      *error =
+          "map store '" + path_ + "' is in the old single-file format (sender_seq " +
+          std::to_string(old_seq) +
+          "), which is not carried over (its map is not signed): provision the new store with fidpose-node "
+          "--provision --config FILE --seq-floor " +
+          std::to_string(old_seq) + " (or now), upload the map again, then remove the old file";
     } else {
-      *error = "map store '" + path_ + "' is not provisioned (neither " + slotPath(0) + " nor " + slotPath(1) +
-               " exists): run fidpose-node --provision --config FILE (firmware/README.md)";
+      *error = "map store '" + path_ + "' is not provisioned (neither " + slotPath(0) + " nor " +
+               slotPath(1) + " exists): run fidpose-node --provision --config FILE (firmware/README.md)";
     }
     return Status::failure(StatusCode::kNotFound, "map store not provisioned");
   }
@@ -135,7 +136,8 @@ Status MapStore::load(StoredUploadCheck check, void* user, MapStoreLoad* out, st
   }
   int order[2] = {0, 1};
   if (slots[1].state == SlotRead::State::kOk &&
-      (slots[0].state != SlotRead::State::kOk || slots[1].generation.generation > slots[0].generation.generation)) {
+      (slots[0].state != SlotRead::State::kOk ||
+       slots[1].generation.generation > slots[0].generation.generation)) {
     std::swap(order[0], order[1]);
   }
   int chosen = -1;
@@ -153,7 +155,8 @@ Status MapStore::load(StoredUploadCheck check, void* user, MapStoreLoad* out, st
                  ": its upload does not verify under the node's keys";
   }
   if (chosen < 0) {
-    *error = "map store '" + path_ + "' has no usable generation: " + slots[0].problem + "; " + slots[1].problem;
+    *error =
+        "map store '" + path_ + "' has no usable generation: " + slots[0].problem + "; " + slots[1].problem;
     return Status::failure(StatusCode::kParseError, "map store has no usable generation");
   }
   const SlotRead& other = slots[1 - chosen];
@@ -199,7 +202,8 @@ Status MapStore::provision(const SequenceFloors& floors, bool force, SequenceFlo
     g.generation = newest + static_cast<std::uint64_t>(2 - slot);
     g.floors = merged;
     text_ = encodeStoreGeneration(g);
-    const platform::FileWriteResult r = platform::replaceFileAtomically(*sys_, slotPath(slot), bytesOf(text_));
+    const platform::FileWriteResult r =
+        platform::replaceFileAtomically(*sys_, slotPath(slot), bytesOf(text_));
     if (!r.ok()) {
       *error = "map store: " + r.describe(slotPath(slot));
       return Status::failure(StatusCode::kIoError, "map store cannot be written");
@@ -225,7 +229,8 @@ UploadVerdict MapStore::write(std::span<const std::uint8_t> upload, std::int32_t
   StoreGeneration same = in_use_;
   same.floors = raised;
   text_ = encodeStoreGeneration(same);
-  platform::FileWriteResult r = platform::replaceFileAtomically(*sys_, slotPath(slot_in_use_), bytesOf(text_));
+  platform::FileWriteResult r =
+      platform::replaceFileAtomically(*sys_, slotPath(slot_in_use_), bytesOf(text_));
   if (!r.ok()) {
     if (afterRename(r)) {
       // Same map either way; the raised floor may be on the disk, so it holds here too.

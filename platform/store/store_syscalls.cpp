@@ -29,7 +29,9 @@ class RealStoreSyscalls final : public StoreSyscalls {
   int close(int fd) override { return orErrno(::close(fd)); }
   int rename(const char* from, const char* to) override { return orErrno(::rename(from, to)); }
   int unlink(const char* path) override { return orErrno(::unlink(path)); }
-  int mkdir(const char* path, unsigned mode) override { return orErrno(::mkdir(path, static_cast<mode_t>(mode))); }
+  int mkdir(const char* path, unsigned mode) override {
+    return orErrno(::mkdir(path, static_cast<mode_t>(mode)));
+  }
 };
 
 }  // namespace

@@ -12,8 +12,8 @@
 namespace fidpose {
 namespace {
 
-constexpr int kMaxMarkerSize = 8;  // n*n bits must fit a 64-bit code
-constexpr int kMaxKeyBits = 16;    // largest bucket key of the multi-index search
+constexpr int kMaxMarkerSize = 8;                          // n*n bits must fit a 64-bit code
+constexpr int kMaxKeyBits = 16;                            // largest bucket key of the multi-index search
 constexpr std::uint64_t kHashMul = 0x9E3779B97F4A7C15ULL;  // Fibonacci hashing
 
 std::uint64_t codeMask(int n) {
@@ -149,8 +149,8 @@ Status DictionaryMatcher::init(const Dictionary& dict, int max_correction) {
   const int safe = min_distance >= 1 ? (min_distance - 1) / 2 : 0;
   int capacity = dict.max_correction_bits;
   if (max_correction >= 0) {
-    capacity = max_correction <= capacity ? max_correction
-                                          : std::min(max_correction, std::max(capacity, safe));
+    capacity =
+        max_correction <= capacity ? max_correction : std::min(max_correction, std::max(capacity, safe));
   }
 
   const auto total = static_cast<std::uint32_t>(4 * dict.marker_count);

@@ -42,10 +42,10 @@ inline constexpr int kDictionaryCount = 22;
 /// printed top-left cell; the first cell is the most significant of the markerSize^2 used bits; 1 = white.
 struct Dictionary {
   DictionaryId id;
-  const char* name;         ///< as OpenCV spells it, e.g. "DICT_6X6_250"
-  int marker_size;          ///< cells per side of the interior (4..7)
-  int marker_count;         ///< number of ids (0 .. marker_count-1)
-  int max_correction_bits;  ///< OpenCV 5.1's correction capacity: bit errors corrected by default
+  const char* name;            ///< as OpenCV spells it, e.g. "DICT_6X6_250"
+  int marker_size;             ///< cells per side of the interior (4..7)
+  int marker_count;            ///< number of ids (0 .. marker_count-1)
+  int max_correction_bits;     ///< OpenCV 5.1's correction capacity: bit errors corrected by default
   const std::uint64_t* codes;  ///< marker_count codes
 };
 

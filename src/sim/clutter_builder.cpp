@@ -25,9 +25,7 @@ void addPolygon(Scene* scene, const Eigen::Isometry3d& T_C_P, const Eigen::Vecto
 /// polygon or star. Returns the count (<= 16).
 int randomShape(Rng& rng, Eigen::Vector2d* v) {
   switch (rng.below(5)) {
-    case 0:
-      v[0] = {-0.5, -0.5}, v[1] = {0.5, -0.5}, v[2] = {0.5, 0.5}, v[3] = {-0.5, 0.5};
-      return 4;
+    case 0: v[0] = {-0.5, -0.5}, v[1] = {0.5, -0.5}, v[2] = {0.5, 0.5}, v[3] = {-0.5, 0.5}; return 4;
     case 1: {
       const double a = rng.uniform(0.15, 0.5);
       v[0] = {-0.5, -a}, v[1] = {0.5, -a}, v[2] = {0.5, a}, v[3] = {-0.5, a};
@@ -38,7 +36,8 @@ int randomShape(Rng& rng, Eigen::Vector2d* v) {
       return 3;
     case 3: {
       const int n = 5 + static_cast<int>(rng.below(4));
-      double angles[16];  // n <= 8; sized for the sort's insertion threshold (a GCC -Warray-bounds false positive)
+      double angles[16];  // n <= 8; sized for the sort's insertion threshold (a GCC -Warray-bounds false
+                          // positive)
       for (int i = 0; i < n; ++i) angles[i] = rng.uniform(0.0, 2.0 * kPi);
       std::sort(angles, angles + n);
       for (int i = 0; i < n; ++i) v[i] = 0.5 * Eigen::Vector2d(std::cos(angles[i]), std::sin(angles[i]));

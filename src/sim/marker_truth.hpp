@@ -23,7 +23,7 @@ struct MarkerTruth {
   bool visible = false;   ///< in_front && inside
   /// Smallest distance of an outer corner to the image border, pixels (negative when outside).
   double border_margin_px = 0.0;
-  double side_px = 0.0;   ///< mean length of the four projected sides, pixels
+  double side_px = 0.0;  ///< mean length of the four projected sides, pixels
   /// Angle between the marker normal (+z of M) and the line of sight from the marker centre to the
   /// camera, radians (0 = facing the camera).
   double view_angle_rad = 0.0;

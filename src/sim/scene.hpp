@@ -29,13 +29,13 @@ enum class DotPolarity : std::uint8_t {
 /// its (n+2) x (n+2) cell grid, cell = L / (n+2); a dot marker's cell is L / 8.
 struct MarkerItem {
   MarkerStyle style = MarkerStyle::kCoded;
-  DictionaryId dictionary = DictionaryId::DICT_6X6_250;  ///< for kCoded
-  int id = 0;                  ///< dictionary id (kCoded) or dot count (kDots)
-  double side_m = 0.1;         ///< L, metres: side of the black square
+  DictionaryId dictionary = DictionaryId::DICT_6X6_250;     ///< for kCoded
+  int id = 0;                                               ///< dictionary id (kCoded) or dot count (kDots)
+  double side_m = 0.1;                                      ///< L, metres: side of the black square
   Eigen::Isometry3d T_C_M = Eigen::Isometry3d::Identity();  ///< marker pose in the camera frame
   double quiet_zone_cells = 1.0;  ///< white margin around the black square, in cells (0 = none)
   DotPolarity dot_polarity = DotPolarity::kBlackDotsOnWhite;  ///< for kDots
-  double black_reflectance = 0.0;  ///< reflectance of the black parts (0..1)
+  double black_reflectance = 0.0;                             ///< reflectance of the black parts (0..1)
   double white_reflectance = 1.0;  ///< reflectance of the white parts and the quiet zone (0..1)
 };
 
@@ -67,14 +67,14 @@ enum class BackgroundKind : std::uint8_t {
 /// The background of a scene (reflectance units).
 struct Background {
   BackgroundKind kind = BackgroundKind::kUniform;
-  double a = 0.5;               ///< base reflectance
-  double b = 0.0;               ///< second reflectance (checkerboard) or noise amplitude (value noise)
-  double angle_rad = 0.0;       ///< gradient direction, from +x toward +y (image axes)
-  double slope_per_px = 0.0;    ///< gradient: reflectance change per pixel
-  double cell_px = 32.0;        ///< checkerboard cell or value-noise lattice spacing (coarsest octave), px
-  double offset_px[2] = {0, 0}; ///< checkerboard origin, px
-  int octaves = 3;              ///< value noise: octaves, each at half the spacing and half the amplitude
-  std::uint64_t seed = 1;       ///< value noise lattice seed
+  double a = 0.5;                ///< base reflectance
+  double b = 0.0;                ///< second reflectance (checkerboard) or noise amplitude (value noise)
+  double angle_rad = 0.0;        ///< gradient direction, from +x toward +y (image axes)
+  double slope_per_px = 0.0;     ///< gradient: reflectance change per pixel
+  double cell_px = 32.0;         ///< checkerboard cell or value-noise lattice spacing (coarsest octave), px
+  double offset_px[2] = {0, 0};  ///< checkerboard origin, px
+  int octaves = 3;               ///< value noise: octaves, each at half the spacing and half the amplitude
+  std::uint64_t seed = 1;        ///< value noise lattice seed
 };
 
 /// Everything the renderer draws. Owned by the caller; reserve the vectors once and reuse them (clear()

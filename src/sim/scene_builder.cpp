@@ -127,8 +127,8 @@ int buildRandomMarkerScene(const RandomMarkerSceneParams& params, const PinholeR
     }
     for (int attempt = 0; attempt < params.max_attempts; ++attempt) {
       const double side_px = std::exp(rng.uniform(log_min, log_max));
-      const double extent = side_px * (1.0 + 2.0 * params.quiet_zone_cells / markerGridCells(m)) *
-                            0.5 * std::sqrt(2.0);
+      const double extent =
+          side_px * (1.0 + 2.0 * params.quiet_zone_cells / markerGridCells(m)) * 0.5 * std::sqrt(2.0);
       const double lo_x = extent + params.margin_px, hi_x = camera.width - 1 - extent - params.margin_px;
       const double lo_y = extent + params.margin_px, hi_y = camera.height - 1 - extent - params.margin_px;
       if (lo_x >= hi_x || lo_y >= hi_y) continue;
@@ -138,8 +138,9 @@ int buildRandomMarkerScene(const RandomMarkerSceneParams& params, const PinholeR
       m.T_C_M = samplePlanePose(camera, centre, z, tilt, rng);
       Quad q{};
       if (!quietZoneInside(m, camera, params.margin_px, &q)) continue;
-      const bool clear = std::all_of(scene->markers.begin(), scene->markers.end(),
-                                     [&](const MarkerItem& o) { return separated(q, quadOf(o), params.margin_px); });
+      const bool clear = std::all_of(scene->markers.begin(), scene->markers.end(), [&](const MarkerItem& o) {
+        return separated(q, quadOf(o), params.margin_px);
+      });
       if (!clear) continue;
       scene->markers.push_back(m);
       ++placed;

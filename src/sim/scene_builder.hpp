@@ -16,21 +16,22 @@ Eigen::Isometry3d samplePlanePose(const PinholeRadtan& camera, Point2 centre, do
 
 /// What buildRandomMarkerScene places.
 struct RandomMarkerSceneParams {
-  int count = 12;                          ///< markers to place
+  int count = 12;  ///< markers to place
   MarkerStyle style = MarkerStyle::kCoded;
   DictionaryId dictionary = DictionaryId::DICT_6X6_250;
   /// Ids: distinct, drawn at random from the dictionary (kCoded) or uniform in 1..kMaxDots (kDots).
-  double side_m = 0.1;                     ///< physical side L, metres (depth follows from the pixel size)
+  double side_m = 0.1;  ///< physical side L, metres (depth follows from the pixel size)
   /// Nominal side in pixels (the side the marker would have facing the camera at its distance), drawn
   /// log-uniformly in [side_px_min, side_px_max].
   double side_px_min = 24.0;
   double side_px_max = 200.0;
-  double max_tilt_rad = 1.0471975511965976;  ///< angle between marker normal and line of sight, uniform in [0, max]
+  double max_tilt_rad =
+      1.0471975511965976;  ///< angle between marker normal and line of sight, uniform in [0, max]
   double quiet_zone_cells = 1.0;
   DotPolarity dot_polarity = DotPolarity::kBlackDotsOnWhite;
-  double margin_px = 4.0;                  ///< minimum gap between markers' quiet zones and to the border
-  int max_attempts = 200;                  ///< placement attempts per marker before giving up on it
-  Background background{};                 ///< background of the scene
+  double margin_px = 4.0;   ///< minimum gap between markers' quiet zones and to the border
+  int max_attempts = 200;   ///< placement attempts per marker before giving up on it
+  Background background{};  ///< background of the scene
 };
 
 /// Fills `scene` (cleared first; its background set from params) with up to params.count markers at random
@@ -42,10 +43,10 @@ int buildRandomMarkerScene(const RandomMarkerSceneParams& params, const PinholeR
 
 /// What buildClutterScene draws.
 struct ClutterSceneParams {
-  int shapes = 40;            ///< random polygons (squares, rectangles, triangles, convex and star shapes)
-  int black_squares = 6;      ///< black squares with white polygonal blobs (irregular, non-grid, non-circular)
-  int frames = 4;             ///< black square frames with an empty white interior (not markers)
-  double min_size_px = 8.0;   ///< size range of the shapes, pixels
+  int shapes = 40;           ///< random polygons (squares, rectangles, triangles, convex and star shapes)
+  int black_squares = 6;     ///< black squares with white polygonal blobs (irregular, non-grid, non-circular)
+  int frames = 4;            ///< black square frames with an empty white interior (not markers)
+  double min_size_px = 8.0;  ///< size range of the shapes, pixels
   double max_size_px = 240.0;
   double max_tilt_rad = 1.0;  ///< tilt of the shapes' planes
 };

@@ -32,13 +32,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::int64_t handed = 0;
   std::string warning;
   try {
-    const std::int64_t events = readLcmLog(path, channel, [&](const LcmLogEvent& event) {
-      ++handed;
-      FUZZ_CHECK(event.offset >= 0);
-      FUZZ_CHECK(static_cast<std::size_t>(event.offset) + 24 + event.channel.size() + event.data.size() <=
-                 size - 1);
-      if (!channel.empty()) FUZZ_CHECK(event.channel == channel);
-    }, &warning);
+    const std::int64_t events = readLcmLog(
+        path, channel,
+        [&](const LcmLogEvent& event) {
+          ++handed;
+          FUZZ_CHECK(event.offset >= 0);
+          FUZZ_CHECK(static_cast<std::size_t>(event.offset) + 24 + event.channel.size() + event.data.size() <=
+                     size - 1);
+          if (!channel.empty()) FUZZ_CHECK(event.channel == channel);
+        },
+        &warning);
     FUZZ_CHECK(handed <= events);
   } catch (const ToolError&) {}
   return 0;

@@ -3,9 +3,9 @@
 // passes the HMAC check and every check behind it (decode, counts, values, sequence, version, duplicates,
 // capacity, the store write) sees fuzzer-made maps (those signed for node 1 under key id 1: the fuzz build
 // skips only the HMAC itself). Each input meets a fresh node (a store provisioned empty on a tmpfs folder,
-// key id 1, node id 1, room for 64 markers, the ack rate out of the way) and is handled twice. It must never crash; a refusal is a
-// refusal (nothing pending); an accepted map is pending with the ack's version; the same bytes again are
-// refused (no replay).
+// key id 1, node id 1, room for 64 markers, the ack rate out of the way) and is handled twice. It must never
+// crash; a refusal is a refusal (nothing pending); an accepted map is pending with the ack's version; the
+// same bytes again are refused (no replay).
 #include <sys/stat.h>
 #include <unistd.h>
 

@@ -178,7 +178,8 @@ void mapSeeds() {
   fidpose::node::StoreGeneration provisioned;
   provisioned.generation = 1;
   provisioned.floors.raiseAll(5);
-  write("map_store", "store_provisioned", std::string(1, '\0') + fidpose::node::encodeStoreGeneration(provisioned));
+  write("map_store", "store_provisioned",
+        std::string(1, '\0') + fidpose::node::encodeStoreGeneration(provisioned));
   write("map_store", "upload_3", std::string(1, '\1') + generation.upload);
   std::string damaged = store;
   damaged[damaged.size() - 3] ^= 1;

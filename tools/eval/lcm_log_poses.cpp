@@ -52,25 +52,30 @@ Matrix6d covarianceOf(const fidpose::pose_t& msg) {
   return cov;
 }
 
-std::vector<NodePose> readNodePoses(const std::string& path, const std::string& channel, std::string* warning) {
+std::vector<NodePose> readNodePoses(const std::string& path, const std::string& channel,
+                                    std::string* warning) {
   std::vector<NodePose> out;
   std::map<std::string, int> others;
-  readLcmLog(path, "", [&](const LcmLogEvent& e) {
-    if (e.channel != channel) {
-      ++others[e.channel];
-      return;
-    }
-    NodePose p;
-    p.event_number = e.event_number;
-    p.receive_utime = e.utime;
-    const Status s = platform::decodeChecked(std::span<const std::uint8_t>(e.data), e.data.size(), &p.msg);
-    if (!s.ok()) {
-      throw ToolError(path + ": event " + std::to_string(e.event_number) + " (byte " +
-                      std::to_string(e.offset) + ") on '" + channel +
-                      "': not a valid pose_t: " + (s.detail ? s.detail : "decode failed"));
-    }
-    out.push_back(p);
-  }, warning);
+  readLcmLog(
+      path, "",
+      [&](const LcmLogEvent& e) {
+        if (e.channel != channel) {
+          ++others[e.channel];
+          return;
+        }
+        NodePose p;
+        p.event_number = e.event_number;
+        p.receive_utime = e.utime;
+        const Status s =
+            platform::decodeChecked(std::span<const std::uint8_t>(e.data), e.data.size(), &p.msg);
+        if (!s.ok()) {
+          throw ToolError(path + ": event " + std::to_string(e.event_number) + " (byte " +
+                          std::to_string(e.offset) + ") on '" + channel +
+                          "': not a valid pose_t: " + (s.detail ? s.detail : "decode failed"));
+        }
+        out.push_back(p);
+      },
+      warning);
   if (out.empty()) {
     std::string names;
     for (const auto& [name, count] : others)

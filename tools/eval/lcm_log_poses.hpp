@@ -34,7 +34,8 @@ Matrix6d covarianceOf(const fidpose::pose_t& msg);
 /// naming the file and the event for a damaged log (see readLcmLog) or a message on the channel that is
 /// not a valid pose_t, and when the log holds no event on the channel (naming the channels it holds).
 /// A log whose last event is cut short is read up to it, with `warning` set (see readLcmLog).
-std::vector<NodePose> readNodePoses(const std::string& path, const std::string& channel, std::string* warning);
+std::vector<NodePose> readNodePoses(const std::string& path, const std::string& channel,
+                                    std::string* warning);
 
 /// The poses paired with their truth: a truth file with one frame per pose (the truth of the scene frame
 /// it shows, numbered and named after the pose's frame_seq, so that the loops of the trajectory stay

@@ -46,7 +46,8 @@ std::int64_t readLcmLog(const std::string& path, const std::string& channel,
     if (got == 0) break;
     where =
         path + ": byte " + std::to_string(offset) + " (event " + std::to_string(events + 1) + " of the file)";
-    const std::uint64_t sync_prefix = bigEndian(header.data(), static_cast<int>(std::min<std::size_t>(got, 4)));
+    const std::uint64_t sync_prefix =
+        bigEndian(header.data(), static_cast<int>(std::min<std::size_t>(got, 4)));
     const bool sync = got >= 4 ? static_cast<std::uint32_t>(sync_prefix) == kSyncWord
                                : sync_prefix == (kSyncWord >> (8 * (4 - got)));
     if (!sync) throw ToolError(where + ": no LCM log sync word: not an LCM log, or the log is corrupt");

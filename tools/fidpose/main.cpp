@@ -22,8 +22,8 @@ namespace fidpose::tools {
 namespace {
 
 std::vector<const Subcommand*> subcommands() {
-  return {&detectSubcommand(), &simSubcommand(),  &evalSubcommand(),
-          &benchSubcommand(),  &demoSubcommand(), &mapSubcommand(), &monitorSubcommand()};
+  return {&detectSubcommand(), &simSubcommand(), &evalSubcommand(),   &benchSubcommand(),
+          &demoSubcommand(),   &mapSubcommand(), &monitorSubcommand()};
 }
 
 void printUsage(std::FILE* out) {

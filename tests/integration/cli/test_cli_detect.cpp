@@ -61,7 +61,8 @@ void checkPhotoLine(const JsonValue& line, const JsonValue& expected_images, dou
       // expected.json holds OpenCV's pixel-level corners (contour vertices, half a pixel inside the edges
       // where fidpose's corners lie): convert ours to that convention before comparing.
       fidpose::Point2 ours[4], contour_convention[4];
-      for (std::size_t k = 0; k < 4; ++k) ours[k] = {m["corners"][k][0].asNumber(), m["corners"][k][1].asNumber()};
+      for (std::size_t k = 0; k < 4; ++k)
+        ours[k] = {m["corners"][k][0].asNumber(), m["corners"][k][1].asNumber()};
       REQUIRE(fidpose::offsetQuad(ours, -0.5, contour_convention));
       for (std::size_t k = 0; k < 4; ++k) {
         CHECK(std::abs(contour_convention[k].x - e["corners"][k][0].asNumber()) <= tolerance_px);

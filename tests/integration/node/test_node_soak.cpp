@@ -324,9 +324,9 @@ TEST_CASE("a hostile soak: floods, time jumps, forged acks, replays and a key ro
   const fs::path key = writeKeyFile(dir.string(), "map.key", 0x42);  // replaces the bench's key
   const std::string config_a = provisionOff(stream.config());
   std::ofstream(dir / "node.yaml") << config_a;
-  REQUIRE(runProgram({nodeBinary(), "--config", (dir / "node.yaml").string(), "--provision",
-                      "--seq-floor", "0"},
-                     dir / "provision.log") == 0);
+  REQUIRE(
+      runProgram({nodeBinary(), "--config", (dir / "node.yaml").string(), "--provision", "--seq-floor", "0"},
+                 dir / "provision.log") == 0);
   const std::string config_b = lcmBenchConfig(dir_b, stream.scene(), 1280, 960, 0.5, ", node_id: 2", "SOAKB",
                                               "SOAKB_IMAGE");  // no frames come on that channel
   writeKeyFile(dir_b.string(), "map.key", 0x42);

@@ -126,8 +126,7 @@ TEST_CASE("the node killed with SIGKILL during uploads restarts with the map it 
   {
     std::ofstream(dir / "node.yaml") << config;
     const std::string node_yaml = (dir / "node.yaml").string();
-    CHECK(runProgram({nodeBinary(), "--config", node_yaml, "--frames", "1"}, dir / "refused.log") ==
-          1);
+    CHECK(runProgram({nodeBinary(), "--config", node_yaml, "--frames", "1"}, dir / "refused.log") == 1);
     INFO(readFile((dir / "refused.log").string()));
     CHECK(readFile((dir / "refused.log").string()).find("is not provisioned") != std::string::npos);
     REQUIRE(runProgram({nodeBinary(), "--config", node_yaml, "--provision", "--seq-floor", "0"},

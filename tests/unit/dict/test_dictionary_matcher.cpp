@@ -232,8 +232,8 @@ TEST_CASE("custom dictionaries: duplicates, symmetric codes and the linear-scan 
   SECTION("8x8 codes with a capacity too large for the multi-index search") {
     std::vector<std::uint64_t> codes(40);
     for (auto& c : codes) c = rng();
-    codes[7] = 0;              // all black: all four rotations are the same grid
-    codes[8] = codes[3];       // a duplicate: ties go to the lower id
+    codes[7] = 0;         // all black: all four rotations are the same grid
+    codes[8] = codes[3];  // a duplicate: ties go to the lower id
     codes[9] = ~std::uint64_t{0};
     const Dictionary d{DictionaryId::DICT_4X4_50, "custom", 8, 40, 20, codes.data()};
     DictionaryMatcher m;

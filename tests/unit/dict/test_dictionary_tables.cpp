@@ -22,28 +22,17 @@ struct Expected {
 
 // OpenCV's enum order, names, sizes and 5.1.0 correction capacities (opencv_predefined.txt headers).
 constexpr std::array<Expected, kDictionaryCount> kExpected = {{
-    {"DICT_4X4_50", 4, 50, 1},
-    {"DICT_4X4_100", 4, 100, 1},
-    {"DICT_4X4_250", 4, 250, 1},
-    {"DICT_4X4_1000", 4, 1000, 0},
-    {"DICT_5X5_50", 5, 50, 3},
-    {"DICT_5X5_100", 5, 100, 3},
-    {"DICT_5X5_250", 5, 250, 2},
-    {"DICT_5X5_1000", 5, 1000, 2},
-    {"DICT_6X6_50", 6, 50, 6},
-    {"DICT_6X6_100", 6, 100, 5},
-    {"DICT_6X6_250", 6, 250, 5},
-    {"DICT_6X6_1000", 6, 1000, 4},
-    {"DICT_7X7_50", 7, 50, 9},
-    {"DICT_7X7_100", 7, 100, 8},
-    {"DICT_7X7_250", 7, 250, 8},
-    {"DICT_7X7_1000", 7, 1000, 6},
-    {"DICT_ARUCO_ORIGINAL", 5, 1024, 1},
-    {"DICT_APRILTAG_16h5", 4, 30, 2},
-    {"DICT_APRILTAG_25h9", 5, 35, 4},
-    {"DICT_APRILTAG_36h10", 6, 2320, 4},
-    {"DICT_APRILTAG_36h11", 6, 587, 5},
-    {"DICT_ARUCO_MIP_36h12", 6, 250, 5},
+    {"DICT_4X4_50", 4, 50, 1},           {"DICT_4X4_100", 4, 100, 1},
+    {"DICT_4X4_250", 4, 250, 1},         {"DICT_4X4_1000", 4, 1000, 0},
+    {"DICT_5X5_50", 5, 50, 3},           {"DICT_5X5_100", 5, 100, 3},
+    {"DICT_5X5_250", 5, 250, 2},         {"DICT_5X5_1000", 5, 1000, 2},
+    {"DICT_6X6_50", 6, 50, 6},           {"DICT_6X6_100", 6, 100, 5},
+    {"DICT_6X6_250", 6, 250, 5},         {"DICT_6X6_1000", 6, 1000, 4},
+    {"DICT_7X7_50", 7, 50, 9},           {"DICT_7X7_100", 7, 100, 8},
+    {"DICT_7X7_250", 7, 250, 8},         {"DICT_7X7_1000", 7, 1000, 6},
+    {"DICT_ARUCO_ORIGINAL", 5, 1024, 1}, {"DICT_APRILTAG_16h5", 4, 30, 2},
+    {"DICT_APRILTAG_25h9", 5, 35, 4},    {"DICT_APRILTAG_36h10", 6, 2320, 4},
+    {"DICT_APRILTAG_36h11", 6, 587, 5},  {"DICT_ARUCO_MIP_36h12", 6, 250, 5},
 }};
 
 const Dictionary& dictAt(int i) { return dictionary(static_cast<DictionaryId>(i)); }
@@ -102,9 +91,9 @@ TEST_CASE("minimum Hamming distances over all ids and rotations match the publis
   // every other code and against its own three non-identity rotations.
   SECTION("values listed in testdata/README.md") {
     const std::vector<std::pair<DictionaryId, int>> published = {
-        {DictionaryId::DICT_4X4_50, 4},          {DictionaryId::DICT_4X4_1000, 2},
-        {DictionaryId::DICT_5X5_50, 8},          {DictionaryId::DICT_6X6_250, 11},
-        {DictionaryId::DICT_7X7_50, 19},         {DictionaryId::DICT_APRILTAG_36h11, 11},
+        {DictionaryId::DICT_4X4_50, 4},           {DictionaryId::DICT_4X4_1000, 2},
+        {DictionaryId::DICT_5X5_50, 8},           {DictionaryId::DICT_6X6_250, 11},
+        {DictionaryId::DICT_7X7_50, 19},          {DictionaryId::DICT_APRILTAG_36h11, 11},
         {DictionaryId::DICT_ARUCO_MIP_36h12, 12}, {DictionaryId::DICT_ARUCO_ORIGINAL, 0},
     };
     for (const auto& [id, value] : published) {

@@ -1,8 +1,9 @@
 // The program the crash test kills: a MapManager on the store given, handling a stream of signed uploads
 // that alternate two maps (odd sequences map A, even ones map B), each with version = sender_seq, until it
 // is killed. It continues above the store's replay floor (the sequence of the map it holds, or of the
-// upload that was being written when it was killed: MapStore::write raises the floor first), writes one byte "R" to stdout once init is
-// done, and exits with status 2 (never reached when all goes well) when an upload is refused.
+// upload that was being written when it was killed: MapStore::write raises the floor first), writes one byte
+// "R" to stdout once init is done, and exits with status 2 (never reached when all goes well) when an upload
+// is refused.
 //
 //   firmware_map_crash_child STORE_DIR MARKERS
 #include <algorithm>

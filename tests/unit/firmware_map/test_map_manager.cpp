@@ -135,7 +135,8 @@ TEST_CASE("a restarted node uses the stored map and refuses the replayed upload"
   CHECK(next.accepted);
 }
 
-TEST_CASE("a provisioned store without an upload starts with the initial map or with none", "[firmware_map]") {
+TEST_CASE("a provisioned store without an upload starts with the initial map or with none",
+          "[firmware_map]") {
   const std::string dir = makeTempDir("initial");
   SECTION("initial map file") {
     std::ofstream(dir + "/initial.yml") << kInitialMap;

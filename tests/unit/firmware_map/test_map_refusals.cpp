@@ -240,7 +240,8 @@ TEST_CASE("a store whose directory vanished refuses the upload and keeps the old
   CHECK_FALSE(ack.accepted);
   CHECK(ack.reason == map_ack_t::REASON_STORAGE_FAILED);
   INFO(platform::mapAckReasonText(ack));
-  CHECK(platform::mapAckReasonText(ack).find("creating gen 2 (floor) failed: ENOENT") != std::string_view::npos);
+  CHECK(platform::mapAckReasonText(ack).find("creating gen 2 (floor) failed: ENOENT") !=
+        std::string_view::npos);
   CHECK(ack.active_version == 0);
   CHECK_FALSE(node.manager.takePending(&node.active, &node.version));
   CHECK_FALSE(node.manager.storeInDoubt());

@@ -74,7 +74,9 @@ TEST_CASE("a damaged store generation is refused naming the damage", "[firmware_
     text[good.find("floor_all 1000") + 10] ^= 0x01;  // 1000 -> 0000
     CHECK(decodeError(text).find("header_sha256 does not match") != std::string::npos);
   }
-  SECTION("cut short") { CHECK(decodeError(good.substr(0, good.size() - 100)).find("header says") != std::string::npos); }
+  SECTION("cut short") {
+    CHECK(decodeError(good.substr(0, good.size() - 100)).find("header says") != std::string::npos);
+  }
   SECTION("cut inside the header") {
     CHECK(decodeError(good.substr(0, header_end / 2)).find("no header_sha256") != std::string::npos);
   }
@@ -109,7 +111,8 @@ TEST_CASE("sequence floors only rise and keep a floor per key id", "[firmware_ma
 
   SECTION("a full table refuses a new key id and changes nothing") {
     node::SequenceFloors full;
-    for (int k = 0; k < static_cast<int>(node::SequenceFloors::kMaxKeys); ++k) REQUIRE(full.raise(k + 10, 1000 + k));
+    for (int k = 0; k < static_cast<int>(node::SequenceFloors::kMaxKeys); ++k)
+      REQUIRE(full.raise(k + 10, 1000 + k));
     const node::SequenceFloors before = full;
     CHECK_FALSE(full.raise(3, 5000));
     CHECK(full == before);

@@ -53,12 +53,12 @@ std::string readFile(const std::string& path);
 
 /// What a node with the key makeKey(0x42) finds in the store `store_path` (node::MapStore::load).
 struct StoredState {
-  bool found = false;           ///< a usable store (false: not provisioned or no usable generation)
-  std::uint64_t generation = 0; ///< of the generation in use
-  std::int64_t upload_seq = 0;  ///< its upload's sender_seq (0: no upload)
-  std::int64_t floor = 0;       ///< the replay floor of key id 1
+  bool found = false;            ///< a usable store (false: not provisioned or no usable generation)
+  std::uint64_t generation = 0;  ///< of the generation in use
+  std::int64_t upload_seq = 0;   ///< its upload's sender_seq (0: no upload)
+  std::int64_t floor = 0;        ///< the replay floor of key id 1
   bool fell_back = false;
-  MarkerMap map;                ///< the map of its upload (capacity 1024; empty when none)
+  MarkerMap map;  ///< the map of its upload (capacity 1024; empty when none)
 };
 
 /// Loads the store as a node would (every generation's signature checked with makeKey(0x42)).

@@ -22,11 +22,12 @@ using namespace fidpose::node;
 namespace {
 
 NodeConfig simConfig(const char* prefix, int prerender) {
-  const std::string text = std::string("camera:\n  backend: sim\n  sim: {paced: false, prerender_frames: ") +
-                           std::to_string(prerender) +
-                           "}\nmap: {store: /tmp/fidpose-test-node/map.store, store_provision: auto, key: \"\"}\n"
-                           "lcm: {url: \"udpm://239.255.76.67:7667?ttl=0\", prefix: " +
-                           prefix + "}\npipeline: {health_period_s: 0.1}\n";
+  const std::string text =
+      std::string("camera:\n  backend: sim\n  sim: {paced: false, prerender_frames: ") +
+      std::to_string(prerender) +
+      "}\nmap: {store: /tmp/fidpose-test-node/map.store, store_provision: auto, key: \"\"}\n"
+      "lcm: {url: \"udpm://239.255.76.67:7667?ttl=0\", prefix: " +
+      prefix + "}\npipeline: {health_period_s: 0.1}\n";
   NodeConfig config;
   std::string error;
   REQUIRE(parseNodeConfig(text, "", &config, &error));

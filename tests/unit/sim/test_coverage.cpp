@@ -90,7 +90,8 @@ TEST_CASE("coverage of a half-plane edge matches the exact per-pixel area", "[si
     double worst = 0.0;
     for (int y = 0; y < kH; ++y) {
       for (int x = 0; x < kW; ++x) {
-        worst = std::max(worst, std::abs(cov[static_cast<std::size_t>(y * kW + x)] - halfPlaneArea(x, y, n, d)));
+        worst =
+            std::max(worst, std::abs(cov[static_cast<std::size_t>(y * kW + x)] - halfPlaneArea(x, y, n, d)));
       }
     }
     INFO("angle " << angle);

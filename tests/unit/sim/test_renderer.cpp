@@ -134,7 +134,10 @@ TEST_CASE("rendered edges follow the distorted projection", "[sim][renderer]") {
     const bool increasing = projectEdge(1.0).y > projectEdge(0.0).y;
     for (int it = 0; it < 60; ++it) {
       const double mid = 0.5 * (lo + hi);
-      if ((projectEdge(mid).y < y) == increasing) lo = mid; else hi = mid;
+      if ((projectEdge(mid).y < y) == increasing)
+        lo = mid;
+      else
+        hi = mid;
     }
     const double expected = projectEdge(0.5 * (lo + hi)).x;
     const double measured = edgeCrossing(r, true, y, expected);
@@ -145,16 +148,16 @@ TEST_CASE("rendered edges follow the distorted projection", "[sim][renderer]") {
     ++rows;
   }
   REQUIRE(rows > 20);
-  CHECK(bow > 5.0);       // the distortion is strong enough to matter
-  CHECK(worst < 0.01);    // and the rendered edge follows it
+  CHECK(bow > 5.0);     // the distortion is strong enough to matter
+  CHECK(worst < 0.01);  // and the rendered edge follows it
 }
 
 TEST_CASE("coded marker cells are rendered as the dictionary code", "[sim][renderer]") {
   Renderer r;
   REQUIRE(r.init({800, 800, 16}).ok());
   const PinholeRadtan cam = PinholeRadtan::ideal(800, 800, 1000.0);
-  for (DictionaryId dict_id : {DictionaryId::DICT_6X6_250, DictionaryId::DICT_APRILTAG_36h11,
-                               DictionaryId::DICT_4X4_50}) {
+  for (DictionaryId dict_id :
+       {DictionaryId::DICT_6X6_250, DictionaryId::DICT_APRILTAG_36h11, DictionaryId::DICT_4X4_50}) {
     const Dictionary& d = dictionary(dict_id);
     Scene scene;
     MarkerItem m = marker(0.4, 1.0, 0.0, 0.0);  // 400 px, axis-aligned
@@ -169,7 +172,8 @@ TEST_CASE("coded marker cells are rendered as the dictionary code", "[sim][rende
     bool border_black = true;
     for (int row = 0; row < g; ++row) {
       for (int col = 0; col < g; ++col) {
-        const float v = clean(r, static_cast<int>(tl.x + (col + 0.5) * cell), static_cast<int>(tl.y + (row + 0.5) * cell));
+        const float v = clean(r, static_cast<int>(tl.x + (col + 0.5) * cell),
+                              static_cast<int>(tl.y + (row + 0.5) * cell));
         const bool white = v > 0.5f;
         if (row == 0 || col == 0 || row == g - 1 || col == g - 1) {
           border_black = border_black && !white;

@@ -107,7 +107,8 @@ TEST_CASE("sensor: levels, noise statistics, blur, determinism", "[sim][sensor]"
     CHECK(sd == Approx(std::sqrt(4.0 + 1.0 / 12.0)).epsilon(0.01));
     REQUIRE(r.applySensor(s, 7, img2.mut()).ok());
     bool same = true;
-    for (int y = 0; y < 480; ++y) same = same && std::equal(img.view().row(y), img.view().row(y) + 640, img2.view().row(y));
+    for (int y = 0; y < 480; ++y)
+      same = same && std::equal(img.view().row(y), img.view().row(y) + 640, img2.view().row(y));
     CHECK(same);
     REQUIRE(r.applySensor(s, 8, img2.mut()).ok());
     int differing = 0;
