@@ -10,6 +10,7 @@
 #   fuzz          the libFuzzer targets (clang-15), each run for a short fixed budget (tests/fuzz/run.sh;
 #                 tests/fuzz/README.md for long runs)
 # Every phase also runs test_hardening where it is built (tests/hardening: PIE, RELRO, -z now, ...).
+# Before the phases, the format check (tools/format.sh --check) runs; a file off the format fails the run.
 #
 #   bash tools/test.sh                 all five phases
 #   bash tools/test.sh sanitize ...    only the named presets
@@ -99,6 +100,20 @@ run_phase() {
   return 0
 }
 
+# The format check first (a second, no build): every tracked C++ file as .clang-format has it
+# (tools/format.sh formats them). A file off the format fails the run like a failed test.
+echo "=== format: the tracked C++ files against .clang-format ==="
+if bash tools/format.sh --check; then
+  echo "format: every file formatted"
+  format_result="passed"
+else
+  echo "format: the files above need formatting: bash tools/format.sh"
+  format_result="files need formatting"
+  status=1
+  total_tests=$((total_tests + 1))
+  total_failed=$((total_failed + 1))
+fi
+
 for preset in "${presets[@]}"; do
   start=$SECONDS
   if ! run_phase "$preset"; then
@@ -116,6 +131,7 @@ done
 
 echo
 echo "=== fidpose tests ==="
+printf '%-13s %s\n' "format" "$format_result"
 for preset in "${presets[@]}"; do
   printf '%-13s %-40s %s\n' "$preset" "${phase_result[$preset]:-not run}" "${phase_time[$preset]:-}"
   if [ -n "${phase_summary[$preset]:-}" ]; then printf '%-13s %s\n' "" "${phase_summary[$preset]}"; fi
