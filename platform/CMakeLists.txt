@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Adapters to the OS and the outside world. One target per adapter.
 add_library(fidpose_platform_clock clock/monotonic_clock.cpp)
 add_library(fidpose::platform_clock ALIAS fidpose_platform_clock)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # libfidpose, the core: standard library + Eigen only; no OS calls, no threads, no I/O.
 # One static library per module (a folder each); fidpose::core links them all.
 

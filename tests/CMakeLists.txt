@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests: unit tests mirror src/ and platform/ (tests/unit/<module>/), plus robustness and integration tests.
 # Tests that need only the core build in every configuration (also cross, run under qemu); tests that need
 # OpenCV or other host libraries build only when FIDPOSE_CORE_ONLY is off.

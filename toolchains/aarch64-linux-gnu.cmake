@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Cross build for 64-bit Arm single-board computers with Debian's g++-aarch64-linux-gnu.
 #
 #   cmake --preset aarch64 && cmake --build --preset aarch64 && ctest --preset aarch64

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Host programs: the fidpose CLI and its subcommands (one folder per subcommand, shared helpers in common/).
 # Host tools may use OpenCV and throw; `main` turns exceptions into one line and a non-zero exit.
 

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The demo: installs the Debian packages, builds the `fidpose` and `fidpose-node` programs (host-release
 # preset) and runs the onboard program on the software test bench, a satellite mock-up turning on a
 # rotation stage carried by a slide (tools/sim/scenes/mockup_rotation.yaml):

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Builds and runs every test of fidpose:
 #   host-release  all tests
 #   sanitize      the tests under AddressSanitizer + UndefinedBehaviorSanitizer (at -O1), all but the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The node's map manager: verifies signed map uploads, persists the accepted map atomically and hands it
 # to the frame path (firmware/map/map_manager.hpp).
 add_library(fidpose_node_map map_manager.cpp map_store.cpp map_store_files.cpp sequence_floors.cpp upload_map.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "firmware/map/map_store_files.hpp"
 
 #include <algorithm>

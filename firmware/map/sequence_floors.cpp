@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "firmware/map/sequence_floors.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # fidpose-node: the onboard program (DESIGN.md "Data flow on the target", firmware/README.md).
 #
 # fidpose_node_base: config, frame ring, pipeline threads, statistics, real-time settings; it needs only the

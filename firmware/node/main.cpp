@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // fidpose-node: the onboard program. See firmware/README.md for the command line and the config.
 #include <algorithm>
 #include <cerrno>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "firmware/node/node_config.hpp"
 
 #include "dict/dictionary.hpp"

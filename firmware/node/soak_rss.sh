@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # RSS soak of fidpose-node: runs FRAMES frames (default 200000) of the prerendered sim scene as fast as the
 # node takes them, samples the resident set size every second and fails when it grew after warm-up.
 # Not part of the default test set (it takes minutes). Runs in a private network namespace (root, or

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "platform/clock/monotonic_clock.hpp"
 
 #include <ctime>

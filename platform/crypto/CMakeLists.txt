@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # HMAC-SHA256 and SHA-256 (OpenSSL's libcrypto), constant-time comparison and the pre-shared key file of
 # map uploads. Host and node builds only.
 if(FIDPOSE_CORE_ONLY)

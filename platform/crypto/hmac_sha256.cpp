@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "platform/crypto/hmac_sha256.hpp"
 
 #include <climits>

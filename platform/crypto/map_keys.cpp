@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "platform/crypto/map_keys.hpp"
 
 #include "platform/crypto/map_upload_signature.hpp"

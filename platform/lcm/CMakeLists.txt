@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The LCM interface of the node (DESIGN.md, "LCM interface"): the message types of package fidpose, generated
 # from types/*.lcm by lcm-gen at build time, and fidpose::platform_lcm (channel names, fixed-buffer encoding,
 # size-checked decoding). Host and node builds only: the core-only cross build leaves LCM out.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Atomic file replacement (temporary file, fsync, rename, directory fsync) for state that must survive a
 # crash whole: the node's accepted marker map.
 add_library(fidpose_platform_store atomic_file.cpp store_syscalls.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // A mutex with priority inheritance and a condition variable for it (header only, POSIX threads). A lock

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The block structure of YamlDocument: lines, indentation, keys, values (flow sequences in yaml_subset.cpp).
 #include <algorithm>
 #include <cstdio>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Arithmetic on int64 time stamps that come from outside (a driver, a message): no signed overflow, whatever

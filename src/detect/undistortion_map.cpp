@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "detect/undistortion_map.hpp"
 
 #include <cmath>

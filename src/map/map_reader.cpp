@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reading the marker map format (marker_map_format.md): the schema on top of the YAML-subset cursor.
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Writing the marker map format (marker_map_format.md).
 
 #include <charconv>

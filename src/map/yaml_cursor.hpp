@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // The lexical layer of the marker map reader: a cursor over a strict YAML subset (block mappings and

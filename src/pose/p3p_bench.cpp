@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Benchmark configurations for benchmarkP3PNsPerSolve (declared in p3p.hpp).
 #include "pose/p3p.hpp"
 

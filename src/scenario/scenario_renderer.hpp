@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Renders the frames of a scenario: the clean image of a frame (motion blur included) once, then any

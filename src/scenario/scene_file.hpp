@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Scene files: the YAML text of a bench scenario (format in scene_format.md), read into a SceneSpec with

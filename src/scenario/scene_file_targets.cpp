@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Scene files: the targets (their kinds and marker layouts) and their trajectories.
 #include <algorithm>
 #include <cmath>

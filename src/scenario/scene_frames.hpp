@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Frame by frame: what the renderer draws for a frame of a scenario (its sub-exposures for motion blur)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "scenario/scene_reader.hpp"
 
 #include <algorithm>

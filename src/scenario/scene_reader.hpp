@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Typed reading of a parsed scene file with errors that name the key path, line and column. Internal to

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // A bench scenario: the camera, its sensor and lens, the targets with their markers, the errors the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // The target models of a scenario: grids of markers on plates, a satellite mock-up box, a Stewart

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // A reader for the YAML that people write scene files in (camera block, targets with marker lists,

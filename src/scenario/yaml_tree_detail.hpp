@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Internal to the YAML reader, shared by yaml_tree.cpp (document, block and flow structure, public

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The YAML reader's scalars and keys: quoted-scalar escapes, plain-scalar checks, the parser members that
 // read a scalar, a key or a flow item, and the scalarTo* conversions declared in yaml_tree.hpp.
 #include "scenario/yaml_tree.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Renderer::applySensor: the sensor model of sensor.hpp on the renderer's clean image.
 #include "sim/renderer.hpp"
 

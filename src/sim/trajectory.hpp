@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Trajectories of a target on a test bench: the poses T_B_T of the target in the bench frame B, sampled at

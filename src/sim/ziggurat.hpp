@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Internal to the sim module (rng.cpp, gaussian_stream.cpp): the ziggurat tables of Rng::gaussian and the

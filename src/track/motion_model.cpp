@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "track/motion_model.hpp"
 
 #include "geometry/so3.hpp"

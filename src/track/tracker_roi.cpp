@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The region of interest of the next frame, and the Tracker's forwarding to its implementation.
 #include <algorithm>
 #include <cmath>

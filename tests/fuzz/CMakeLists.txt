@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # libFuzzer targets (the fuzz preset: clang-15 with -fsanitize=fuzzer-no-link,address,undefined on every
 # library, -fsanitize=fuzzer on the targets). One program per input parser; tests/fuzz/README.md says
 # what each one checks and how to run them (tests/fuzz/run.sh).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The camera calibration reader (camera/calibration_text.hpp; platform/files/camera_calibration_file.cpp
 // reads the file and calls it) on arbitrary text: never crashes, fails with a message, leaves the output
 // unchanged on failure, and a calibration it accepts validates.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The marker detector (detect/detector.hpp) on arbitrary small images: never crashes, never reads
 // outside the image, and the corners it reports lie inside it (min_border_px from its edge). The input:
 // width and height (1..64 each), row padding (0..7), a mode byte (dictionary, dot markers, corner

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The LCM image wire parser (platform/capture/lcm_image/image_wire.hpp) on arbitrary bytes: never
 // crashes or reads outside the message; what it accepts keeps every rule it promises, and agrees with
 // the generated image_t decoder behind decodeChecked.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Reads a libFuzzer input as a sequence of choices: small integers from its front, the rest as bytes.

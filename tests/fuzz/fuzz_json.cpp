@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The tools' JSON reader (tools/common/json_value.hpp) on arbitrary text: never crashes; it returns a
 // value or throws ToolError, nothing else.
 #include "fuzz_input.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The key file parser (platform/crypto/key_file.hpp parseKeyText) on arbitrary text: never crashes; a key
 // it accepts has a permitted length; a refusal leaves the key held before.
 #include "fuzz_input.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Every LCM decode of the node and the tools (platform/lcm/fixed_encoder.hpp decodeChecked with the
 // rules of platform/lcm/message_rules.hpp), on arbitrary bytes: each message type is tried in turn (the
 // fingerprint lets at most one through). Never crashes; a message that decodes is encoded again

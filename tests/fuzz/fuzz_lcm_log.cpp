@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The LCM log reader of `fidpose eval` (tools/eval/lcm_log_reader.hpp) on arbitrary files: never
 // crashes; it reads the events or throws ToolError, and every event it hands over lies inside the file.
 // The input is the file (held in a memfd, so no disk is touched); its first byte chooses the channel

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The map store's generation decoder (firmware/map/map_store.hpp) on arbitrary bytes: never crashes; a
 // refusal leaves the generation held and names the rule broken; a generation it accepts is written again
 // (encodeStoreGeneration) and decodes to an equal one.

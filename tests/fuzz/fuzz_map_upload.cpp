@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The node's map upload handler (firmware/map/map_manager.hpp handleUpload) on arbitrary messages. The
 // fuzz build compiles platform/crypto with FIDPOSE_FUZZ_SKIP_HMAC, so that a message with any signature
 // passes the HMAC check and every check behind it (decode, counts, values, sequence, version, duplicates,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The marker map reader (map/map_yaml.hpp) on arbitrary text: never crashes; on failure the map is
 // untouched and the error says why; a map it accepts is written back (writeMarkerMap) and reads again as
 // the same map (the writer's shortest round-trip digits).

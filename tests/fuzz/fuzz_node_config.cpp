@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The node's config reader (firmware/node/node_config.hpp) on arbitrary text: never crashes; a refusal
 // leaves the config as it was and names the key.
 #include <string>

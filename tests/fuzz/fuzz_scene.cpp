@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The scene file reader (scenario/scene_file.hpp, on the YAML tree of scenario/yaml_tree.hpp) on
 // arbitrary text: never crashes, and a refusal names the problem.
 #include "fuzz_input.hpp"

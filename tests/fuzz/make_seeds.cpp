@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Writes the generated part of the fuzz targets' seed corpora (tests/fuzz/corpus/<target>/): valid
 // examples of each binary input made with the project's own encoders, and a few hostile ones. The text
 // seeds copied from the tree's configs are added by make_seeds.sh, which runs this program.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Remakes the seed corpora of tests/fuzz/corpus/: copies the tree's own configs, calibrations and scenes
 # (the text readers' seeds), writes a few hostile texts, and runs fuzz_make_seeds (make_seeds.cpp) for the
 # binary seeds. Needs the fuzz build (cmake --preset fuzz && cmake --build --preset fuzz).

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Runs the libFuzzer targets of the fuzz preset (tests/fuzz/README.md), one after another.
 #
 #   bash tests/fuzz/run.sh                    every target, the short budget CI gives each (15 s)

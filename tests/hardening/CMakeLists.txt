@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The hardening of every program (top-level CMakeLists.txt), checked on what this build made: the node,
 # the CLI and two test programs, and the objects of core, platform and firmware libraries (check_hardening.sh says what is
 # checked and why the control-flow note is checked on the objects). In every build with tests, cross

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Checks built programs and libraries for the hardening of the top-level CMakeLists.txt, with readelf
 # (binutils' readelf reads the ELF files of every architecture, so it also checks a cross build).
 #

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Robustness: thousands of degenerate, extreme and random images through the detector. Core only (no
 # OpenCV), so it also runs in the cross build under qemu; run it under the sanitize preset for ASan/UBSan.
 fidpose_add_test(NAME test_robustness

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Thousands of degenerate, structured and random images through several detector configurations: every
 // call succeeds and reports only well-formed markers inside the image.
 

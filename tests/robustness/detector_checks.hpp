@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // What every detect() call must satisfy, whatever the image: the documented status, nothing reported on

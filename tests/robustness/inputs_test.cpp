@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Invalid configurations and image views: each gets its documented failure and nothing is reported.
 
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The edges of the limits: images of exactly the maximum size, strides with garbage in the padding, and
 // tiny capacities whose excess must be dropped and counted.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Synthetic test images for the robustness test: owned buffers with any stride, garbage in the row

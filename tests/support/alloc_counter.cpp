@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Replaces the global allocation functions with counting ones. Under AddressSanitizer and ThreadSanitizer
 // the sanitizer owns malloc, so only operator new is counted there (it still sees every C++ allocation of
 // the core).

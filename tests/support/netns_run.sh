@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Runs a command in a private network namespace whose loopback carries multicast, so tests that use LCM's
 # UDP multicast neither leave the machine nor hear other runs:
 #

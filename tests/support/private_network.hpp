@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Moves the calling test process into a network namespace of its own with loopback multicast: the only

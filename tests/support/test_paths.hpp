@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Where the tests find the repository's files. One translation unit (test_paths.cpp) carries the absolute

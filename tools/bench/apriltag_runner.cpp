@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // AprilTag 3 (Debian's libapriltag) as a benchmark baseline.
 //
 // Corner order. OpenCV's DICT_APRILTAG_36h11 markers are the official AprilTag images rotated by 180

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // fidpose's own detector as a benchmark entry.
 #include <algorithm>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "tools/bench/mc_bench.hpp"
 
 #include <unistd.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // The Monte Carlo section of `fidpose bench` (--monte-carlo): one frame of a bench scene rendered once,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The text and JSON of `fidpose bench --monte-carlo`.
 #include <cmath>
 #include <cstdio>

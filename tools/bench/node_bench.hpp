@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // `fidpose bench --node`: the onboard program's end-to-end latency (frame ready to pose published, p50 and

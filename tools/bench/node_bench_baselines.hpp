@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // The baselines of `fidpose bench --node` (node_bench.hpp): per-frame detect + cv::solvePnP of the board,

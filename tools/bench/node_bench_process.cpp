@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "tools/bench/node_bench_process.hpp"
 
 #include <fcntl.h>

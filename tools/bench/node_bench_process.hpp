@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Helpers of `fidpose bench --node` (node_bench.hpp) that deal with the fidpose-node process: finding the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The report of `fidpose bench --node`: Markdown tables, readable on a terminal as they are.
 #include <cmath>
 #include <cstdio>

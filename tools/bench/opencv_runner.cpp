@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // OpenCV 4.6's aruco module (opencv_contrib) as a benchmark baseline.
 #include <opencv2/aruco.hpp>
 

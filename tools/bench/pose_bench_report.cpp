@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Targets, table and JSON of the pose benchmark (declared in pose_bench.hpp).
 #include <cmath>
 #include <cstdio>

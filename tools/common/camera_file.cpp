@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "tools/common/camera_file.hpp"
 
 #include "platform/files/camera_calibration_file.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "tools/common/map_file.hpp"
 
 #include "map/map_yaml.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // The ground-truth file of a rendered sequence (`fidpose sim` writes it, `fidpose eval` reads it): JSON

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The influencing-parameter series of `fidpose eval` and their correlation table (eval_report.hpp).
 
 #include "tools/eval/eval_report.hpp"

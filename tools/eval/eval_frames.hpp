@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // `fidpose eval`'s per-frame comparison: each pipeline pose against the truth of its frame, with the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The SVG plots of `fidpose eval`'s report (eval_report.hpp).
 
 #include "tools/eval/eval_report.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // `fidpose eval`'s report: the per-frame results, summaries, Monte Carlo, ISO 9283 figures and the

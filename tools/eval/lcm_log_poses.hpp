@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // The poses a node published on its pose channel (pose_t), read from an LCM log or received live, turned

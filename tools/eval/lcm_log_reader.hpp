@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // A reader of LCM log files (what `lcm-logger` records): a sequence of events, each

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // The ground truth of a node running the sim camera, for the poses it publishes over LCM (`fidpose

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // `fidpose eval`'s Monte Carlo: one frame of the scene re-rendered with N independent sensor-noise

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // The pipeline's output as `fidpose eval` reads it: the JSON lines of `fidpose detect --map` (one per

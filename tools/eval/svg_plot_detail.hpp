@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Internals shared by the files of svg_plot.hpp; not part of its interface.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The fidpose host CLI: `fidpose <command> [options]`, like git. Each subcommand lives in its own folder
 // under tools/; this file only dispatches and turns exceptions into one line and an exit status.
 #include <cstdio>

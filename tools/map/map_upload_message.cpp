@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "tools/map/map_upload_message.hpp"
 
 #include <chrono>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "tools/monitor/monitor_command.hpp"
 
 #include <unistd.h>

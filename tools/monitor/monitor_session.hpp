@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // What `fidpose monitor` makes of the messages of a node: a line per pose (throttled), a line per health

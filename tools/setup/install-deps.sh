@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Installs every Debian (bookworm) package that fidpose's build, tests, demo and benchmarks need.
 # Idempotent and non-interactive; runs `apt-get update` once per invocation, and only when something is missing.
 set -euo pipefail

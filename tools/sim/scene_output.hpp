@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // What `fidpose sim` writes next to the frames, and what `fidpose eval` reads back to re-render them:

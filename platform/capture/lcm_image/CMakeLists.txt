@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Frames received as image_t over LCM (fidpose::platform_lcm_capture): a test bench's camera.
 if(NOT TARGET fidpose_platform_lcm)
   return()

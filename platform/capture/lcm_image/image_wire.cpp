@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "platform/capture/lcm_image/image_wire.hpp"
 
 #include "platform/lcm/message_rules.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // The wire format of fidpose::image_t (platform/lcm/types/image_t.lcm), checked field by field without

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "platform/capture/lcm_image/lcm_image_source.hpp"
 
 #include <lcm/lcm.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Frames received as fidpose::image_t on an LCM channel (a hardware-in-the-loop bench's camera), handed

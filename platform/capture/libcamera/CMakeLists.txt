@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # libcamera capture (fidpose::platform_libcamera), only where libcamera's development files are found
 # (Debian: libcamera-dev). The format rules (grey_format.cpp) are pure and tested without a camera.
 find_package(PkgConfig QUIET)

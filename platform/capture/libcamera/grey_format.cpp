@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "platform/capture/libcamera/grey_format.hpp"
 
 #include <array>

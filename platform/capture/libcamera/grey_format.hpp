@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // How the 8-bit grey (Y) plane is taken out of a libcamera stream, by pixel format, and how the stream's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The libcamera capture (openLibcameraSource, platform/capture/capture_config.hpp), for libcamera 0.0.3.
 //
 // open(): CameraManager, the camera by id (or the first), one stream of role Viewfinder set to a grey

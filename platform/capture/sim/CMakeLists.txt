@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The synthetic camera (fidpose::platform_sim_capture): the core renderer on a scene file, or on the scene
 # compiled in from default_scene.yaml.
 set(FIDPOSE_SIM_SCENE_CPP ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Turns a text file into a C++ source defining `std::string_view <FUNCTION>()` that returns its bytes.
 # cmake -DINPUT=file -DOUTPUT=file.cpp -DFUNCTION=qualified::name -DHEADER=header.hpp -P embed_text.cmake
 file(READ ${INPUT} hex HEX)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "platform/capture/sim/sim_source.hpp"
 
 #include <time.h>

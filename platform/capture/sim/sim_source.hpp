@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // The synthetic camera: frames of a scene file rendered by the core's renderer, handed out as a

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # V4L2 capture (fidpose::platform_v4l2): a /dev/video* device streamed through mmap buffers, behind
 # platform/capture/frame_source.hpp. Every kernel call goes through the V4l2Syscalls seam so the tests can
 # run the adapter against a fake device.

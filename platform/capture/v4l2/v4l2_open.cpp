@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The factory declared in platform/capture/capture_config.hpp: the real kernel behind the seam.
 #include <cstdio>
 #include <string>

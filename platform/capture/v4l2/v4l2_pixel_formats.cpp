@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "platform/capture/v4l2/v4l2_pixel_formats.hpp"
 
 #include <linux/videodev2.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The fidpose CLI end to end: runs the built binary on real and generated inputs (host only).
 if(FIDPOSE_CORE_ONLY OR NOT TARGET fidpose)
   return()

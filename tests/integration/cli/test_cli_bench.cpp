@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The software test bench end to end: fidpose sim renders a short mock-up trajectory with its truth,
 // fidpose detect estimates the poses, fidpose eval compares them with the truth and runs a Monte Carlo;
 // and bad scene files and mismatched truth and pose files give clear errors.

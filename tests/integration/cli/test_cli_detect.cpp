@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // fidpose detect on good inputs: JSON lines that parse and match the photographs' expectations, folders,
 // overlays, video frames and a rendered image with exact truth.
 #include <catch2/catch.hpp>

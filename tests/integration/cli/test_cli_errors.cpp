@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // fidpose on bad inputs and bad command lines: one clear error line per problem, the good inputs still
 // processed, non-zero exit.
 #include <catch2/catch.hpp>

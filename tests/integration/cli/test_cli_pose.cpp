@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // fidpose detect with --camera, --marker-length and --map: poses on the tutorial photograph, the target pose
 // of a rendered board against its truth, and clear errors for bad calibration files, image sizes and maps.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The real fidpose-node end to end (host only). Every test program here runs inside a private network
 # namespace with loopback multicast (tests/support/netns_run.sh): LCM traffic stays inside the test, and
 # where no namespace can be made the test is reported as skipped (exit 77).

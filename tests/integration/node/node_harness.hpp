@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Runs the real fidpose-node for the integration tests: writes its config, starts it as a child process

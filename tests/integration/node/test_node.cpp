@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The real fidpose-node end to end, each test in a private network namespace: the sim camera's poses
 // against the scene's truth, a signed map upload with `fidpose map upload`, hostile uploads refused while
 // the node keeps tracking, and bench frames published on FIDPOSE_IMAGE tracked. The map store's tests

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The shipped example configs (firmware/config/) started as they are by the real fidpose-node: node-sim.yaml
 // and node-lcm.yaml run and process frames, with `key: ""` reading no key and refusing (and counting) an
 // upload; node-v4l2.yaml and node-libcamera.yaml need a camera this machine lacks: here they are checked

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The real fidpose-node on the lcm camera backend under faults of time and input, each test in a private
 // network namespace: frames stamped an hour ahead or behind, repeated stamps, INT64_MAX and INT64_MIN (the
 // node is back to OK within two valid frames after each, and health counts each event); and a flood of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A bounded hostile soak of the real fidpose-node, in a private network namespace. Node A (lcm camera
 // backend, node id 1, a current and a next key) tracks valid frames at 30 Hz through a quiet phase and
 // then a hostile one of the same length; node B (node id 2, the same key, channels of its own) waits

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The real fidpose-node and its map store, each test in a private network namespace: the node killed with
 // SIGKILL during uploads restarts with the map it acked (or the one in flight) and refuses the replay; a
 // store lost under a running node refuses uploads while poses go on, and a restart is refused until the

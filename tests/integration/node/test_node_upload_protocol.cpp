@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Map upload protocol v2 against the real fidpose-node and the real `fidpose map upload`, each test in a
 // private network namespace: a forged ack with no node running, an upload for one node refused by
 // another that shares the key, a key rotation with a sequence per key and the old key revoked, the same

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Camera models, the YAML subset and the calibration text reader (core only: also run in the aarch64 cross build).
 fidpose_add_test(NAME test_camera
   SOURCES test_pinhole_radtan.cpp test_camera_model.cpp test_yaml_subset.cpp test_calibration_text.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The core camera models against OpenCV's own projection, and OpenCV-written files through our reader.
 #include <catch2/catch.hpp>
 

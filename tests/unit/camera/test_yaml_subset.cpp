@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "camera/yaml_subset.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 fidpose_add_test(NAME test_detect_stages SOURCES test_stages.cpp LIBS fidpose::detect fidpose::sim)
 fidpose_add_test(NAME test_detect_fixed_memory SOURCES test_fixed_memory.cpp
   LIBS fidpose::detect fidpose::sim fidpose_alloc_counter)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // Scoring of detections against a renderer's ground truth, shared by the synthetic detector tests.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Corner refinement under lens distortion: with the camera given, each side is fitted as a straight line of
 // the undistorted plane and the corners are unbiased, their reported sigma honest, and a board's pose
 // covariance tells the truth; without it the straight image lines are biased by the sides' curvature.

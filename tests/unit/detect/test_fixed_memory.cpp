@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // After init the detector never allocates: counted over 100 frames of varied content, and the limits
 // drop and count what does not fit instead of growing.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The detector on real files: OpenCV-drawn markers of every dictionary (in the four quarter turns) and the
 // photographs of OpenCV's ArUco tutorial, against the ids and corners OpenCV's own regression test asserts.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Region-of-interest detection: inside the region the binary image is the whole image's, pixel for pixel,
 // so markers wholly inside are reported exactly as a full-frame search reports them, in the whole image's
 // pixels, with or without a distorted camera; markers cut by the region's edge are not reported.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The detector's stages on small hand-made inputs: threshold, border following, quad fitting, cell
 // reading, edge fitting, dot markers; parameter checks and stage timing.
 #include <catch2/catch.hpp>

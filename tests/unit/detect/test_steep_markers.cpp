@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Small markers seen steeply: their cells are foreshortened to under two pixels across the sides that
 // face the tilt, so the black border's inner edge blurs into the band the outer edge is fitted in. The
 // corners must stay within their reported uncertainty: over many noise realisations of one rendered

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Recall, corner accuracy, honesty of the reported corner sigma and false positives, on scenes rendered
 // with exact area sampling (src/sim), fixed seeds.
 #include <catch2/catch.hpp>

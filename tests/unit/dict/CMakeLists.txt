@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Dictionary tables and matching (core only: also built and run in the aarch64 cross build).
 fidpose_add_test(NAME test_dict
   SOURCES test_dictionary_tables.cpp test_dictionary_matcher.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Pins the bit layout and the rotation convention against markers drawn by OpenCV 5.1.0
 // (testdata/markers/<DICT>_id<N>.png: 10 px per cell, one-cell black border, 20 px white margin).
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Monte Carlo runs of the whole measurement chain on rendered images: one clean render of a target at a
 // known pose, many independent sensor-noise realisations, each through the real detector and the pose

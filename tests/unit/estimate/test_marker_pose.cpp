@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Single-marker pose: the planar pair of solutions, refinement with the corners' joint covariance, and the
 // statistics of the reported covariance on corners with known noise.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Statistical honesty of the reported pose covariance, end to end: rendered images (4x supersampled, the
 // standard sensor) through the real detector and the pose stage, 2000 noise realisations per case. For
 // each case: mean NEES within 10 % of 6, the truth inside the 95 % ellipsoid in 93-97 % of trials, the

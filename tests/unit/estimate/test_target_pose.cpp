@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Target pose from many markers against a map: RANSAC with wrong markers, rotation-symmetric dot markers,
 // and the statistics of the refined pose's covariance for corners of known noise.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The program the crash test kills: a MapManager on the store given, handling a stream of signed uploads
 // that alternate two maps (odd sequences map A, even ones map B), each with version = sender_seq, until it
 // is killed. It continues above the store's replay floor (the sequence of the map it holds, or of the

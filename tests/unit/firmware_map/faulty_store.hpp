@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // A file system seam (platform/store/store_syscalls.hpp) that forwards to the real calls and fails the ones

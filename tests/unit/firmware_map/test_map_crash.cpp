@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A node killed with SIGKILL at any moment of an upload restarts with either the old or the new map, never
 // a damaged or mixed one, and with a replay floor no lower than that map's sequence (at most the next
 // upload's: the store raises the floor before it writes the map). The child program handles a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The map manager's accepted path: an upload is verified, persisted, handed over at takePending and
 // survives a restart; the start-up choices (store, initial map, none) and a damaged store.
 #include <catch2/catch.hpp>

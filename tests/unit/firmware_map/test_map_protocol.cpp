@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Map upload protocol v2 at the map manager: signed acks (the upload's key, the node id, the upload's
 // digest), uploads for another node refused, two keys with a sequence each (rotation), no key at all, and
 // the ack rate limit.

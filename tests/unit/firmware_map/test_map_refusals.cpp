@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Every refusal of the map manager gives its ack reason and leaves everything as it was: the map in use,
 // the pending map, the store file and the sequence (a valid upload afterwards is still accepted).
 #include <catch2/catch.hpp>

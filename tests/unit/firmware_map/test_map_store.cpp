@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The store's generation file and its replay floors: what is written reads back identical; every damage is
 // refused by name; floors only rise.
 #include <catch2/catch.hpp>

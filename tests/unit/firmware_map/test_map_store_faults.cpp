@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The map store under disk faults (through the store's file system seam, faulty_store.hpp) and damage at
 // rest: each fault gives a clear refusal (STORAGE_FAILED naming the step and errno) or a flag, the node
 // keeps the map it has, and neither a fallback nor a refused write lowers a replay floor.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `fidpose map upload` against a map manager answering over LCM (ttl=0, a channel prefix of its own):
 // exit 0 when accepted, 3 with the node's reason when refused, 4 when no authenticated ack comes: no
 // answer, an unsigned refusal (bad signature, unknown key id), an ack from another node, or forged acks.

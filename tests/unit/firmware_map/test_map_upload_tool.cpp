@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `fidpose map upload`: the message it builds from a map file is signed so that a node accepts it and
 // hands over the same markers; its argument and input errors come before anything is sent.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 if(NOT TARGET fidpose::node_base)
   return()
 endif()

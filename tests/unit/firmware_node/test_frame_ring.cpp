@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The frame ring: FIFO hand-over, the newest frame wins when full (the oldest is evicted and counted),
 // returned slots come back to the capture side, close() wakes a waiting consumer; nothing allocates.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 
 // A FrameSource for the node's tests: `buffers` prerendered grey images handed out in turn, either as fast

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Frame times off a driver or the wire: the window around the receive time (stamps outside it are
 // replaced), any int64 value safe; and the locks the real-time thread shares are priority-inheriting.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The fixed latency histogram: percentiles within one bin of the exact ones.
 #include <catch2/catch.hpp>
 

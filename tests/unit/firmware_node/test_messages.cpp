@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Filling the node's messages: pose_t from the tracker's output (quaternion w >= 0, row-major covariance,
 // NaN where the status has no pose), detections_t with its capacity, thumbnails, status mapping.
 #include <catch2/catch.hpp>

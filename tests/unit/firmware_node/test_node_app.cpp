@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The whole node on the sim backend (prerendered frames of the built-in scene) inside a private network
 // namespace: poses, detections and health are published and decode, the target is tracked, and after
 // start the frame path makes no heap allocation over 10 000 frames.

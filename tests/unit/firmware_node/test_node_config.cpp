@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The node's YAML config: every example file parses; unknown keys, bad values and missing required keys
 // are refused with an error that names the key path.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The shipped firmware/config/node-v4l2.yaml run as it is for a few frames, on a fake of the V4L2 kernel
 // interface standing in for /dev/video0 (tests/unit/platform_capture_v4l2) and with its key read as the
 // systemd credential map-key (what LoadCredential= in firmware/systemd/fidpose-node.service provides) and

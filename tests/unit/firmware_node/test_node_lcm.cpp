@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The node's publishing end to end in a private network namespace: frames from a test source go through
 // the pipeline to a processor that fills pose_t, detections_t and thumbnails and publishes them with the
 // LCM link; a receiver decodes every message. With publishing, the frame path still allocates nothing.

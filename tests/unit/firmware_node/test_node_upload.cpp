@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A signed map upload sent over LCM to the running node (sim backend, private network namespace) is
 // acknowledged as accepted, and the poses that follow carry the new map version; a bad signature is refused.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The pipeline end to end with a test frame source: frames reach the processor in order, the newest wins
 // when processing falls behind (drops counted, the source's buffers never over-lent), no heap allocation
 // per frame after start, and SIGTERM stops it cleanly.

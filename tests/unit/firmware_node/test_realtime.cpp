@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Real-time settings: a refused setting leaves a warning naming the config key and the errno; RSS reads.
 #include <catch2/catch.hpp>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "map/grid_board.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Every schema and syntax error of the marker map format names its line, marker and field.
 
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "map/map_yaml.hpp"
 
 #include <catch2/catch.hpp>

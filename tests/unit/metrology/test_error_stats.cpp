@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "metrology/error_stats.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The LCM image capture receives image_t frames over LCM inside a private network namespace, checks
 // every message on its bytes, refuses hostile ones (counted, with the reason) and keeps working.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The libcamera capture's format and configuration rules, tested without a camera; and a real-device
 // run that skips when libcamera lists no camera.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The sim capture hands out exactly the frames the core renderer draws for the scene, loops or ends as
 // configured, replays prerendered frames, paces itself, refuses bad scenes with a message naming the
 // problem, and never allocates in acquire() and release().

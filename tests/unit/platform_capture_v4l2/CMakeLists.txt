@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The V4L2 capture source against a fake of the kernel interface (fake_v4l2_device.*), and against a real
 # /dev/video* device when there is one.
 fidpose_add_test(NAME test_platform_capture_v4l2 HOST

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "fake_v4l2_device.hpp"
 
 #include <fcntl.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The fake device's frames: capture into the oldest queued buffer, and the known pattern per format.
 #include "fake_v4l2_device.hpp"
 

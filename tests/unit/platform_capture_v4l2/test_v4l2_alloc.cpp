@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Steady streaming (conversion, in-place views, timeouts and skipped frames included) makes no heap
 // allocation in acquire() and release().
 #include <catch2/catch.hpp>

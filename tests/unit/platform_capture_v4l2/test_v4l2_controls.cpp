@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Exposure and gain controls against the fake kernel: set when offered (auto exposure switched off first),
 // clamped to the control's range with a warning, a warning and no failure when not offered.
 #include <catch2/catch.hpp>

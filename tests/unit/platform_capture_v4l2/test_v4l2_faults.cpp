@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Faults against the fake kernel: timeouts, EIO, short and corrupt frames, a queue stuck in error,
 // unplug (ENODEV) then reopen, a device that comes back different.
 #include <catch2/catch.hpp>

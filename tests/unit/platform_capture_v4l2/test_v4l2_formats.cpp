@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The pixel-format table and the conversions to an 8-bit grey plane.
 #include <catch2/catch.hpp>
 

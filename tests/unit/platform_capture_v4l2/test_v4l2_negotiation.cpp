@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Negotiation against the fake kernel: capabilities, format choice, the driver's nearest size and row
 // pitch, frame rate, buffer count, and refusals that name their reason.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The V4L2 source on a real /dev/video* device, when the machine has one; skipped with a message otherwise.
 #include <catch2/catch.hpp>
 

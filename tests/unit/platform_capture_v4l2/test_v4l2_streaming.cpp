@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Streaming against the fake kernel: pixels per format (GREY and NV12 as views of the mmap buffer),
 // driver time stamps and sequence numbers, held-frame capacity, stop and start, clean teardown.
 #include <catch2/catch.hpp>

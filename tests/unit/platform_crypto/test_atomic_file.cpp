@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Atomic file replacement: the new bytes in place, the old file kept and the temporary file removed on
 // every failure, which is named by its step and errno.
 #include <catch2/catch.hpp>

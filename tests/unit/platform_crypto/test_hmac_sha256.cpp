@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // HMAC-SHA256 against the published test vectors of RFC 4231 (section 4) and SHA-256 against FIPS 180-4's
 // examples; the constant-time comparison.
 #include <catch2/catch.hpp>

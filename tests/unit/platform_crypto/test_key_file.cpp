@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The key file: its format, refusal of short, long and malformed keys with the key held kept, refusal of
 // a file open to group or others or owned by another user, and credential:NAME paths.
 #include <catch2/catch.hpp>

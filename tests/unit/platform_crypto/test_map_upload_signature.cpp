@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Signing an encoded map upload writes HMAC-SHA256 of the protocol label and everything but the signature
 // into its last 32 bytes; verification takes exactly those bytes and refuses any change or another key.
 // Acks are signed under their own label; the key ring picks the key by key id and checks the node id.

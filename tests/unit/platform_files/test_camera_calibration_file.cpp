@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "platform/files/camera_calibration_file.hpp"
 
 #include <catch2/catch.hpp>

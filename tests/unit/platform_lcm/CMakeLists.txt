@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 fidpose_add_test(NAME test_platform_lcm HOST
   SOURCES test_channels.cpp test_round_trip.cpp test_hostile_input.cpp test_messages.cpp
   LIBS fidpose::platform_lcm)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Bad bytes of every kind are refused with a reason, without crashing and without decode sizing a vector
 // from a lying count; a message that does not fit the encode buffer fails cleanly.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The frame-path messages encode into a buffer sized at init without a single heap allocation, at
 // capacity; their checked decode does not allocate either; a refused hostile image does not allocate.
 #include <catch2/catch.hpp>

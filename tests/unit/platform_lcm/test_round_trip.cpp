@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Every message type survives encode -> decode with each field intact (the covariances and the signature
 // bit for bit), and the documented wire facts hold: fixed sizes, the signature at the end.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // P3P micro-benchmark (a program, not a test): prints ns per solve.
 #include <chrono>
 #include <cstdint>

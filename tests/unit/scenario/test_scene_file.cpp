@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Scene files: the shipped examples read into the targets and trajectories they describe; every kind of
 // bad input is refused with its line and key path, leaving the caller's scene untouched.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Frames of a scenario: what is drawn (faces toward the camera only), the truth in the camera frame, the
 // sub-exposures of motion blur, and the rendering's determinism by seed and realisation.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The scene-file YAML reader: each construct of the subset to the expected tree (with positions), each
 // refusal with its message and position, the number helpers, and random mutations that never crash.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Bench trajectories: the rotation stage on a slide against its definition and numeric derivatives, the
 // Stewart-platform table and the ISO 9283 poses against the paper's numbers, repeated runs.
 #include <catch2/catch.hpp>

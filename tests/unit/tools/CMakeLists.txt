@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Units of the host tools' libraries (host only).
 if(FIDPOSE_CORE_ONLY)
   return()

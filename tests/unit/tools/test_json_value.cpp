@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The tools' JSON reader: values as JSON defines them, and the inputs it refuses beyond JSON's grammar.
 #include <catch2/catch.hpp>
 

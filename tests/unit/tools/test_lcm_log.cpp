@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `fidpose eval --lcm-log`: poses of a node recorded in an LCM log (written here with LCM's own
 // lcm_eventlog_write_event) are read back, paired with the truth of the scene frame they show (looped
 // passes included) and compared; damaged logs are refused with an error naming what is wrong.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `fidpose monitor`'s session: pose lines throttled on a terminal but never hiding a status change,
 // health lines, refusals counted, and a summary with counts per status, latency percentiles and the
 // accuracy against the looping scene's truth.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "tools/eval/report_tables.hpp"
 
 #include <catch2/catch.hpp>

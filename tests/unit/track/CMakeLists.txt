@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 fidpose_add_test(NAME test_track SOURCES test_motion_model.cpp test_tracker_states.cpp LIBS fidpose::track)
 fidpose_add_test(NAME test_track_accuracy SOURCES test_tracker_accuracy.cpp LIBS fidpose::track STATISTICAL)
 fidpose_add_test(NAME test_track_alloc SOURCES test_tracker_alloc.cpp LIBS fidpose::track fidpose_alloc_counter)

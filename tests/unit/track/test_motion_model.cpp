@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The constant-velocity model: its residual's and its prediction's Jacobians against numeric differences,
 // and the process covariance against its closed-form inverse.
 #include <catch2/catch.hpp>

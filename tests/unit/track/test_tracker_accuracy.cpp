@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The sliding-window estimate on synthetic sequences: at least as accurate as frame by frame, with a
 // covariance whose NEES and 95 % coverage are honest; a window of one frame is frame by frame.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The tracker's frame path allocates nothing: predictRoi and update over tracking, coasting, losing and
 // reacquiring.
 #include <catch2/catch.hpp>

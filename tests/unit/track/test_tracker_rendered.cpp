@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The tracker on rendered frames through the detector: the satellite mock-up on the rotation stage and
 // slide (tools/sim/scenes/mockup_rotation.yaml), the window against frame by frame on the same detections.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The tracker's states: acquisition, coasting through an occlusion, LOST after the limits, reacquisition
 // (also after a jump), resets on a disagreeing frame, the region of interest, and bad input.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Synthetic sequences for the tracker's tests: a board of coded markers, trajectories of T_C_T, and corner
 // measurements with known, correlated 8x8 covariances.

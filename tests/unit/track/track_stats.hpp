@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Runs a synthetic sequence through the tracker and, on the same detections, through the single-frame
 // estimator, and accumulates errors, NEES and coverage of both.
