@@ -9,6 +9,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <fstream>
@@ -17,6 +18,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "fidpose/map_upload_t.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
 #include "platform/lcm/member_subscription.hpp"
 #include "platform/lcm/message_rules.hpp"
@@ -302,6 +304,35 @@ fs::path writeMap(const fs::path& dir, const fs::path& scene, int version) {
   return path;
 }
 
+fidpose::image_t grayImageMessage(int width, int height) {
+  fidpose::image_t image{};
+  image.width = width;
+  image.height = height;
+  image.stride = width;
+  image.pixel_format = fidpose::image_t::FORMAT_GRAY8;
+  image.scale = 1;
+  image.num_bytes = width * height;
+  image.data.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0);
+  return image;
+}
+
+std::vector<std::uint8_t> lyingImageMessage() {
+  fidpose::image_t liar = grayImageMessage(64, 48);
+  std::fill(liar.data.begin(), liar.data.end(), 0x80);
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(liar.getEncodedSize()));
+  liar.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  bytes[36] = 7;  // pixel_format, after the fingerprint (8), utime, frame_seq (16) and three int32 (12)
+  return bytes;
+}
+
+std::vector<std::uint8_t> fingerprintedJunkUpload(std::size_t size) {
+  std::vector<std::uint8_t> junk(std::max<std::size_t>(size, 8), 0);
+  const auto hash = static_cast<std::uint64_t>(map_upload_t::getHash());
+  for (int i = 0; i < 8; ++i)
+    junk[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(hash >> (56 - 8 * i));
+  return junk;
+}
+
 std::int64_t monotonicUs() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -330,12 +361,7 @@ BenchStream::BenchStream(const fs::path& dir, int frames, const std::string& map
       throw std::runtime_error("bench stream: cannot render frame " + std::to_string(k));
     pixels_.push_back(std::move(pixels));
   }
-  image_.width = width_;
-  image_.height = height_;
-  image_.stride = width_;
-  image_.pixel_format = fidpose::image_t::FORMAT_GRAY8;
-  image_.scale = 1;
-  image_.num_bytes = width_ * height_;
+  image_ = grayImageMessage(width_, height_);
   wire_.resize(static_cast<std::size_t>(width_) * height_ + 1024);
 }
 

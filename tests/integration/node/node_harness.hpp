@@ -149,6 +149,17 @@ UploadRun uploadWith(const std::filesystem::path& dir, const std::filesystem::pa
 std::filesystem::path writeMap(const std::filesystem::path& dir, const std::filesystem::path& scene,
                                int version);
 
+/// An 8-bit grey image_t of `width` x `height` (stride = width, scale 1), its pixels zero.
+fidpose::image_t grayImageMessage(int width, int height);
+
+/// The encoding of a 64x48 image_t whose pixel format lies (7): it passes the fingerprint and fails the
+/// field checks.
+std::vector<std::uint8_t> lyingImageMessage();
+
+/// `size` (>= 8) bytes behind map_upload_t's fingerprint, the rest zero: an upload that passes the
+/// fingerprint and fails the counts, refused before the HMAC.
+std::vector<std::uint8_t> fingerprintedJunkUpload(std::size_t size = 108);
+
 /// CLOCK_MONOTONIC in microseconds: the clock a bench sender stamps frames with.
 std::int64_t monotonicUs();
 

@@ -173,14 +173,7 @@ TEST_CASE("frames published on the image channel are tracked", "[node]") {
   REQUIRE(renderer.init(spec).ok());
   const int w = spec.camera.camera.width;
   const int h = spec.camera.camera.height;
-  fidpose::image_t image{};
-  image.width = w;
-  image.height = h;
-  image.stride = w;
-  image.pixel_format = fidpose::image_t::FORMAT_GRAY8;
-  image.scale = 1;
-  image.num_bytes = w * h;
-  image.data.resize(static_cast<std::size_t>(w) * h);
+  fidpose::image_t image = grayImageMessage(w, h);
   std::vector<std::uint8_t> wire(static_cast<std::size_t>(w) * h + 1024);
   constexpr int kFrames = 20;
   for (int k = 0; k < kFrames; ++k) {

@@ -140,17 +140,7 @@ TEST_CASE("a flood of junk on the image channel costs no valid frame", "[node][f
   constexpr int kValidFrames = 150;                      // 5 s at 30 Hz
   constexpr std::int64_t kFloodFirstSeq = kValidFrames;  // the sequence goes on: no gap counted as lost
   // A valid image_t header with a pixel format that lies: passes the fingerprint, fails the field checks.
-  fidpose::image_t liar{};
-  liar.width = 64;
-  liar.height = 48;
-  liar.stride = 64;
-  liar.pixel_format = fidpose::image_t::FORMAT_GRAY8;
-  liar.scale = 1;
-  liar.num_bytes = 64 * 48;
-  liar.data.assign(64 * 48, 0x80);
-  std::vector<std::uint8_t> lie(static_cast<std::size_t>(liar.getEncodedSize()));
-  liar.encode(lie.data(), 0, static_cast<int>(lie.size()));
-  lie[36] = 7;  // pixel_format
+  const std::vector<std::uint8_t> lie = lyingImageMessage();
   std::atomic<int> publish_failures{0};
   // kValidFrames frames at 30 Hz from `first_seq`, with `junk_per_frame` junk messages between two frames
   // (one a millisecond); returns the junk sent. Runs on its own thread while this one receives.

@@ -134,21 +134,8 @@ void attack(lcm_t* lcm, const platform::ChannelNames& a, Tap* tap, const std::at
             AttackCounts* counts) {
   std::mt19937 rng(23);
   std::vector<std::uint8_t> junk(256);
-  fidpose::image_t liar{};
-  liar.width = 64;
-  liar.height = 48;
-  liar.stride = 64;
-  liar.pixel_format = fidpose::image_t::FORMAT_GRAY8;
-  liar.scale = 1;
-  liar.num_bytes = 64 * 48;
-  liar.data.assign(64 * 48, 0x80);
-  std::vector<std::uint8_t> lying_image(static_cast<std::size_t>(liar.getEncodedSize()));
-  liar.encode(lying_image.data(), 0, static_cast<int>(lying_image.size()));
-  lying_image[36] = 7;  // pixel_format: passes the fingerprint, fails the field checks
-  std::vector<std::uint8_t> lying_upload(108, 0);
-  const auto hash = static_cast<std::uint64_t>(map_upload_t::getHash());
-  for (int i = 0; i < 8; ++i)
-    lying_upload[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(hash >> (56 - 8 * i));
+  const std::vector<std::uint8_t> lying_image = lyingImageMessage();
+  const std::vector<std::uint8_t> lying_upload = fingerprintedJunkUpload();
   platform::HmacKey wrong;
   makeKey(0x11, &wrong);
   platform::HmacKey right;

@@ -183,11 +183,9 @@ TEST_CASE("an upload flood is answered at the ack rate, the excess dropped and c
   NodeListener listener;
   NodeProcess node(dir, simNodeConfig(dir, scene, ", max_acks_per_s: 10"));
   REQUIRE(listener.waitFor([&] { return !listener.health.empty(); }, 60s));
-  // Junk behind a map_upload_t fingerprint: cheap to refuse, but each refusal is an ack.
-  std::vector<std::uint8_t> junk(108, 0);
-  const std::uint64_t hash = static_cast<std::uint64_t>(map_upload_t::getHash());
-  for (int i = 0; i < 8; ++i)
-    junk[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(hash >> (56 - 8 * i));
+  // Junk behind a map_upload_t fingerprint: cheap to refuse, and each refusal would be an ack but for the
+  // rate.
+  const std::vector<std::uint8_t> junk = fingerprintedJunkUpload();
   listener.acks.clear();
   constexpr int kSent = 200;
   const auto start = std::chrono::steady_clock::now();
