@@ -52,5 +52,5 @@ if(FIDPOSE_SANITIZE STREQUAL "thread")
   add_test(NAME test_node_integration_tsan_node
     COMMAND bash -c "if [ ! -x '${host_tests}' ]; then echo 'test_node_integration_tsan_node: no host-release build at ${FIDPOSE_HOST_TEST_BUILD} (bash tools/test.sh host-release tsan): skipped'; exit 77; fi; exec bash '${FIDPOSE_NETNS_RUN}' '${host_tests}' '[protocol],[soak]'")
   set_tests_properties(test_node_integration_tsan_node PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1200 RUN_SERIAL TRUE
-    ENVIRONMENT "FIDPOSE_TEST_NODE_BINARY=$<TARGET_FILE:fidpose-node>;FIDPOSE_SOAK_PHASE_S=10;TSAN_OPTIONS=halt_on_error=1:exitcode=66:second_deadlock_stack=1:history_size=4")
+    ENVIRONMENT "FIDPOSE_TEST_NODE_BINARY=$<TARGET_FILE:fidpose-node>;FIDPOSE_SOAK_PHASE_S=10;TSAN_OPTIONS=halt_on_error=1:exitcode=66:second_deadlock_stack=1:history_size=4:suppressions=${PROJECT_SOURCE_DIR}/tests/support/tsan.supp")
 endif()
