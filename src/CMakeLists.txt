@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
-# libfidpose, the core: standard library + Eigen only; no OS calls, no threads, no I/O.
+# libfidpose, the core: standard library + Eigen, and libyaml under the text module; no OS calls, no
+# threads, no I/O.
 # One static library per module (a folder each); fidpose::core links them all.
 
 # fidpose_core_module(NAME name SOURCES ... [DEPS ...])
@@ -34,11 +35,26 @@ fidpose_module_sources(BASE_SRC core)
 fidpose_module_sources(IMAGE_SRC image)
 fidpose_core_module(NAME base SOURCES ${BASE_SRC} ${IMAGE_SRC})
 
+# libyaml (Debian's libyaml-dev; for the cross build its arm64 package, multiarch, whose library lies
+# outside the cross sysroot: toolchains/aarch64-linux-gnu.cmake names the folder). yaml.h is
+# architecture independent.
+if(FIDPOSE_CROSS_MULTIARCH_LIBDIR)
+  find_library(FIDPOSE_YAML_LIBRARY NAMES yaml PATHS ${FIDPOSE_CROSS_MULTIARCH_LIBDIR}
+    NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH)
+else()
+  find_library(FIDPOSE_YAML_LIBRARY NAMES yaml)
+endif()
+if(NOT FIDPOSE_YAML_LIBRARY)
+  message(FATAL_ERROR "libyaml not found: install libyaml-dev (tools/setup/install-deps.sh)")
+endif()
+fidpose_module_sources(TEXT_SRC text)
+fidpose_core_module(NAME text SOURCES ${TEXT_SRC} DEPS fidpose::base ${FIDPOSE_YAML_LIBRARY})
+
 fidpose_module_sources(DICT_SRC dict)
 fidpose_core_module(NAME dict SOURCES ${DICT_SRC} DEPS fidpose::base)
 
 fidpose_module_sources(CAMERA_SRC camera)
-fidpose_core_module(NAME camera SOURCES ${CAMERA_SRC} DEPS fidpose::base)
+fidpose_core_module(NAME camera SOURCES ${CAMERA_SRC} DEPS fidpose::base fidpose::text)
 
 fidpose_module_sources(DOTS_SRC dots)
 fidpose_core_module(NAME dots SOURCES ${DOTS_SRC} DEPS fidpose::base)
@@ -56,14 +72,14 @@ fidpose_module_sources(POSE_SRC pose)
 fidpose_core_module(NAME pose SOURCES ${POSE_SRC} DEPS fidpose::base fidpose::geometry)
 
 fidpose_module_sources(MAP_SRC map)
-fidpose_core_module(NAME map SOURCES ${MAP_SRC} DEPS fidpose::dict fidpose::dots fidpose::detect)
+fidpose_core_module(NAME map SOURCES ${MAP_SRC} DEPS fidpose::dict fidpose::dots fidpose::detect fidpose::text)
 
 fidpose_module_sources(ESTIMATE_SRC estimate)
 fidpose_core_module(NAME estimate SOURCES ${ESTIMATE_SRC}
   DEPS fidpose::camera fidpose::geometry fidpose::pose fidpose::detect fidpose::map)
 
 fidpose_module_sources(SCENARIO_SRC scenario)
-fidpose_core_module(NAME scenario SOURCES ${SCENARIO_SRC} DEPS fidpose::sim fidpose::map fidpose::geometry)
+fidpose_core_module(NAME scenario SOURCES ${SCENARIO_SRC} DEPS fidpose::sim fidpose::map fidpose::geometry fidpose::text)
 
 fidpose_module_sources(METROLOGY_SRC metrology)
 fidpose_core_module(NAME metrology SOURCES ${METROLOGY_SRC} DEPS fidpose::geometry)
@@ -74,7 +90,7 @@ fidpose_core_module(NAME track SOURCES ${TRACK_SRC} DEPS fidpose::estimate fidpo
 add_library(fidpose_core INTERFACE)
 add_library(fidpose::core ALIAS fidpose_core)
 set_target_properties(fidpose_core PROPERTIES EXPORT_NAME core)
-target_link_libraries(fidpose_core INTERFACE fidpose::base fidpose::dict fidpose::dots fidpose::camera fidpose::sim fidpose::detect
+target_link_libraries(fidpose_core INTERFACE fidpose::base fidpose::text fidpose::dict fidpose::dots fidpose::camera fidpose::sim fidpose::detect
   fidpose::geometry fidpose::pose)
 target_link_libraries(fidpose_core INTERFACE fidpose::map fidpose::estimate fidpose::scenario fidpose::metrology fidpose::track)
 install(TARGETS fidpose_core EXPORT fidposeTargets)

@@ -25,6 +25,12 @@ if(FIDPOSE_QEMU_AARCH64)
   set(CMAKE_CROSSCOMPILING_EMULATOR ${FIDPOSE_QEMU_AARCH64} -L ${FIDPOSE_CROSS_SYSROOT})
 endif()
 
+# Debian's arm64 packages installed multiarch (dpkg --add-architecture arm64; tools/setup/install-deps.sh
+# installs libyaml-dev:arm64) put their libraries here, outside the sysroot; the core's CMake looks for
+# libyaml there by name and nowhere else. qemu's -L falls back to the host's folders for the loader's
+# search, so the same folder serves the tests at run time.
+set(FIDPOSE_CROSS_MULTIARCH_LIBDIR /usr/lib/aarch64-linux-gnu CACHE PATH "Target libraries from arm64 packages")
+
 # Everything is searched for in the cross sysroot only; programs (build tools) on the host only.
 set(CMAKE_FIND_ROOT_PATH ${FIDPOSE_CROSS_SYSROOT})
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)

@@ -18,6 +18,7 @@ packages=(
   iproute2 util-linux
   # A compiler cache shared by every clone (CMakeLists.txt), and the fuzzers' compiler and runtime.
   ccache clang-15 libfuzzer-15-dev nlohmann-json3-dev
+  libyaml-dev libyaml-dev:arm64
 )
 
 missing=()
@@ -37,6 +38,10 @@ if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
 
 echo "install-deps: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
+# The cross build takes target libraries from Debian's arm64 packages, installed multiarch.
+if ! dpkg --print-foreign-architectures | grep -qx arm64; then
+  "${sudo_cmd[@]}" dpkg --add-architecture arm64
+fi
 "${sudo_cmd[@]}" apt-get update -qq
 "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 echo "install-deps: done"
