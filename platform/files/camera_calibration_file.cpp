@@ -9,9 +9,9 @@ bool loadCameraCalibration(const std::string& path, CameraCalibration* out, std:
                            const CalibrationOptions& options) {
   std::string text;
   if (!readTextFile(path, &text, error)) return false;
-  const ReadError e = parseCameraCalibration(text, out, options);
+  const ParseError e = parseCameraCalibration(text, out, options);
   if (!e.ok()) {
-    *error = "'" + path + (e.line > 0 ? "' " : "': ") + e.message;
+    *error = "'" + path + "': " + e.message;
     return false;
   }
   return true;

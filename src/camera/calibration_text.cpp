@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <string>
 
-#include "camera/yaml_subset.hpp"
+#include "text/fields.hpp"
+#include "text/yaml.hpp"
 
 namespace fidpose {
 
@@ -15,171 +17,85 @@ namespace {
 constexpr int kMaxDistortion =
     16;  // read up to 16 so that 12 and 14 (thin prism, tilt) get their own message
 
-/// A small matrix read from a `{rows, cols, [dt], data}` mapping, with the line of each element.
+/// A small matrix read from a `{rows, cols, [dt], data}` mapping, with the node of each element.
 struct MatrixText {
-  long long rows = 0;
-  long long cols = 0;
+  std::int64_t rows = 0;
+  std::int64_t cols = 0;
   int count = 0;
   double data[kMaxDistortion] = {};
-  int lines[kMaxDistortion] = {};
-  int line = 0;  ///< line of the key
+  const YamlNode* items[kMaxDistortion] = {};
+  const YamlNode* node = nullptr;  ///< the matrix mapping
+  std::string path;
 };
 
-ReadError parseError(int line, const char* field, const char* what) {
-  return ReadError::failure(StatusCode::kParseError, line, "%s: %s", field, what);
-}
-
-ReadError readSize(const YamlNode& node, const char* field, long long* value) {
-  if (node.kind != YamlKind::kScalar || node.quoted || !parseYamlInteger(node.text, value)) {
-    return ReadError::failure(StatusCode::kParseError, node.value_line, "%s: not an integer ('%.*s')", field,
-                              static_cast<int>(node.text.size()), node.text.data());
-  }
-  return ReadError::success();
-}
-
-/// Reads matrix `key` of the root mapping into `m` (at most `capacity` elements).
-ReadError readMatrix(const YamlDocument& doc, const char* key, int capacity, MatrixText* m) {
-  const YamlNode* node = doc.find(doc.root(), key);
-  if (node == nullptr) return ReadError::failure(StatusCode::kNotFound, 0, "%s: missing", key);
-  m->line = node->line;
-  if (node->kind != YamlKind::kMapping) {
-    return parseError(node->line, key, "expected a matrix (a mapping with rows, cols and data)");
-  }
-  if (!node->tag.empty() && node->tag != "opencv-matrix") {
-    return ReadError::failure(StatusCode::kParseError, node->line, "%s: unsupported tag '!!%.*s'", key,
-                              static_cast<int>(node->tag.size()), node->tag.data());
-  }
-  const YamlNode* rows = nullptr;
-  const YamlNode* cols = nullptr;
-  const YamlNode* data = nullptr;
-  for (const YamlNode* e = doc.firstChild(*node); e != nullptr; e = doc.nextSibling(*e)) {
-    if (e->key == "rows") {
-      rows = e;
-    } else if (e->key == "cols") {
-      cols = e;
-    } else if (e->key == "data") {
-      data = e;
-    } else if (e->key == "dt") {
-      if (e->kind != YamlKind::kScalar || !(e->text == "d" || e->text == "f")) {
-        return ReadError::failure(StatusCode::kParseError, e->line,
-                                  "%s.dt: unsupported element type '%.*s' (expected d or f)", key,
-                                  static_cast<int>(e->text.size()), e->text.data());
-      }
-    } else {
-      return ReadError::failure(StatusCode::kParseError, e->line,
-                                "%s: unexpected key '%.*s' (a matrix has rows, cols, dt and data)", key,
-                                static_cast<int>(e->key.size()), e->key.data());
-    }
-  }
-  char field[64];
-  for (const char* part : {"rows", "cols", "data"}) {
-    const YamlNode* n = part[0] == 'r' ? rows : part[0] == 'c' ? cols : data;
-    if (n == nullptr)
-      return ReadError::failure(StatusCode::kNotFound, node->line, "%s.%s: missing", key, part);
-  }
-  std::snprintf(field, sizeof(field), "%s.rows", key);
-  if (ReadError e = readSize(*rows, field, &m->rows); !e.ok()) return e;
-  std::snprintf(field, sizeof(field), "%s.cols", key);
-  if (ReadError e = readSize(*cols, field, &m->cols); !e.ok()) return e;
-  if (m->rows < 0 || m->cols < 0 || m->rows > 1000 || m->cols > 1000) {
-    return ReadError::failure(StatusCode::kParseError, rows->line,
-                              "%s: rows %lld x cols %lld is out of range", key, m->rows, m->cols);
-  }
-  if (data->kind != YamlKind::kSequence) {
-    return parseError(data->value_line, key, "data is not a sequence ([a, b, ...])");
-  }
-  YamlSequenceReader reader(doc, *data);
-  YamlItem item;
-  int count = 0;
-  while (reader.next(&item)) {
-    double v = 0.0;
-    if (item.nested || item.quoted || !parseYamlNumber(item.text, &v)) {
-      return ReadError::failure(StatusCode::kParseError, item.line, "%s.data[%d]: not a number ('%.*s')", key,
-                                count, static_cast<int>(item.text.size()), item.text.data());
-    }
-    if (count < capacity) {
-      m->data[count] = v;
-      m->lines[count] = item.line;
-    }
-    ++count;
-  }
-  m->count = count;
+/// Reads matrix `key` of the root mapping into `m` (at most `capacity` elements); the tag, when there is
+/// one, is OpenCV's `!!opencv-matrix`.
+bool readMatrix(Fields& root, const char* key, int capacity, MatrixText* m) {
+  if (!root.require(key)) return false;
+  Fields mat = root.section(key, "opencv-matrix");
+  if (!root.ok()) return false;
+  m->node = mat.node();
+  m->path = key;
+  if (m->node == nullptr) return root.fail(key, "expected a matrix (a mapping with rows, cols and data)");
+  mat.allowKeys({"rows", "cols", "dt", "data"});
+  mat.require("rows");
+  mat.require("cols");
+  mat.require("data");
+  mat.integer("rows", 0, 1000, &m->rows);
+  mat.integer("cols", 0, 1000, &m->cols);
+  std::string dt;
+  mat.choice("dt", {"d", "f"}, &dt);
+  if (!mat.ok()) return false;
+  const YamlNode& data = *mat.value("data");
+  if (!data.isSequence())
+    return mat.fail("data", "must be a sequence of numbers ([a, b, ...]), not " + shownValue(data));
+  const std::int64_t count = static_cast<std::int64_t>(data.items.size());
   if (count != m->rows * m->cols) {
-    return ReadError::failure(StatusCode::kParseError, data->value_line,
-                              "%s.data: %d numbers, but rows x cols = %lld x %lld = %lld", key, count,
-                              m->rows, m->cols, m->rows * m->cols);
+    return mat.fail("data", std::to_string(count) + " numbers, but rows x cols = " + std::to_string(m->rows) +
+                                " x " + std::to_string(m->cols) + " = " + std::to_string(m->rows * m->cols));
   }
   if (count > capacity) {
-    return ReadError::failure(StatusCode::kParseError, data->value_line, "%s: %lld x %lld is too large", key,
-                              m->rows, m->cols);
+    return root.fail(key, std::to_string(m->rows) + " x " + std::to_string(m->cols) + " is too large");
   }
-  return ReadError::success();
-}
-
-/// Reads the optional positive integer `key` of the root mapping; `*present` tells whether it was there.
-ReadError readImageSide(const YamlDocument& doc, const char* key, int* value, bool* present) {
-  const YamlNode* node = doc.find(doc.root(), key);
-  *present = node != nullptr;
-  if (node == nullptr) return ReadError::success();
-  long long v = 0;
-  if (ReadError e = readSize(*node, key, &v); !e.ok()) return e;
-  if (v <= 0 || v > CameraModel::kMaxImageSide) {
-    return ReadError::failure(StatusCode::kInvalidArgument, node->line, "%s: %lld is not in 1..%d", key, v,
-                              CameraModel::kMaxImageSide);
+  for (int i = 0; i < count; ++i) {
+    const YamlNode& item = data.items[static_cast<std::size_t>(i)];
+    if (!scalarToDouble(item, &m->data[i])) {
+      return root.failAt(item, m->path + ".data[" + std::to_string(i) + "]",
+                         "must be a finite number, not " + shownValue(item));
+    }
+    m->items[i] = &item;
   }
-  *value = static_cast<int>(v);
-  return ReadError::success();
+  m->count = static_cast<int>(count);
+  return true;
 }
 
 /// Lens family and required coefficient counts from `distortion_model` / `fisheye_model`.
-ReadError readLensModel(const YamlDocument& doc, LensModel* lens, const char** model_name) {
+bool readLensModel(Fields& root, LensModel* lens, std::string* model_name) {
   *lens = LensModel::kRadTan;
-  *model_name = nullptr;
-  const YamlNode* model = doc.find(doc.root(), "distortion_model");
-  if (model != nullptr) {
-    if (model->kind != YamlKind::kScalar)
-      return parseError(model->line, "distortion_model", "expected a name");
-    const std::string_view name = model->text;
-    if (name == "plumb_bob") {
-      *model_name = "plumb_bob";
-    } else if (name == "rational_polynomial") {
-      *model_name = "rational_polynomial";
-    } else if (name == "equidistant" || name == "fisheye") {
-      *model_name = name == "fisheye" ? "fisheye" : "equidistant";
-      *lens = LensModel::kFisheye;
-    } else {
-      return ReadError::failure(StatusCode::kInvalidArgument, model->line,
-                                "distortion_model: '%.*s' is not supported (plumb_bob, rational_polynomial, "
-                                "equidistant or fisheye)",
-                                static_cast<int>(name.size()), name.data());
-    }
-  }
-  const YamlNode* flag = doc.find(doc.root(), "fisheye_model");
-  if (flag != nullptr) {
-    long long v = 0;
-    if (ReadError e = readSize(*flag, "fisheye_model", &v); !e.ok()) return e;
-    if (v != 0 && v != 1) return parseError(flag->line, "fisheye_model", "expected 0 or 1");
-    const LensModel from_flag = v == 1 ? LensModel::kFisheye : LensModel::kRadTan;
-    if (model != nullptr && from_flag != *lens) {
-      return ReadError::failure(StatusCode::kInvalidArgument, flag->line,
-                                "fisheye_model: %lld contradicts distortion_model at line %d", v,
-                                model->line);
+  root.choice("distortion_model", {"plumb_bob", "rational_polynomial", "equidistant", "fisheye"}, model_name);
+  if (*model_name == "equidistant" || *model_name == "fisheye") *lens = LensModel::kFisheye;
+  int flag = -1;
+  if (!root.integer("fisheye_model", 0, 1, &flag)) return false;
+  if (flag >= 0) {
+    const LensModel from_flag = flag == 1 ? LensModel::kFisheye : LensModel::kRadTan;
+    if (!model_name->empty() && from_flag != *lens) {
+      return root.failAt(*root.value("fisheye_model"), "fisheye_model",
+                         std::to_string(flag) + " contradicts distortion_model at line " +
+                             std::to_string(root.value("distortion_model")->line),
+                         StatusCode::kInvalidArgument);
     }
     *lens = from_flag;
   }
-  return ReadError::success();
+  return root.ok();
 }
 
-constexpr const char* kRadTanNames[8] = {"k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6"};
-constexpr const char* kFisheyeNames[4] = {"k1", "k2", "k3", "k4"};
-
-ReadError checkCoefficientCount(const MatrixText& d, LensModel lens, const char* model_name) {
+bool checkCoefficientCount(Fields& root, const MatrixText& d, LensModel lens, const std::string& model_name) {
   const int n = d.count;
   const char* what = nullptr;
-  if (model_name != nullptr && std::strcmp(model_name, "plumb_bob") == 0) {
+  if (model_name == "plumb_bob") {
     if (n != 0 && n != 4 && n != 5)
       what = "plumb_bob takes 5 coefficients (k1 k2 p1 p2 k3; 4 or none accepted)";
-  } else if (model_name != nullptr && std::strcmp(model_name, "rational_polynomial") == 0) {
+  } else if (model_name == "rational_polynomial") {
     if (n != 8) what = "rational_polynomial takes 8 coefficients (k1 k2 p1 p2 k3 k4 k5 k6)";
   } else if (lens == LensModel::kFisheye) {
     if (n != 4) what = "the fisheye model takes 4 coefficients (k1 k2 k3 k4)";
@@ -188,92 +104,97 @@ ReadError checkCoefficientCount(const MatrixText& d, LensModel lens, const char*
   } else if (n != 0 && n != 4 && n != 5 && n != 8) {
     what = "radial-tangential takes 4, 5 or 8 coefficients";
   }
-  if (what != nullptr) {
-    return ReadError::failure(StatusCode::kInvalidArgument, d.line, "distortion_coefficients: %d given; %s",
-                              n, what);
-  }
-  return ReadError::success();
+  if (what == nullptr) return true;
+  return root.failAt(*d.node, d.path, std::to_string(n) + " given; " + what, StatusCode::kInvalidArgument);
 }
 
-}  // namespace
-
-ReadError parseCameraCalibration(std::string_view text, CameraCalibration* out,
-                                 const CalibrationOptions& options) {
-  YamlDocument doc;
-  if (ReadError e = doc.parse(text); !e.ok()) return e;
-
-  MatrixText K;
-  if (ReadError e = readMatrix(doc, "camera_matrix", 9, &K); !e.ok()) return e;
+bool checkCameraMatrix(Fields& root, const MatrixText& K) {
   if (K.rows != 3 || K.cols != 3) {
-    return ReadError::failure(StatusCode::kInvalidArgument, K.line,
-                              "camera_matrix: %lld x %lld, expected 3 x 3", K.rows, K.cols);
+    return root.failAt(*K.node, K.path,
+                       std::to_string(K.rows) + " x " + std::to_string(K.cols) + ", expected 3 x 3",
+                       StatusCode::kInvalidArgument);
   }
-  for (int i = 0; i < 9; ++i) {
-    if (!std::isfinite(K.data[i])) {
-      return ReadError::failure(StatusCode::kInvalidArgument, K.lines[i],
-                                "camera_matrix.data[%d]: not finite", i);
-    }
-  }
+  char text[96];
   static constexpr const char* kFocalNames[2] = {"fx (data[0])", "fy (data[4])"};
   for (int j = 0; j < 2; ++j) {
     const int i = j == 0 ? 0 : 4;
     if (!(K.data[i] > 0.0)) {
-      return ReadError::failure(StatusCode::kInvalidArgument, K.lines[i],
-                                "camera_matrix: %s = %g must be positive", kFocalNames[j], K.data[i]);
+      std::snprintf(text, sizeof text, "%s = %g must be positive", kFocalNames[j], K.data[i]);
+      return root.failAt(*K.items[i], K.path, text, StatusCode::kInvalidArgument);
     }
   }
   if (std::abs(K.data[1]) > 1e-9 * K.data[0]) {
-    return ReadError::failure(StatusCode::kInvalidArgument, K.lines[1],
-                              "camera_matrix: skew (data[1]) = %g is not supported (must be 0)", K.data[1]);
+    std::snprintf(text, sizeof text, "skew (data[1]) = %g is not supported (must be 0)", K.data[1]);
+    return root.failAt(*K.items[1], K.path, text, StatusCode::kInvalidArgument);
   }
   if (K.data[3] != 0.0 || K.data[6] != 0.0 || K.data[7] != 0.0 || K.data[8] != 1.0) {
-    return ReadError::failure(
-        StatusCode::kInvalidArgument, K.lines[3],
-        "camera_matrix: expected [fx 0 cx; 0 fy cy; 0 0 1] (data[3], data[6], data[7] = 0 "
-        "and data[8] = 1)");
+    return root.failAt(*K.items[3], K.path,
+                       "expected [fx 0 cx; 0 fy cy; 0 0 1] (data[3], data[6], data[7] = 0 and data[8] = 1)",
+                       StatusCode::kInvalidArgument);
   }
+  return true;
+}
 
-  LensModel lens = LensModel::kRadTan;
-  const char* model_name = nullptr;
-  if (ReadError e = readLensModel(doc, &lens, &model_name); !e.ok()) return e;
-  MatrixText D;
-  if (ReadError e = readMatrix(doc, "distortion_coefficients", kMaxDistortion, &D); !e.ok()) return e;
-  if (D.count > 0 && D.rows != 1 && D.cols != 1) {
-    return ReadError::failure(StatusCode::kInvalidArgument, D.line,
-                              "distortion_coefficients: %lld x %lld, expected a row or column vector", D.rows,
-                              D.cols);
-  }
-  if (ReadError e = checkCoefficientCount(D, lens, model_name); !e.ok()) return e;
-  for (int i = 0; i < D.count; ++i) {
-    if (!std::isfinite(D.data[i])) {
-      return ReadError::failure(StatusCode::kInvalidArgument, D.lines[i],
-                                "distortion_coefficients.data[%d] (%s): not finite", i,
-                                lens == LensModel::kFisheye ? kFisheyeNames[i] : kRadTanNames[i]);
-    }
-  }
-
-  int width = 0, height = 0;
-  bool has_width = false, has_height = false;
-  if (ReadError e = readImageSide(doc, "image_width", &width, &has_width); !e.ok()) return e;
-  if (ReadError e = readImageSide(doc, "image_height", &height, &has_height); !e.ok()) return e;
-  if (has_width != has_height) {
-    return ReadError::failure(StatusCode::kNotFound, 0, "%s: missing (%s is given)",
-                              has_width ? "image_height" : "image_width",
-                              has_width ? "image_width" : "image_height");
+/// The image size from the file or the caller.
+bool readImageSize(Fields& root, const CalibrationOptions& options, int* width, int* height) {
+  root.integer("image_width", 1, CameraModel::kMaxImageSide, width);
+  root.integer("image_height", 1, CameraModel::kMaxImageSide, height);
+  if (!root.ok()) return false;
+  const bool has_width = root.has("image_width");
+  if (has_width != root.has("image_height")) {
+    return root.fail({}, std::string(has_width ? "image_height" : "image_width") + ": missing (" +
+                             (has_width ? "image_width" : "image_height") + " is given)");
   }
   const bool given = options.image_width > 0 && options.image_height > 0;
   if (!has_width) {
-    if (!given) {
-      return ReadError::failure(
-          StatusCode::kNotFound, 0,
-          "image_width, image_height: missing (the file has no image size and none was given)");
+    if (given) {
+      *width = options.image_width;
+      *height = options.image_height;
+      return true;
     }
-    width = options.image_width;
-    height = options.image_height;
-  } else if (given && (width != options.image_width || height != options.image_height)) {
-    return ReadError::failure(StatusCode::kInvalidArgument, doc.find(doc.root(), "image_width")->line,
-                              "image_width, image_height: %d x %d in the file, but the images are %d x %d",
-                              width, height, options.image_width, options.image_height);
+    return root.failAt(*root.node(), "image_width, image_height",
+                       "missing (the file has no image size and none was given)", StatusCode::kNotFound);
+  }
+  if (given && (*width != options.image_width || *height != options.image_height)) {
+    return root.failAt(*root.value("image_width"), "image_width, image_height",
+                       std::to_string(*width) + " x " + std::to_string(*height) +
+                           " in the file, but the images are " + std::to_string(options.image_width) + " x " +
+                           std::to_string(options.image_height),
+                       StatusCode::kInvalidArgument);
+  }
+  return true;
+}
+
+}  // namespace
+
+ParseError parseCameraCalibration(std::string_view text, CameraCalibration* out,
+                                  const CalibrationOptions& options) {
+  YamlNode tree;
+  if (ParseError e = parseYaml(text, &tree); !e.ok()) return e;
+  ParseError error;
+  Fields root(&tree, "", &error);
+  if (!root.present() && error.ok()) {
+    root.fail({}, "empty: a calibration is a mapping with camera_matrix and distortion_coefficients");
+  }
+  MatrixText K;
+  MatrixText D;
+  LensModel lens = LensModel::kRadTan;
+  std::string model_name;
+  int width = 0, height = 0;
+  std::string name;
+  const bool read = root.ok() && readMatrix(root, "camera_matrix", 9, &K) && checkCameraMatrix(root, K) &&
+                    readLensModel(root, &lens, &model_name) &&
+                    readMatrix(root, "distortion_coefficients", kMaxDistortion, &D);
+  if (!read) return error;
+  if (D.count > 0 && D.rows != 1 && D.cols != 1) {
+    root.failAt(*D.node, D.path,
+                std::to_string(D.rows) + " x " + std::to_string(D.cols) + ", expected a row or column vector",
+                StatusCode::kInvalidArgument);
+    return error;
+  }
+  if (!checkCoefficientCount(root, D, lens, model_name) || !readImageSize(root, options, &width, &height) ||
+      !root.text("camera_name", &name)) {
+    return error;
   }
 
   CameraCalibration result;
@@ -282,22 +203,18 @@ ReadError parseCameraCalibration(std::string_view text, CameraCalibration* out,
                       ? CameraModel::fisheye(width, height, K.data[0], K.data[4], K.data[2], K.data[5], k)
                       : CameraModel::radTan(width, height, K.data[0], K.data[4], K.data[2], K.data[5], k);
   if (const Status s = result.camera.validate(); !s.ok()) {
-    return ReadError::failure(s.code, 0, "%s", s.detail != nullptr ? s.detail : statusMessage(s.code));
+    return ParseError::failure(s.code, 0, 0, {}, "%s",
+                               s.detail != nullptr ? s.detail : statusMessage(s.code));
   }
-  const YamlNode* tag_source = doc.find(doc.root(), "camera_matrix");
   std::string_view head = text;
-  if (head.size() >= 3 && head.substr(0, 3) == "\xEF\xBB\xBF") head.remove_prefix(3);
-  const bool opencv = head.substr(0, std::min<std::size_t>(head.size(), 9)) == "%YAML:1.0" ||
-                      (tag_source != nullptr && tag_source->tag == "opencv-matrix");
+  if (head.substr(0, 3) == "\xEF\xBB\xBF") head.remove_prefix(3);
+  const bool opencv = head.substr(0, 9) == "%YAML:1.0" || K.node->tag == "opencv-matrix";
   result.format = opencv ? CalibrationFormat::kOpenCvFileStorage : CalibrationFormat::kRosCameraInfo;
-  if (const YamlNode* name = doc.find(doc.root(), "camera_name"); name != nullptr) {
-    if (name->kind != YamlKind::kScalar) return parseError(name->line, "camera_name", "expected a name");
-    const std::size_t n = std::min<std::size_t>(name->text.size(), CameraCalibration::kNameCapacity - 1);
-    std::memcpy(result.camera_name, name->text.data(), n);
-    result.camera_name[n] = '\0';
-  }
+  const std::size_t n = std::min<std::size_t>(name.size(), CameraCalibration::kNameCapacity - 1);
+  std::memcpy(result.camera_name, name.data(), n);
+  result.camera_name[n] = '\0';
   *out = result;
-  return ReadError::success();
+  return ParseError::success();
 }
 
 }  // namespace fidpose

@@ -5,7 +5,7 @@
 #include <string_view>
 
 #include "camera/camera_model.hpp"
-#include "camera/read_error.hpp"
+#include "core/parse_error.hpp"
 
 namespace fidpose {
 
@@ -34,8 +34,8 @@ struct CameraCalibration {
 
 /// Reads a camera calibration from an in-memory YAML text (no file access; see platform/files for that).
 ///
-/// Accepted (YAML subset of yaml_subset.hpp; unknown keys are ignored, so full cv::calibrateCamera sample
-/// output with extrinsics and image points reads):
+/// Read with the project's YAML reader (text/yaml.hpp) and field reader (text/fields.hpp). Unknown keys
+/// at the top are ignored, so full cv::calibrateCamera sample output with extrinsics and image points reads:
 ///
 ///     %YAML:1.0                                   # optional; OpenCV writes it
 ///     image_width: 640                            # optional if `options` gives the size
@@ -56,10 +56,11 @@ struct CameraCalibration {
 /// `rational_polynomial` (8), `equidistant` or `fisheye` (Kannala–Brandt k1..k4); or from `fisheye_model: 1`
 /// (the flag OpenCV's camera_calibration sample writes; 0 = radial-tangential). Without either, the
 /// coefficients are OpenCV's radial-tangential (0, 4, 5 or 8 of them). Checked: matrix sizes, data counts,
-/// numbers, finite values, fx and fy positive, the last row of camera_matrix 0 0 1, the image size
-/// present and positive. Errors name the line and the field ("line 9: camera_matrix: fx (data[0]) = -628.2
-/// must be positive"); on failure `out` is left unchanged.
-ReadError parseCameraCalibration(std::string_view text, CameraCalibration* out,
-                                 const CalibrationOptions& options = {});
+/// numbers (the one number rule: decimal, so `.nan` and `.inf` are refused), fx and fy positive, the last
+/// row of camera_matrix 0 0 1, the image size present and positive. Errors name the field and the place
+/// ("camera_matrix: fx (data[0]) = -628.2 must be positive (line 9, column 10)"); on failure `out` is
+/// left unchanged.
+ParseError parseCameraCalibration(std::string_view text, CameraCalibration* out,
+                                  const CalibrationOptions& options = {});
 
 }  // namespace fidpose

@@ -10,8 +10,8 @@ namespace fidpose {
 
 std::string ParseError::toString() const { return ok() ? std::string("ok") : std::string(message); }
 
-ParseError ParseError::failure(StatusCode code, int line, int column, std::string_view path, const char* format,
-                               ...) {
+ParseError ParseError::failure(StatusCode code, int line, int column, std::string_view path,
+                               const char* format, ...) {
   ParseError e;
   e.code = code == StatusCode::kOk ? StatusCode::kParseError : code;
   e.line = std::max(line, 0);

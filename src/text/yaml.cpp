@@ -3,6 +3,7 @@
 
 #include <yaml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <memory>
@@ -27,7 +28,7 @@ struct Frame {
 /// libyaml's parser and event, released on every path out.
 class EventSource {
  public:
-  EventSource(const unsigned char* data, std::size_t size) {
+  EventSource(const unsigned char* data, std::size_t size) : data_(data), size_(size) {
     ready_ = yaml_parser_initialize(&parser_) != 0;
     if (ready_) yaml_parser_set_input_string(&parser_, data, size);
   }
@@ -49,18 +50,42 @@ class EventSource {
 
   /// libyaml's own account of why it stopped: its problem, where, and the construct it was in.
   [[nodiscard]] ParseError error() const {
+    if (parser_.error == YAML_READER_ERROR) return readerError();
     const yaml_mark_t& at = parser_.problem_mark;
     const char* problem = parser_.problem != nullptr ? parser_.problem : "malformed YAML";
+    if (parser_.context != nullptr && parser_.context_mark.line != at.line) {
+      return ParseError::failure(StatusCode::kParseError, static_cast<int>(at.line) + 1,
+                                 static_cast<int>(at.column) + 1, {}, "%s %s that starts at line %d", problem,
+                                 parser_.context, static_cast<int>(parser_.context_mark.line) + 1);
+    }
     if (parser_.context != nullptr) {
       return ParseError::failure(StatusCode::kParseError, static_cast<int>(at.line) + 1,
-                                 static_cast<int>(at.column) + 1, {}, "%s, %s (line %d)", problem,
-                                 parser_.context, static_cast<int>(parser_.context_mark.line) + 1);
+                                 static_cast<int>(at.column) + 1, {}, "%s %s", problem, parser_.context);
     }
     return ParseError::failure(StatusCode::kParseError, static_cast<int>(at.line) + 1,
                                static_cast<int>(at.column) + 1, {}, "%s", problem);
   }
 
  private:
+  /// An error of libyaml's reader (bad encoding, a control character) comes with a byte offset only.
+  [[nodiscard]] ParseError readerError() const {
+    const std::size_t offset = std::min(parser_.problem_offset, size_);
+    int line = 1;
+    std::size_t line_start = 0;
+    for (std::size_t i = 0; i < offset; ++i) {
+      if (data_[i] == '\n') {
+        ++line;
+        line_start = i + 1;
+      }
+    }
+    const char* problem = parser_.problem != nullptr ? parser_.problem : "unreadable text";
+    return ParseError::failure(StatusCode::kParseError, line, static_cast<int>(offset - line_start) + 1, {},
+                               "%s (byte 0x%02X)", problem,
+                               static_cast<unsigned>(parser_.problem_value & 0xFF));
+  }
+
+  const unsigned char* data_;
+  std::size_t size_;
   yaml_parser_t parser_{};
   yaml_event_t event_{};
   bool ready_ = false;
@@ -94,18 +119,13 @@ class TreeBuilder {
       case YAML_DOCUMENT_START_EVENT:
         if (documents_++ > 0) return errorAt(e.start_mark, "a second document (only one is read)");
         return ParseError::success();
-      case YAML_ALIAS_EVENT:
-        return errorAt(e.start_mark, "aliases (*name) are not accepted");
-      case YAML_SCALAR_EVENT:
-        return scalar(e);
+      case YAML_ALIAS_EVENT: return errorAt(e.start_mark, "aliases (*name) are not accepted");
+      case YAML_SCALAR_EVENT: return scalar(e);
       case YAML_SEQUENCE_START_EVENT:
-      case YAML_MAPPING_START_EVENT:
-        return open(e);
+      case YAML_MAPPING_START_EVENT: return open(e);
       case YAML_SEQUENCE_END_EVENT:
-      case YAML_MAPPING_END_EVENT:
-        return close();
-      default:
-        return ParseError::success();
+      case YAML_MAPPING_END_EVENT: return close();
+      default: return ParseError::success();
     }
   }
 
@@ -204,6 +224,11 @@ class TreeBuilder {
       f.node.items.push_back(std::move(node));
       return;
     }
+    // A block collection under a key starts on the lines below it; errors about it point at its key.
+    if (!node.flow && (node.isMapping() || node.isSequence())) {
+      node.line = f.pending.line;
+      node.column = f.pending.column;
+    }
     f.pending.value = std::move(node);
     f.node.entries.push_back(std::move(f.pending));
     f.have_key = false;
@@ -243,14 +268,10 @@ const YamlNode* YamlNode::find(std::string_view key) const {
 
 const char* yamlKindName(YamlNode::Kind kind) {
   switch (kind) {
-    case YamlNode::Kind::kNull:
-      return "null";
-    case YamlNode::Kind::kScalar:
-      return "scalar";
-    case YamlNode::Kind::kSequence:
-      return "sequence";
-    case YamlNode::Kind::kMapping:
-      return "mapping";
+    case YamlNode::Kind::kNull: return "null";
+    case YamlNode::Kind::kScalar: return "scalar";
+    case YamlNode::Kind::kSequence: return "sequence";
+    case YamlNode::Kind::kMapping: return "mapping";
   }
   return "?";
 }

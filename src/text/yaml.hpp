@@ -58,8 +58,9 @@ struct YamlNode {
   std::string tag;                 ///< mapping: its tag ("opencv-matrix" for `!!opencv-matrix`); else empty
   bool quoted = false;             ///< scalar: not plain (quoted or block): a string, never a number
   bool flow = false;               ///< collection: written as `[...]` or `{...}`
-  int line = 0;                    ///< 1-based line where the node starts (0: empty document)
-  int column = 0;                  ///< 1-based column where it starts
+  int line = 0;                    ///< 1-based line where the node starts (0: empty document); for a
+                                   ///< block collection under a key, the key's line
+  int column = 0;                  ///< 1-based column where it starts (or its key's)
   std::vector<YamlNode> items;     ///< sequence: its items in order
   std::vector<YamlEntry> entries;  ///< mapping: its entries in file order (keys unique)
 

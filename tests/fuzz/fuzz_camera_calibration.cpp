@@ -11,7 +11,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace fidpose;
   CameraCalibration out;
   out.camera_name[0] = 'x';
-  const ReadError error = parseCameraCalibration(fuzz::asText(data, size), &out);
+  const ParseError error = parseCameraCalibration(fuzz::asText(data, size), &out);
   const bool ok = error.code == StatusCode::kOk;
   FUZZ_CHECK(std::memchr(error.message, '\0', sizeof error.message) != nullptr);
   if (!ok) {

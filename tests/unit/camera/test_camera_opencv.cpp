@@ -136,7 +136,7 @@ TEST_CASE("files written by cv::FileStorage read back exactly", "[camera][opencv
     const std::string text = write(c.cam, c.model);
     INFO(text);
     fidpose::CameraCalibration cal;
-    const fidpose::ReadError e = fidpose::parseCameraCalibration(text, &cal);
+    const fidpose::ParseError e = fidpose::parseCameraCalibration(text, &cal);
     INFO(e.message);
     REQUIRE(e.ok());
     CHECK(cal.format == fidpose::CalibrationFormat::kOpenCvFileStorage);
