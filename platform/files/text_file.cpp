@@ -14,13 +14,27 @@ namespace fidpose::platform {
 namespace {
 
 std::string describe(const char* what, const std::string& path, int err) {
-  return std::string(what) + " '" + path + "': " + std::strerror(err);
+  const char* cause = std::strerror(err);
+  if (err == ELOOP) cause = "too many levels of symbolic links (a loop?)";
+  return std::string(what) + " '" + path + "': " + cause;
+}
+
+/// What a file that is not a regular file is, for the error.
+const char* kindOf(mode_t mode) {
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a file";
 }
 
 }  // namespace
 
 bool readTextFile(const std::string& path, std::string* text, std::string* error, std::size_t max_bytes) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer, for ever. It changes
+  // nothing for a regular file, the only kind read.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) {
     *error = describe("cannot open", path, errno);
     return false;
@@ -32,7 +46,7 @@ bool readTextFile(const std::string& path, std::string* text, std::string* error
     return false;
   }
   if (!S_ISREG(st.st_mode)) {
-    *error = "'" + path + "' is not a regular file";
+    *error = "'" + path + "' is not a regular file (it is " + kindOf(st.st_mode) + ")";
     ::close(fd);
     return false;
   }

@@ -142,8 +142,10 @@ bool readImageSize(Fields& root, const CalibrationOptions& options, int* width, 
   if (!root.ok()) return false;
   const bool has_width = root.has("image_width");
   if (has_width != root.has("image_height")) {
-    return root.fail({}, std::string(has_width ? "image_height" : "image_width") + ": missing (" +
-                             (has_width ? "image_width" : "image_height") + " is given)");
+    return root.fail({},
+                     std::string(has_width ? "image_height" : "image_width") + ": missing (" +
+                         (has_width ? "image_width" : "image_height") + " is given)",
+                     StatusCode::kNotFound);
   }
   const bool given = options.image_width > 0 && options.image_height > 0;
   if (!has_width) {
@@ -152,8 +154,8 @@ bool readImageSize(Fields& root, const CalibrationOptions& options, int* width, 
       *height = options.image_height;
       return true;
     }
-    return root.failAt(*root.node(), "image_width, image_height",
-                       "missing (the file has no image size and none was given)", StatusCode::kNotFound);
+    return root.fail({}, "image_width, image_height: missing (the file has no image size and none was given)",
+                     StatusCode::kNotFound);
   }
   if (given && (*width != options.image_width || *height != options.image_height)) {
     return root.failAt(*root.value("image_width"), "image_width, image_height",

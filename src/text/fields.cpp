@@ -106,16 +106,16 @@ bool Fields::require(std::string_view key) {
   return failAt(*node_, pathOf(key), "required key missing", StatusCode::kNotFound);
 }
 
-bool Fields::fail(std::string_view key, std::string_view message) {
+bool Fields::fail(std::string_view key, std::string_view message, StatusCode code) {
   if (!ok()) return false;
   const YamlNode* node = key.empty() ? nullptr : value(key);
   if (node == nullptr && !path_.empty()) node = node_;
   if (node == nullptr) {
-    *error_ = ParseError::failure(StatusCode::kParseError, 0, 0, pathOf(key), "%.*s",
-                                  static_cast<int>(message.size()), message.data());
+    *error_ = ParseError::failure(code, 0, 0, pathOf(key), "%.*s", static_cast<int>(message.size()),
+                                  message.data());
     return false;
   }
-  return failAt(*node, pathOf(key), message);
+  return failAt(*node, pathOf(key), message, code);
 }
 
 bool Fields::failAt(const YamlNode& node, std::string_view path, std::string_view message, StatusCode code) {

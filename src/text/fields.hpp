@@ -59,7 +59,7 @@ class Fields {
   bool require(std::string_view key);
   /// Records `message` for `key` (at its value, or at the section for an absent key or "", but with no
   /// position at the document's root); false.
-  bool fail(std::string_view key, std::string_view message);
+  bool fail(std::string_view key, std::string_view message, StatusCode code = StatusCode::kParseError);
   /// Records `message` for `path` at `node` (a value found with value() or inside it); false.
   bool failAt(const YamlNode& node, std::string_view path, std::string_view message,
               StatusCode code = StatusCode::kParseError);

@@ -54,13 +54,14 @@ TEST_CASE("loadCameraCalibration errors name the file, the line and the field",
     CHECK_FALSE(loadCameraCalibration(dir.file("cam.yml"), &cal, &error));
     std::string expected = "'";
     expected += dir.file("cam.yml");
-    expected += "' line 6: camera_matrix.data: 8 numbers, but rows x cols = 3 x 3 = 9";
+    expected += "': camera_matrix.data: 8 numbers, but rows x cols = 3 x 3 = 9 (line 6, column 9)";
     CHECK(error == expected);
     CHECK(cal.camera.fx() == 0.0);
   }
   SECTION("a binary file") {
     std::ofstream(dir.file("cam.yml"), std::ios::binary) << std::string("\x89PNG\r\n\x1a\n\0\0", 10);
     CHECK_FALSE(loadCameraCalibration(dir.file("cam.yml"), &cal, &error));
-    CHECK(error.find("control character") != std::string::npos);
+    INFO(error);
+    CHECK(error.find("(line 1, column 1)") != std::string::npos);
   }
 }

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "platform/files/text_file.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 
 #include <fstream>
@@ -32,7 +35,23 @@ TEST_CASE("readTextFile reads whole files and names the path on failure", "[plat
   }
   SECTION("a directory") {
     CHECK_FALSE(readTextFile(dir.file(""), &text, &error));
-    CHECK(error.find("is not a regular file") != std::string::npos);
+    CHECK(error.find("is not a regular file (it is a folder)") != std::string::npos);
+  }
+  SECTION("a FIFO is refused at once, not waited on") {
+    REQUIRE(::mkfifo(dir.file("fifo").c_str(), 0600) == 0);
+    CHECK_FALSE(readTextFile(dir.file("fifo"), &text, &error));
+    CHECK(error == "'" + dir.file("fifo") + "' is not a regular file (it is a FIFO)");
+    CHECK(text == "unchanged");
+  }
+  SECTION("a character device") {
+    CHECK_FALSE(readTextFile("/dev/zero", &text, &error));
+    CHECK(error == "'/dev/zero' is not a regular file (it is a character device)");
+  }
+  SECTION("a symbolic link loop") {
+    REQUIRE(::symlink(dir.file("b").c_str(), dir.file("a").c_str()) == 0);
+    REQUIRE(::symlink(dir.file("a").c_str(), dir.file("b").c_str()) == 0);
+    CHECK_FALSE(readTextFile(dir.file("a"), &text, &error));
+    CHECK(error == "cannot open '" + dir.file("a") + "': too many levels of symbolic links (a loop?)");
   }
   SECTION("a file over the size limit") {
     std::ofstream(dir.file("big.txt")) << std::string(2000, 'x');

@@ -73,8 +73,9 @@ TEST_CASE("fields: the first error is kept, with the key path and the place", "[
     int width = 640;
     CHECK_FALSE(v4l2.integer("width", 16, 8192, &width));
     CHECK(width == 640);
-    CHECK(std::string(error.message) == "camera.v4l2.width: must be an integer in [16, 8192], not '9000' (line 3, "
-                                        "column 12)");
+    CHECK(std::string(error.message) ==
+          "camera.v4l2.width: must be an integer in [16, 8192], not '9000' (line 3, "
+          "column 12)");
     CHECK(std::string(error.path) == "camera.v4l2.width");
     CHECK(error.line == 3);
     CHECK(error.column == 12);
@@ -105,7 +106,8 @@ TEST_CASE("fields: the first error is kept, with the key path and the place", "[
     Fields top(&other, "", &error);
     Fields camera = top.section("camera");
     CHECK_FALSE(camera.present());
-    CHECK(std::string(error.message) == "camera: must be a mapping of keys, not a sequence (line 1, column 9)");
+    CHECK(std::string(error.message) ==
+          "camera: must be a mapping of keys, not a sequence (line 1, column 9)");
     ParseError error2;
     Fields top2(&other, "", &error2);
     CHECK(top2.section("m", "opencv-matrix").present());
@@ -128,13 +130,16 @@ TEST_CASE("fields: the first error is kept, with the key path and the place", "[
     double q = 0;
     CHECK(first([&](Fields& f) { f.integer("n", 0, 9, &n); }) ==
           "n: must be an integer in [0, 9], not a sequence (line 1, column 4)");
-    CHECK(first([&](Fields& f) { f.boolean("b", &b); }) == "b: must be true or false, not 'yes' (line 2, column 4)");
-    CHECK(first([&](Fields& f) { f.choice("c", {"fast", ""}, &s); }) ==
-          "c: must be one of fast, \"\", not 'slow' (line 3, column 4)");
+    CHECK(first([&](Fields& f) { f.boolean("b", &b); }) ==
+          "b: must be true or false, not 'yes' (line 2, column 4)");
+    CHECK(first([&](Fields& f) {
+            f.choice("c", {"fast", ""}, &s);
+          }) == "c: must be one of fast, \"\", not 'slow' (line 3, column 4)");
     CHECK(first([&](Fields& f) { f.text("t", &s, true); }) == "t: must not be empty (line 4, column 4)");
     CHECK(first([&](Fields& f) { f.numbers("k", k, 2, 2); }) ==
           "k[1]: must be a finite number, not 'x' (line 5, column 8)");
-    CHECK(first([&](Fields& f) { f.numbers("n", k, 2, 2); }) == "n: must hold 2 numbers, not 1 (line 1, column 4)");
+    CHECK(first([&](Fields& f) { f.numbers("n", k, 2, 2); }) ==
+          "n: must hold 2 numbers, not 1 (line 1, column 4)");
     CHECK(first([&](Fields& f) { f.number("q", 0, 9, &q); }) ==
           "q: must be a number in [0, 9], not '3' (line 6, column 4)");  // quoted: a string
   }

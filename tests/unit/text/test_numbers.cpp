@@ -32,9 +32,10 @@ TEST_CASE("one number rule: decimal, finite, no leading zeros", "[text][numbers]
     CHECK(v == std::numeric_limits<double>::max());
   }
   SECTION("refused, and the value untouched") {
-    for (const char* bad : {"", "-", "+", ".", "e5", "1e", "1e+", "1.2.3", "1,5", " 1", "1 ", "0x1A", "007",
-                            "-01.5", ".nan", ".NaN", ".inf", "-.Inf", "nan", "inf", "infinity", "1e999", "-1e999",
-                            "1e-999", "1_000", "one", "0b1", "1d", "--1", "+-1"}) {
+    for (const char* bad :
+         {"",         "-",     "+",      ".",      "e5",    "1e",   "1e+",  "1.2.3", "1,5", " 1",
+          "1 ",       "0x1A",  "007",    "-01.5",  ".nan",  ".NaN", ".inf", "-.Inf", "nan", "inf",
+          "infinity", "1e999", "-1e999", "1e-999", "1_000", "one",  "0b1",  "1d",    "--1", "+-1"}) {
       v = 42.0;
       INFO(bad);
       CHECK_FALSE(parseDecimal(bad, &v));

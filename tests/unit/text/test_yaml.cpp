@@ -5,8 +5,8 @@
 
 #include <string>
 
-using fidpose::parseYaml;
 using fidpose::ParseError;
+using fidpose::parseYaml;
 using fidpose::StatusCode;
 using fidpose::YamlLimits;
 using fidpose::YamlNode;
@@ -165,7 +165,8 @@ TEST_CASE("the YAML reader refuses with line and column what the files may not h
     CHECK(refused("[1, 2, 3, 4, 5]\n", few).code == StatusCode::kCapacityExceeded);
   }
   SECTION("every prefix of a valid file fails cleanly or reads") {
-    const std::string text = "%YAML:1.0\n---\nm: !!opencv-matrix\n  rows: 1\n  data: [1, 'two', \"3\"]\nl:\n  - x\n";
+    const std::string text =
+        "%YAML:1.0\n---\nm: !!opencv-matrix\n  rows: 1\n  data: [1, 'two', \"3\"]\nl:\n  - x\n";
     for (std::size_t n = 0; n <= text.size(); ++n) {
       YamlNode root;
       const ParseError e = parseYaml(text.substr(0, n), &root);

@@ -83,20 +83,22 @@ void compare(const YamlNode& ours, const cv::FileNode& theirs, const std::string
         return;
       }
       for (std::size_t i = 0; i < ours.items.size(); ++i) {
-        compare(ours.items[i], theirs[static_cast<int>(i)], path + "[" + std::to_string(i) + "]", source, diff);
+        compare(ours.items[i], theirs[static_cast<int>(i)], path + "[" + std::to_string(i) + "]", source,
+                diff);
       }
       return;
     }
     case YamlNode::Kind::kNull:
-      if (!(theirs.isNone() || (theirs.isString() && theirs.string().empty()))) *diff = path + ": null, not for OpenCV";
+      if (!(theirs.isNone() || (theirs.isString() && theirs.string().empty())))
+        *diff = path + ": null, not for OpenCV";
       return;
-    case YamlNode::Kind::kScalar:
-      break;
+    case YamlNode::Kind::kScalar: break;
   }
   if (commentFollows(ours, *source)) {
     // OpenCV's reading starts with the value, or is not comparable (a comment holding ": " reads as a key).
     if (theirs.isString() && theirs.string().rfind(ours.text, 0) != 0) {
-      *diff = path + ": the text '" + ours.text + "' before a comment, OpenCV reads '" + theirs.string() + "'";
+      *diff =
+          path + ": the text '" + ours.text + "' before a comment, OpenCV reads '" + theirs.string() + "'";
     }
     ++source->commented;
     return;
@@ -111,13 +113,15 @@ void compare(const YamlNode& ours, const cv::FileNode& theirs, const std::string
     return;
   }
   if (!theirs.isString() || theirs.string() != ours.text) {
-    *diff = path + ": the text '" + ours.text + "', OpenCV reads " + (theirs.isString() ? "'" + theirs.string() + "'" : "type " + std::to_string(theirs.type()));
+    *diff = path + ": the text '" + ours.text + "', OpenCV reads " +
+            (theirs.isString() ? "'" + theirs.string() + "'" : "type " + std::to_string(theirs.type()));
   }
 }
 
 }  // namespace
 
-TEST_CASE("every YAML file of the repository reads, and as OpenCV's own parser reads it", "[text][yaml][files]") {
+TEST_CASE("every YAML file of the repository reads, and as OpenCV's own parser reads it",
+          "[text][yaml][files]") {
   const std::vector<fs::path> files = yamlFiles();
   // The configs, scenes, calibrations and test data that exist today; the check is not silently empty.
   REQUIRE(files.size() >= 25);
@@ -133,7 +137,8 @@ TEST_CASE("every YAML file of the repository reads, and as OpenCV's own parser r
     REQUIRE(ours.isMapping());
     // cv::FileStorage recognises YAML in memory by its header; files without one get OpenCV's.
     if (text.rfind("%YAML", 0) != 0) text = "%YAML:1.0\n" + text;
-    cv::FileStorage theirs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
+    cv::FileStorage theirs(text,
+                           cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
     REQUIRE(theirs.isOpened());
     Source source;
     std::istringstream lines(slurp(file));
