@@ -49,6 +49,13 @@ set(FIDPOSE_TEST_WARNINGS -Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13 AND NOT FIDPOSE_TEST_OPT)
   list(APPEND FIDPOSE_TEST_WARNINGS -Wno-restrict)
 endif()
+# The synthetic scenes of the detector, pose and tracker tests, rendered through src/sim: cameras, the
+# standard sensor, targets facing the camera, a board on its plate, a renderer with its scene and image.
+add_library(fidpose_render_fixture STATIC support/render_fixture.cpp)
+target_include_directories(fidpose_render_fixture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fidpose_render_fixture PUBLIC fidpose::sim fidpose::map fidpose_test_paths)
+target_compile_options(fidpose_render_fixture PRIVATE ${FIDPOSE_TEST_WARNINGS} ${FIDPOSE_TEST_OPT})
+
 function(fidpose_add_test)
   cmake_parse_arguments(T "HOST;NATIVE;STATISTICAL" "NAME" "SOURCES;LIBS" ${ARGN})
   if((T_HOST AND FIDPOSE_CORE_ONLY) OR ((T_NATIVE OR T_STATISTICAL) AND CMAKE_CROSSCOMPILING)

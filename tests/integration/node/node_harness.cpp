@@ -23,7 +23,7 @@
 #include "platform/lcm/member_subscription.hpp"
 #include "platform/lcm/message_rules.hpp"
 #include "scenario/scenario_renderer.hpp"
-#include "support/test_paths.hpp"
+#include "support/render_fixture.hpp"
 #include "tools/eval/lcm_log_truth.hpp"
 #include "tools/sim/scene_output.hpp"
 
@@ -57,10 +57,7 @@ void writeKey(const fs::path& path) {
 }
 
 fs::path writeFastScene(const fs::path& dir) {
-  std::ifstream in((fidpose::test::sourceDir() / "tools/sim/scenes").string() + "/mockup_rotation.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string s = text.str();
+  std::string s = fidpose::test::shippedSceneText("mockup_rotation.yaml");
   const auto replace = [&](const std::string& a, const std::string& b) {
     const auto at = s.find(a);
     if (at == std::string::npos) throw std::runtime_error("scene: no '" + a + "'");

@@ -8,7 +8,6 @@
 
 #include "detect/detector.hpp"
 #include "sim/marker_truth.hpp"
-#include "sim/sensor.hpp"
 
 namespace fidpose::test {
 
@@ -28,14 +27,6 @@ struct Score {
   /// RMS of the error over the RMS of the reported sigma (1 = honest).
   [[nodiscard]] double sigmaRatio() const { return sum_sigma2 > 0 ? std::sqrt(sum_err2 / sum_sigma2) : 0.0; }
 };
-
-/// The camera of the accuracy tests: Gaussian blur 0.6 px, noise sigma 2 grey levels.
-inline sim::SensorParams standardSensor() {
-  sim::SensorParams sensor;
-  sensor.blur_sigma_px = 0.6;
-  sensor.noise_sigma = 2.0;
-  return sensor;
-}
 
 /// Which rendered markers count for recall and accuracy.
 struct Eligibility {

@@ -20,7 +20,7 @@
 #include "geometry/pose_error.hpp"
 #include "image/image_buffer.hpp"
 #include "map/grid_board.hpp"
-#include "sim/renderer.hpp"
+#include "support/render_fixture.hpp"
 #include "synthetic_scoring.hpp"
 
 using namespace fidpose;
@@ -32,10 +32,7 @@ constexpr int kHeight = 768;
 constexpr double kFocal = 1000.0;
 
 PinholeRadtan renderCamera(double k1, double k2) {
-  PinholeRadtan cam = PinholeRadtan::ideal(kWidth, kHeight, kFocal);
-  cam.dist[0] = k1;
-  cam.dist[1] = k2;
-  return cam;
+  return test::renderCamera(kWidth, kHeight, kFocal, k1, k2);
 }
 
 // A pose facing the camera (marker +z towards it), turned by `spin` about its normal and tilted by `tilt`
@@ -44,15 +41,13 @@ Pose facingPose(const PinholeRadtan& cam, Point2 px, double z, double spin, doub
   Eigen::Vector3d ray;
   REQUIRE(cam.unproject(px, &ray));
   const Eigen::Vector3d axis(std::cos(0.5), std::sin(0.5), 0.0);
-  const Eigen::Matrix3d R =
-      (Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(tilt, axis) *
-       Eigen::AngleAxisd(spin, Eigen::Vector3d::UnitZ()))
-          .toRotationMatrix();
-  return makePose(R, ray * (z / ray.z()));
+  return makePose(test::facingRotation(spin, tilt, axis), ray * (z / ray.z()));
 }
 
-sim::Renderer& renderer() {
-  static sim::Renderer r;
+// One fixture for every case, set up once (4x supersampling at this size takes a third of a gigabyte),
+// its scene emptied and its camera and the standard sensor set on each call.
+test::RenderFixture& fixture(const PinholeRadtan& cam) {
+  static test::RenderFixture fx;
   static bool ready = false;
   if (!ready) {
     sim::RendererLimits limits;
@@ -60,10 +55,13 @@ sim::Renderer& renderer() {
     limits.max_height = kHeight;
     limits.max_markers = 32;
     limits.max_supersample = 4;
-    REQUIRE(r.init(limits).ok());
+    REQUIRE(fx.init(cam, limits).ok());
     ready = true;
   }
-  return r;
+  fx.camera = cam;
+  fx.scene = sim::Scene{};
+  fx.sensor = test::standardSensor();
+  return fx;
 }
 
 DetectorLimits limits() {
@@ -206,7 +204,8 @@ TEST_CASE("with the camera, corners near the image corners of a distorted lens a
   // Markers of ~110 px near the four image corners, at mid-edges and in the centre; slight tilts.
   const Point2 centres[9] = {{120, 115}, {904, 115}, {904, 653}, {120, 653}, {512, 100},
                              {512, 668}, {110, 384}, {914, 384}, {512, 384}};
-  sim::Scene scene;
+  test::RenderFixture& fx = fixture(cam);
+  sim::Scene& scene = fx.scene;
   scene.background.a = 0.45;
   for (int i = 0; i < 9; ++i) {
     sim::MarkerItem m;
@@ -215,11 +214,10 @@ TEST_CASE("with the camera, corners near the image corners of a distorted lens a
     m.T_C_M = facingPose(cam, centres[i], 1.0, 0.3 * i, 0.25);
     scene.markers.push_back(m);
   }
-  sim::Renderer& r = renderer();
   sim::RenderParams render;
   render.supersample = 4;
-  REQUIRE(r.renderClean(scene, cam, render).ok());
-  for (const sim::MarkerTruth& t : r.truth()) REQUIRE(t.visible);
+  REQUIRE(fx.renderClean(render).ok());
+  for (const sim::MarkerTruth& t : fx.truth()) REQUIRE(t.visible);
 
   Detector plain, undistorting;
   REQUIRE(plain.init(limits(), DetectorParams{}).ok());
@@ -230,11 +228,10 @@ TEST_CASE("with the camera, corners near the image corners of a distorted lens a
   std::vector<std::vector<Eigen::Vector2d>> errors[2];
   std::vector<double> sigma2[2];
   for (auto& e : errors) e.assign(9 * 4, {});
-  ImageBuffer image(kWidth, kHeight);
+  const ImageBuffer& image = fx.image;
   int found[2] = {0, 0};
   for (int trial = 0; trial < kTrials; ++trial) {
-    REQUIRE(
-        r.applySensor(test::standardSensor(), 5000 + static_cast<std::uint64_t>(trial), image.mut()).ok());
+    REQUIRE(fx.applySensor(5000 + static_cast<std::uint64_t>(trial)).ok());
     Detector* dets[2] = {&plain, &undistorting};
     for (int w = 0; w < 2; ++w) {
       REQUIRE(dets[w]->detect(image.view()).ok());
@@ -243,7 +240,7 @@ TEST_CASE("with the camera, corners near the image corners of a distorted lens a
         if (i < 0 || i >= 9) continue;
         ++found[w];
         for (int k = 0; k < 4; ++k) {
-          const Point2 t = r.truth()[static_cast<std::size_t>(i)].corners[k];
+          const Point2 t = fx.truth()[static_cast<std::size_t>(i)].corners[k];
           errors[w][static_cast<std::size_t>(4 * i + k)].emplace_back(d.corners[k].x - t.x,
                                                                       d.corners[k].y - t.y);
           sigma2[w].push_back(d.corner_sigma_px[k] * d.corner_sigma_px[k]);
@@ -276,30 +273,14 @@ TEST_CASE("with the camera, a board's pose under barrel distortion has an honest
   REQUIRE(makeGridBoard(3, 4, kSide, kGap, DictionaryId::DICT_6X6_250, 0, &map).ok());
   const Pose truth = facingPose(cam, {522, 380}, 0.5, 0.1, 20.0 * M_PI / 180.0);
 
-  sim::Scene scene;
-  scene.background.a = 0.45;
-  const double hx = 2 * (kSide + kGap) + kSide / 2 + 0.01;
-  const double hy = 1.5 * (kSide + kGap) + 0.01;
-  sim::PolygonItem plate;
-  plate.T_C_P = truth;
-  plate.first_vertex = 0;
-  plate.vertex_count = 4;
-  plate.reflectance = 1.0;
-  scene.polygon_vertices = {{-hx, hy}, {hx, hy}, {hx, -hy}, {-hx, -hy}};
-  scene.polygons.push_back(plate);
-  for (std::size_t i = 0; i < map.size(); ++i) {
-    sim::MarkerItem m;
-    m.id = map.marker(i).id;
-    m.side_m = kSide;
-    m.quiet_zone_cells = 0.0;
-    m.T_C_M = truth * map.marker(i).T_T_M();
-    scene.markers.push_back(m);
-  }
-  sim::Renderer& r = renderer();
+  test::RenderFixture& fx = fixture(cam);
+  fx.scene.background.a = 0.45;
+  test::addBoardPlate(truth, kSide, kGap, &fx.scene);
+  test::addMapMarkers(map, truth, 0.0, &fx.scene);
   sim::RenderParams render;
   render.supersample = 4;
-  REQUIRE(r.renderClean(scene, cam, render).ok());
-  for (const sim::MarkerTruth& t : r.truth()) REQUIRE(t.visible);
+  REQUIRE(fx.renderClean(render).ok());
+  for (const sim::MarkerTruth& t : fx.truth()) REQUIRE(t.visible);
 
   Detector plain, undistorting;
   REQUIRE(plain.init(limits(), DetectorParams{}).ok());
@@ -313,10 +294,9 @@ TEST_CASE("with the camera, a board's pose under barrel distortion has an honest
   constexpr double kChi2Dof6Q95 = 12.592;
   double nees[2] = {0, 0};
   int inside[2] = {0, 0}, estimated[2] = {0, 0};
-  ImageBuffer image(kWidth, kHeight);
+  const ImageBuffer& image = fx.image;
   for (int trial = 0; trial < kTrials; ++trial) {
-    REQUIRE(
-        r.applySensor(test::standardSensor(), 9000 + static_cast<std::uint64_t>(trial), image.mut()).ok());
+    REQUIRE(fx.applySensor(9000 + static_cast<std::uint64_t>(trial)).ok());
     Detector* dets[2] = {&plain, &undistorting};
     for (int w = 0; w < 2; ++w) {
       REQUIRE(dets[w]->detect(image.view()).ok());

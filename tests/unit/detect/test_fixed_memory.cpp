@@ -7,9 +7,9 @@
 
 #include "detect/detector.hpp"
 #include "image/image_buffer.hpp"
-#include "sim/renderer.hpp"
 #include "sim/scene_builder.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/render_fixture.hpp"
 
 using namespace fidpose;
 
@@ -17,15 +17,15 @@ namespace {
 
 // 100 frames: marker scenes of several dictionaries and sizes, dot markers, clutter, noise only, flat.
 std::vector<ImageBuffer> variedFrames(const PinholeRadtan& cam) {
-  sim::Renderer renderer;
-  REQUIRE(renderer.init({cam.width, cam.height, 64}).ok());
-  sim::Scene scene;
+  test::RenderFixture fx;
+  REQUIRE(fx.init(cam, {cam.width, cam.height, 64}).ok());
+  sim::Scene& scene = fx.scene;
   std::vector<ImageBuffer> frames;
   for (int f = 0; f < 100; ++f) {
     frames.emplace_back(cam.width, cam.height);
-    sim::SensorParams sensor;
-    sensor.blur_sigma_px = 0.3 + 0.1 * (f % 8);
-    sensor.noise_sigma = 1.0 + (f % 4);
+    fx.sensor = sim::SensorParams{};
+    fx.sensor.blur_sigma_px = 0.3 + 0.1 * (f % 8);
+    fx.sensor.noise_sigma = 1.0 + (f % 4);
     switch (f % 5) {
       case 0:
       case 1: {
@@ -55,7 +55,7 @@ std::vector<ImageBuffer> variedFrames(const PinholeRadtan& cam) {
         scene.background.a = 0.1 * (f % 10);
         break;
     }
-    REQUIRE(renderer.render(scene, cam, sensor, static_cast<std::uint64_t>(f), frames.back().mut()).ok());
+    REQUIRE(fx.render(static_cast<std::uint64_t>(f), frames.back().mut()).ok());
   }
   return frames;
 }
@@ -91,17 +91,14 @@ int detectCountingAllocations(const PinholeRadtan& cam, bool with_camera, std::u
 TEST_CASE("detect() performs no heap allocation after init", "[detect]") {
   REQUIRE(test::allocationCountingActive());
   std::uint64_t allocations = 0;
-  const int markers = detectCountingAllocations(PinholeRadtan::ideal(800, 600, 700.0), false, &allocations);
+  const int markers = detectCountingAllocations(test::renderCamera(800, 600, 700.0), false, &allocations);
   CHECK(allocations == 0);
   CHECK(markers > 300);  // the frames did exercise decoding and refinement
 }
 
 TEST_CASE("detect() with a distorted camera performs no heap allocation after setCamera", "[detect]") {
   REQUIRE(test::allocationCountingActive());
-  PinholeRadtan cam = PinholeRadtan::ideal(800, 600, 700.0);
-  cam.dist[0] = -0.12;
-  cam.dist[1] = 0.02;
-  cam.dist[2] = 0.001;
+  const PinholeRadtan cam = test::renderCamera(800, 600, 700.0, -0.12, 0.02, 0.001);
   std::uint64_t allocations = 0;
   const int markers = detectCountingAllocations(cam, true, &allocations);
   CHECK(allocations == 0);
@@ -109,21 +106,19 @@ TEST_CASE("detect() with a distorted camera performs no heap allocation after se
 }
 
 TEST_CASE("more candidates or markers than the limits are dropped and counted", "[detect]") {
-  const PinholeRadtan cam = PinholeRadtan::ideal(800, 600, 700.0);
-  sim::Renderer renderer;
-  REQUIRE(renderer.init({800, 600, 64}).ok());
-  sim::Scene scene;
+  test::RenderFixture fx;
+  REQUIRE(fx.init(test::renderCamera(800, 600, 700.0), {800, 600, 64}).ok());
   sim::RandomMarkerSceneParams sp;
   sp.count = 30;
   sp.side_px_min = 30.0;
   sp.side_px_max = 60.0;
-  sim::buildRandomMarkerScene(sp, cam, 5, &scene);
-  ImageBuffer image(800, 600);
-  sim::SensorParams sensor;
-  sensor.noise_sigma = 1.0;
-  REQUIRE(renderer.render(scene, cam, sensor, 1, image.mut()).ok());
+  sim::buildRandomMarkerScene(sp, fx.camera, 5, &fx.scene);
+  fx.sensor = sim::SensorParams{};
+  fx.sensor.noise_sigma = 1.0;
+  REQUIRE(fx.render(1).ok());
+  const ImageBuffer& image = fx.image;
   int rendered = 0;
-  for (const sim::MarkerTruth& t : renderer.truth()) rendered += t.visible;
+  for (const sim::MarkerTruth& t : fx.truth()) rendered += t.visible;
   REQUIRE(rendered >= 20);
 
   SECTION("markers") {

@@ -7,14 +7,15 @@
 #include <algorithm>
 #include <cstring>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "detect/detector.hpp"
 #include "detect/threshold.hpp"
 #include "image/image_buffer.hpp"
-#include "sim/renderer.hpp"
 #include "sim/scene_builder.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/render_fixture.hpp"
 
 using namespace fidpose;
 
@@ -23,35 +24,24 @@ namespace {
 constexpr int kWidth = 1000;
 constexpr int kHeight = 750;
 
-PinholeRadtan distortedCamera() {
-  PinholeRadtan cam = PinholeRadtan::ideal(kWidth, kHeight, 800.0);
-  cam.dist[0] = -0.15;
-  cam.dist[1] = 0.03;
-  cam.dist[2] = 0.001;
-  return cam;
-}
+PinholeRadtan distortedCamera() { return test::renderCamera(kWidth, kHeight, 800.0, -0.15, 0.03, 0.001); }
 
 // A frame of `count` markers (or clutter when count is 0) seen by `cam`.
 ImageBuffer renderFrame(const PinholeRadtan& cam, int count, std::uint64_t seed) {
-  sim::Renderer renderer;
-  REQUIRE(renderer.init({cam.width, cam.height, 4}).ok());
-  sim::Scene scene;
+  test::RenderFixture fx;
+  REQUIRE(fx.init(cam, {cam.width, cam.height, 4}).ok());
   if (count > 0) {
     sim::RandomMarkerSceneParams sp;
     sp.count = count;
     sp.side_px_min = 30.0;
     sp.side_px_max = 160.0;
-    sim::buildRandomMarkerScene(sp, cam, seed, &scene);
+    sim::buildRandomMarkerScene(sp, cam, seed, &fx.scene);
   } else {
     sim::ClutterSceneParams cp;
-    sim::buildClutterScene(cp, cam, seed, &scene);
+    sim::buildClutterScene(cp, cam, seed, &fx.scene);
   }
-  ImageBuffer image(cam.width, cam.height);
-  sim::SensorParams sensor;
-  sensor.blur_sigma_px = 0.6;
-  sensor.noise_sigma = 2.0;
-  REQUIRE(renderer.render(scene, cam, sensor, seed, image.mut()).ok());
-  return image;
+  REQUIRE(fx.render(seed).ok());
+  return std::move(fx.image);
 }
 
 // The region spanned by a marker's corners, grown by `margin` pixels on each side.
@@ -158,7 +148,7 @@ void checkRegions(Detector& det, const ImageView& image, int expected_min_marker
 }  // namespace
 
 TEST_CASE("a region binarises exactly as the whole image does", "[detect]") {
-  const PinholeRadtan cam = PinholeRadtan::ideal(kWidth, kHeight, 800.0);
+  const PinholeRadtan cam = test::renderCamera(kWidth, kHeight, 800.0);
   const ImageBuffer frames[2] = {renderFrame(cam, 12, 3), renderFrame(cam, 0, 4)};
   for (const int tile : {3, 4, 5}) {
     AdaptiveThreshold full;
@@ -199,7 +189,7 @@ TEST_CASE("markers inside a region are reported exactly as by a full-frame searc
   limits.max_width = kWidth;
   limits.max_height = kHeight;
   REQUIRE(det.init(limits, DetectorParams{}).ok());
-  const ImageBuffer image = renderFrame(PinholeRadtan::ideal(kWidth, kHeight, 800.0), 12, 21);
+  const ImageBuffer image = renderFrame(test::renderCamera(kWidth, kHeight, 800.0), 12, 21);
   checkRegions(det, image.view(), 10);
 }
 
@@ -221,7 +211,7 @@ TEST_CASE("regions are clipped to the image", "[detect]") {
   limits.max_width = kWidth;
   limits.max_height = kHeight;
   REQUIRE(det.init(limits, DetectorParams{}).ok());
-  const ImageBuffer image = renderFrame(PinholeRadtan::ideal(kWidth, kHeight, 800.0), 12, 23);
+  const ImageBuffer image = renderFrame(test::renderCamera(kWidth, kHeight, 800.0), 12, 23);
   REQUIRE(det.detect(image.view()).ok());
   const std::vector<MarkerDetection> full(det.markers().begin(), det.markers().end());
   const DetectorStats full_stats = det.stats();
@@ -271,7 +261,7 @@ TEST_CASE("region detection fills the stats and timings", "[detect]") {
   limits.max_width = kWidth;
   limits.max_height = kHeight;
   REQUIRE(det.init(limits, DetectorParams{}, [] { return ticks += 1000; }).ok());
-  const ImageBuffer image = renderFrame(PinholeRadtan::ideal(kWidth, kHeight, 800.0), 12, 24);
+  const ImageBuffer image = renderFrame(test::renderCamera(kWidth, kHeight, 800.0), 12, 24);
   REQUIRE(det.detect(image.view(), {100, 100, 600, 400}).ok());
   CHECK(det.stats().contours > 0);
   CHECK(det.stats().quads >= static_cast<int>(det.markers().size()));

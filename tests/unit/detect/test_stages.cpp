@@ -17,8 +17,8 @@
 #include "detect/threshold.hpp"
 #include "dots/dot_layout.hpp"
 #include "image/image_buffer.hpp"
-#include "sim/renderer.hpp"
 #include "sim/scene_builder.hpp"
+#include "support/render_fixture.hpp"
 
 using namespace fidpose;
 
@@ -161,10 +161,9 @@ TEST_CASE("quad fitting finds the edges of a dark square half a pixel outside it
 
 TEST_CASE("edge fit: an exactly rendered edge is found to a hundredth of a pixel", "[detect]") {
   // A half-plane edge rendered with exact coverage and blur through the core renderer.
-  const PinholeRadtan cam = PinholeRadtan::ideal(200, 160, 300.0);
-  sim::Renderer r;
-  REQUIRE(r.init({200, 160, 4}).ok());
-  sim::Scene scene;
+  test::RenderFixture fx;
+  REQUIRE(fx.init(test::renderCamera(200, 160, 300.0), {200, 160, 4}).ok());
+  sim::Scene& scene = fx.scene;
   scene.background.a = 1.0;
   const Eigen::Vector2d quad[4] = {{40.3, 30.0}, {170.0, 41.7}, {160.0, 150.0}, {30.0, 140.0}};
   sim::PolygonItem poly;
@@ -174,10 +173,10 @@ TEST_CASE("edge fit: an exactly rendered edge is found to a hundredth of a pixel
   poly.reflectance = 0.0;
   for (const auto& v : quad) scene.polygon_vertices.push_back(v);
   scene.polygons.push_back(poly);
-  sim::SensorParams sensor;
-  sensor.blur_sigma_px = 0.8;
-  ImageBuffer img(200, 160);
-  REQUIRE(r.render(scene, cam, sensor, 1, img.mut()).ok());
+  fx.sensor = sim::SensorParams{};
+  fx.sensor.blur_sigma_px = 0.8;
+  REQUIRE(fx.render(1).ok());
+  const ImageBuffer& img = fx.image;
   prepareEdgeModel();
   EdgeFitParams p;
   p.band_px = 3.0;
@@ -205,11 +204,10 @@ TEST_CASE("edge fit: a shallow border's inner edge, modelled with the cells beyo
   // refinement holds it) sees the blurred rise of the bright cells beyond the border. A single step is
   // pulled towards them by several hundredths of a pixel; with the inner edge in the model the line is
   // where it is drawn to a few thousandths (the model's Gaussian stands in for blur and pixel box).
-  const PinholeRadtan cam = PinholeRadtan::ideal(200, 160, 300.0);
-  sim::Renderer r;
+  test::RenderFixture fx;
   sim::RendererLimits limits{200, 160, 4};
   limits.max_supersample = 4;
-  REQUIRE(r.init(limits).ok());
+  REQUIRE(fx.init(test::renderCamera(200, 160, 300.0), limits).ok());
   const Eigen::Vector2d a{30.3, 60.0};
   const Eigen::Vector2d b{170.0, 71.7};
   const Eigen::Vector2d d = (b - a).normalized();
@@ -217,7 +215,7 @@ TEST_CASE("edge fit: a shallow border's inner edge, modelled with the cells beyo
   constexpr double kDepth = 1.8;
   constexpr int kCells = 8;
   const std::uint8_t cells[kCells] = {0, 1, 1, 0, 1, 0, 1, 0};  // the border's corner cells are dark
-  sim::Scene scene;
+  sim::Scene& scene = fx.scene;
   scene.background.a = 1.0;
   const auto addQuad = [&](const Eigen::Vector2d(&v)[4]) {
     sim::PolygonItem poly;
@@ -237,12 +235,12 @@ TEST_CASE("edge fit: a shallow border's inner edge, modelled with the cells beyo
     const Eigen::Vector2d c1 = a + (k + 1) * cell * d + kDepth * inward;
     addQuad({c0, c1, c1 + kDepth * inward, c0 + kDepth * inward});
   }
-  sim::SensorParams sensor;
-  sensor.blur_sigma_px = 0.6;
-  ImageBuffer img(200, 160);
+  fx.sensor = sim::SensorParams{};
+  fx.sensor.blur_sigma_px = 0.6;
   sim::RenderParams supersampled;  // so that the profile does not depend on the edge's sub-pixel phase
   supersampled.supersample = 4;
-  REQUIRE(r.render(scene, cam, sensor, 1, img.mut(), supersampled).ok());
+  REQUIRE(fx.render(1, supersampled).ok());
+  const ImageBuffer& img = fx.image;
   prepareEdgeModel();
   EdgeFitParams p;
   p.band_px = 1.0;
@@ -293,9 +291,8 @@ TEST_CASE("cell grid reading and the Otsu split", "[detect]") {
 }
 
 TEST_CASE("dot markers: 1 to 9 dots identified in both polarities, other shapes not", "[detect]") {
-  const PinholeRadtan cam = PinholeRadtan::ideal(640, 480, 600.0);
-  sim::Renderer r;
-  REQUIRE(r.init({640, 480, 16}).ok());
+  test::RenderFixture fx;
+  REQUIRE(fx.init(test::renderCamera(640, 480, 600.0), {640, 480, 16}).ok());
   Detector det;
   DetectorParams params;
   params.dictionary_count = 0;
@@ -304,11 +301,7 @@ TEST_CASE("dot markers: 1 to 9 dots identified in both polarities, other shapes 
   limits.max_width = 640;
   limits.max_height = 480;
   REQUIRE(det.init(limits, params).ok());
-  sim::SensorParams sensor;
-  sensor.blur_sigma_px = 0.6;
-  sensor.noise_sigma = 2.0;
-  ImageBuffer img(640, 480);
-  sim::Scene scene;
+  sim::Scene& scene = fx.scene;
   for (auto polarity : {sim::DotPolarity::kBlackDotsOnWhite, sim::DotPolarity::kWhiteDotsOnBlack}) {
     for (int k = 1; k <= kMaxDots; ++k) {
       sim::RandomMarkerSceneParams sp;
@@ -318,10 +311,10 @@ TEST_CASE("dot markers: 1 to 9 dots identified in both polarities, other shapes 
       sp.side_px_min = 50.0;
       sp.side_px_max = 150.0;
       sp.max_tilt_rad = 0.8;
-      sim::buildRandomMarkerScene(sp, cam, static_cast<std::uint64_t>(10 * k), &scene);
+      sim::buildRandomMarkerScene(sp, fx.camera, static_cast<std::uint64_t>(10 * k), &scene);
       for (sim::MarkerItem& m : scene.markers) m.id = k;
-      REQUIRE(r.render(scene, cam, sensor, static_cast<std::uint64_t>(k), img.mut()).ok());
-      REQUIRE(det.detect(img.view()).ok());
+      REQUIRE(fx.render(static_cast<std::uint64_t>(k)).ok());
+      REQUIRE(det.detect(fx.image.view()).ok());
       CAPTURE(k, static_cast<int>(polarity));
       CHECK(det.markers().size() == scene.markers.size());
       for (const MarkerDetection& d : det.markers()) {
@@ -330,7 +323,7 @@ TEST_CASE("dot markers: 1 to 9 dots identified in both polarities, other shapes 
         // The corners are the frame's, in some cyclic order: each is near one rendered corner.
         for (const Point2& c : d.corners) {
           double best = 1e9;
-          for (const sim::MarkerTruth& t : r.truth()) {
+          for (const sim::MarkerTruth& t : fx.truth()) {
             for (const Point2& tc : t.corners) best = std::min(best, std::sqrt(dot(c - tc, c - tc)));
           }
           CHECK(best < 0.1);
@@ -376,15 +369,14 @@ TEST_CASE("bad parameters and images are refused with a reason", "[detect]") {
 TEST_CASE("every stage is timed by name when a clock is given", "[detect]") {
   static std::int64_t ticks = 0;
   auto fake_clock = []() -> std::int64_t { return ticks += 1000; };
-  const PinholeRadtan cam = PinholeRadtan::ideal(640, 480, 600.0);
-  sim::Renderer r;
-  REQUIRE(r.init({640, 480, 16}).ok());
-  sim::Scene scene;
+  test::RenderFixture fx;
+  REQUIRE(fx.init(test::renderCamera(640, 480, 600.0), {640, 480, 16}).ok());
   sim::RandomMarkerSceneParams sp;
   sp.count = 4;
-  sim::buildRandomMarkerScene(sp, cam, 3, &scene);
-  ImageBuffer img(640, 480);
-  REQUIRE(r.render(scene, cam, sim::SensorParams{}, 1, img.mut()).ok());
+  sim::buildRandomMarkerScene(sp, fx.camera, 3, &fx.scene);
+  fx.sensor = sim::SensorParams{};
+  REQUIRE(fx.render(1).ok());
+  const ImageBuffer& img = fx.image;
   Detector det;
   DetectorLimits limits;
   limits.max_width = 640;
@@ -403,18 +395,13 @@ TEST_CASE("every stage is timed by name when a clock is given", "[detect]") {
 
 TEST_CASE("the joint corner covariance is symmetric, positive and agrees with the per-corner blocks",
           "[detect]") {
-  const PinholeRadtan cam = PinholeRadtan::ideal(640, 480, 600.0);
-  sim::Renderer r;
-  REQUIRE(r.init({640, 480, 16}).ok());
-  sim::Scene scene;
+  test::RenderFixture fx;
+  REQUIRE(fx.init(test::renderCamera(640, 480, 600.0), {640, 480, 16}).ok());
   sim::RandomMarkerSceneParams sp;
   sp.count = 6;
-  sim::buildRandomMarkerScene(sp, cam, 21, &scene);
-  ImageBuffer img(640, 480);
-  sim::SensorParams sensor;
-  sensor.blur_sigma_px = 0.6;
-  sensor.noise_sigma = 2.0;
-  REQUIRE(r.render(scene, cam, sensor, 5, img.mut()).ok());
+  sim::buildRandomMarkerScene(sp, fx.camera, 21, &fx.scene);
+  REQUIRE(fx.render(5).ok());
+  const ImageBuffer& img = fx.image;
   Detector det;
   DetectorLimits limits;
   limits.max_width = 640;

@@ -4,9 +4,8 @@
 #include <catch2/catch.hpp>
 
 #include "detect/detector.hpp"
-#include "image/image_buffer.hpp"
-#include "sim/renderer.hpp"
 #include "sim/scene_builder.hpp"
+#include "support/render_fixture.hpp"
 #include "synthetic_scoring.hpp"
 
 using namespace fidpose;
@@ -16,12 +15,8 @@ namespace {
 constexpr int kFrames = 200;  // x 12 markers: > 2000 markers per dictionary
 
 test::Score runMarkerScenes(DictionaryId dict, std::uint64_t seed) {
-  const PinholeRadtan cam = PinholeRadtan::ideal(1280, 960, 1000.0);
-  sim::Renderer renderer;
-  REQUIRE(renderer.init({}).ok());
-  sim::Scene scene;
-  const sim::SensorParams sensor = test::standardSensor();
-  ImageBuffer image(cam.width, cam.height);
+  test::RenderFixture fx;
+  REQUIRE(fx.init(test::renderCamera(1280, 960, 1000.0)).ok());
   Detector det;
   DetectorParams params;
   params.dictionaries[0] = dict;
@@ -35,10 +30,10 @@ test::Score runMarkerScenes(DictionaryId dict, std::uint64_t seed) {
     sp.side_px_min = 20.0;
     sp.side_px_max = 400.0;
     sp.max_tilt_rad = 60.0 * M_PI / 180.0;
-    sim::buildRandomMarkerScene(sp, cam, seed + static_cast<std::uint64_t>(f), &scene);
-    REQUIRE(renderer.render(scene, cam, sensor, seed * 31 + static_cast<std::uint64_t>(f), image.mut()).ok());
-    REQUIRE(det.detect(image.view()).ok());
-    test::scoreFrame(det.markers(), renderer.truth(), {}, &score);
+    sim::buildRandomMarkerScene(sp, fx.camera, seed + static_cast<std::uint64_t>(f), &fx.scene);
+    REQUIRE(fx.render(seed * 31 + static_cast<std::uint64_t>(f)).ok());
+    REQUIRE(det.detect(fx.image.view()).ok());
+    test::scoreFrame(det.markers(), fx.truth(), {}, &score);
   }
   return score;
 }
@@ -60,12 +55,8 @@ TEST_CASE("markers of 20-400 px, tilt up to 60 deg: recall, corner error and hon
 }
 
 TEST_CASE("several dictionaries and dot markers in one pass", "[detect]") {
-  const PinholeRadtan cam = PinholeRadtan::ideal(1280, 960, 1000.0);
-  sim::Renderer renderer;
-  REQUIRE(renderer.init({}).ok());
-  sim::Scene scene;
-  const sim::SensorParams sensor = test::standardSensor();
-  ImageBuffer image(cam.width, cam.height);
+  test::RenderFixture fx;
+  REQUIRE(fx.init(test::renderCamera(1280, 960, 1000.0)).ok());
   Detector det;
   DetectorParams params;
   params.dictionaries[0] = DictionaryId::DICT_6X6_250;
@@ -83,11 +74,11 @@ TEST_CASE("several dictionaries and dot markers in one pass", "[detect]") {
     sp.side_px_min = 30.0;
     sp.side_px_max = 300.0;
     sp.max_tilt_rad = 50.0 * M_PI / 180.0;
-    sim::buildRandomMarkerScene(sp, cam, 700 + static_cast<std::uint64_t>(f), &scene);
+    sim::buildRandomMarkerScene(sp, fx.camera, 700 + static_cast<std::uint64_t>(f), &fx.scene);
     // Mix the kinds: every fourth marker a dot marker, the others from the three dictionaries (ids below
     // 50 are valid in all of them).
-    for (std::size_t i = 0; i < scene.markers.size(); ++i) {
-      sim::MarkerItem& m = scene.markers[i];
+    for (std::size_t i = 0; i < fx.scene.markers.size(); ++i) {
+      sim::MarkerItem& m = fx.scene.markers[i];
       if (i % 4 == 3) {
         m.style = sim::MarkerStyle::kDots;
         m.id = 1 + static_cast<int>((i + static_cast<std::size_t>(f)) % 9);
@@ -97,9 +88,9 @@ TEST_CASE("several dictionaries and dot markers in one pass", "[detect]") {
         m.id = m.id % 50;
       }
     }
-    REQUIRE(renderer.render(scene, cam, sensor, 9000 + static_cast<std::uint64_t>(f), image.mut()).ok());
-    REQUIRE(det.detect(image.view()).ok());
-    test::scoreFrame(det.markers(), renderer.truth(), {}, &score);
+    REQUIRE(fx.render(9000 + static_cast<std::uint64_t>(f)).ok());
+    REQUIRE(det.detect(fx.image.view()).ok());
+    test::scoreFrame(det.markers(), fx.truth(), {}, &score);
   }
   CAPTURE(score.eligible, score.found, score.false_positives, score.cornerRms(), score.sigmaRatio());
   CHECK(score.eligible >= 600);
@@ -109,12 +100,8 @@ TEST_CASE("several dictionaries and dot markers in one pass", "[detect]") {
 }
 
 TEST_CASE("no detections on 1000 frames of clutter without markers", "[detect]") {
-  const PinholeRadtan cam = PinholeRadtan::ideal(640, 480, 600.0);
-  sim::Renderer renderer;
-  REQUIRE(renderer.init({640, 480, 16}).ok());
-  sim::Scene scene;
-  const sim::SensorParams sensor = test::standardSensor();
-  ImageBuffer image(cam.width, cam.height);
+  test::RenderFixture fx;
+  REQUIRE(fx.init(test::renderCamera(640, 480, 600.0), {640, 480, 16}).ok());
   Detector det;
   DetectorParams params;
   params.dictionaries[0] = DictionaryId::DICT_6X6_250;
@@ -129,9 +116,9 @@ TEST_CASE("no detections on 1000 frames of clutter without markers", "[detect]")
   int quads = 0;
   for (int f = 0; f < 1000; ++f) {
     sim::ClutterSceneParams cp;
-    sim::buildClutterScene(cp, cam, 40000 + static_cast<std::uint64_t>(f), &scene);
-    REQUIRE(renderer.render(scene, cam, sensor, 80000 + static_cast<std::uint64_t>(f), image.mut()).ok());
-    REQUIRE(det.detect(image.view()).ok());
+    sim::buildClutterScene(cp, fx.camera, 40000 + static_cast<std::uint64_t>(f), &fx.scene);
+    REQUIRE(fx.render(80000 + static_cast<std::uint64_t>(f)).ok());
+    REQUIRE(det.detect(fx.image.view()).ok());
     detections += static_cast<int>(det.markers().size());
     quads += det.stats().quads;
     if (!det.markers().empty()) {

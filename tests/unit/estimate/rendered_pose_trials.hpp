@@ -29,7 +29,7 @@
 #include "geometry/so3.hpp"
 #include "image/image_buffer.hpp"
 #include "map/grid_board.hpp"
-#include "sim/renderer.hpp"
+#include "support/render_fixture.hpp"
 
 namespace fidpose::test {
 
@@ -66,24 +66,18 @@ inline constexpr double kChi2Dof6Q95 = 12.592;
 inline constexpr double kChi2Dof6Q999 = 22.458;
 
 /// The camera of the honesty tests: 1024 x 768, f = 1000 px, no distortion (a 54 x 42 degree field; the
-/// board fills most of it at 0.5 m and its markers are 40 px at 2 m), the standard sensor:
-/// Gaussian PSF sigma 0.6 px, noise sigma 2 grey levels, rendered 4x supersampled so that edges form as
+/// board fills most of it at 0.5 m and its markers are 40 px at 2 m), the standard sensor (standardSensor:
+/// Gaussian PSF sigma 0.6 px, noise sigma 2 grey levels), rendered 4x supersampled so that edges form as
 /// in a camera (the PSF, then the pixel's integration).
 inline constexpr int kHonestyWidth = 1024;
 inline constexpr int kHonestyHeight = 768;
 inline constexpr double kHonestyFocal = 1000.0;
 inline PinholeRadtan honestyRenderCamera() {
-  return PinholeRadtan::ideal(kHonestyWidth, kHonestyHeight, kHonestyFocal);
+  return renderCamera(kHonestyWidth, kHonestyHeight, kHonestyFocal);
 }
 inline CameraModel honestyCamera() {
   return CameraModel::radTan(kHonestyWidth, kHonestyHeight, kHonestyFocal, kHonestyFocal,
                              (kHonestyWidth - 1) / 2.0, (kHonestyHeight - 1) / 2.0);
-}
-inline sim::SensorParams honestySensor() {
-  sim::SensorParams sensor;
-  sensor.blur_sigma_px = 0.6;
-  sensor.noise_sigma = 2.0;
-  return sensor;
 }
 
 /// The target's pose: facing the camera (its +z toward it), turned 0.15 rad about its normal, tilted by
@@ -91,11 +85,7 @@ inline sim::SensorParams honestySensor() {
 inline Pose honestyTargetPose(const HonestyCase& c) {
   const double tilt = c.tilt_deg * M_PI / 180.0;
   const Eigen::Vector3d axis(std::cos(M_PI / 6), std::sin(M_PI / 6), 0.0);
-  const Eigen::Matrix3d R =
-      (Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(tilt, axis) *
-       Eigen::AngleAxisd(0.15, Eigen::Vector3d::UnitZ()))
-          .toRotationMatrix();
-  return makePose(R, Eigen::Vector3d(0.01, -0.005, 1.0) * c.distance_m);
+  return makePose(facingRotation(0.15, tilt, axis), Eigen::Vector3d(0.01, -0.005, 1.0) * c.distance_m);
 }
 
 /// Board of the board cases: 3 x 4 markers of 6X6_250, side 8 cm, gap 1.6 cm, on a white plate.
@@ -119,45 +109,25 @@ inline HonestyStats runHonestyCase(const HonestyCase& c, int trials, std::uint64
         MapMarker::coded(DictionaryId::DICT_6X6_250, 7, kSingleSide, Eigen::Isometry3d::Identity()));
   }
 
-  sim::Scene scene;
-  scene.background.a = 0.45;
-  if (c.board) {
-    // The white plate, 1 cm beyond the markers all round; the markers need no quiet zone of their own.
-    const double hx = 2 * (kBoardSide + kBoardGap) + kBoardSide / 2 + 0.01;
-    const double hy = 1.5 * (kBoardSide + kBoardGap) + 0.01;
-    sim::PolygonItem plate;
-    plate.T_C_P = truth;
-    plate.first_vertex = 0;
-    plate.vertex_count = 4;
-    plate.reflectance = 1.0;
-    scene.polygon_vertices = {{-hx, hy}, {hx, hy}, {hx, -hy}, {-hx, -hy}};
-    scene.polygons.push_back(plate);
-  }
-  for (std::size_t i = 0; i < map.size(); ++i) {
-    sim::MarkerItem m;
-    m.dictionary = map.marker(i).dictionary;
-    m.id = map.marker(i).id;
-    m.side_m = map.marker(i).side_m;
-    m.quiet_zone_cells = c.board ? 0.0 : 1.0;
-    m.T_C_M = truth * map.marker(i).T_T_M();
-    scene.markers.push_back(m);
-  }
-
-  sim::Renderer renderer;
+  RenderFixture fx;
   sim::RendererLimits limits;
   limits.max_width = kHonestyWidth;
   limits.max_height = kHonestyHeight;
   limits.max_markers = 16;
   limits.max_supersample = 4;
-  (void)renderer.init(limits);
+  (void)fx.init(render_camera, limits);
+  fx.scene.background.a = 0.45;
+  // The board's white plate reaches past its markers; they need no quiet zone of their own.
+  if (c.board) addBoardPlate(truth, kBoardSide, kBoardGap, &fx.scene);
+  addMapMarkers(map, truth, c.board ? 0.0 : 1.0, &fx.scene);
   sim::RenderParams render;
   render.supersample = 4;
-  (void)renderer.renderClean(scene, render_camera, render);
+  (void)fx.renderClean(render);
 
   HonestyStats s;
   s.trials = trials;
   const int n_markers = static_cast<int>(map.size());
-  for (const sim::MarkerTruth& t : renderer.truth()) s.markers_rendered += t.visible ? 1 : 0;
+  for (const sim::MarkerTruth& t : fx.truth()) s.markers_rendered += t.visible ? 1 : 0;
 
   // Per marker: exact corners, running sums of the detected corners for their mean and covariance.
   std::vector<Eigen::Matrix<double, 8, 1>> exact(static_cast<std::size_t>(n_markers));
@@ -179,14 +149,13 @@ inline HonestyStats runHonestyCase(const HonestyCase& c, int trials, std::uint64
   (void)detector.init(DetectorLimits{}, DetectorParams{});
   TargetPoseEstimator estimator;
   (void)estimator.init(16);
-  ImageBuffer image(kHonestyWidth, kHonestyHeight);
-  const sim::SensorParams sensor = honestySensor();
+  const ImageBuffer& image = fx.image;
 
   Eigen::Matrix<double, 6, 1> sq = Eigen::Matrix<double, 6, 1>::Zero();
   double nees = 0, reported_sigma2 = 0;
   int inside95 = 0, reported_n = 0;
   for (int trial = 0; trial < trials; ++trial) {
-    (void)renderer.applySensor(sensor, seed + static_cast<std::uint64_t>(trial), image.mut());
+    (void)fx.applySensor(seed + static_cast<std::uint64_t>(trial));
     if (!detector.detect(image.view()).ok()) continue;
     const FixedVector<MarkerDetection>& dets = detector.markers();
     for (const MarkerDetection& d : dets) {

@@ -9,12 +9,13 @@
 #include "estimate/marker_pose.hpp"
 #include "geometry/pose_error.hpp"
 #include "geometry/so3.hpp"
+#include "support/render_fixture.hpp"
 
 using namespace fidpose;
 
 namespace {
 
-const CameraModel kCamera = CameraModel::radTan(1280, 960, 1000.0, 1000.0, 639.5, 479.5);
+const CameraModel& kCamera = test::boardCamera();
 
 // A marker at `distance` metres, tilted by `tilt_rad` about its y axis, facing the camera.
 Pose markerPose(double distance, double tilt_rad, double spin_rad) {

@@ -10,20 +10,13 @@
 #include "geometry/pose_error.hpp"
 #include "geometry/so3.hpp"
 #include "map/grid_board.hpp"
+#include "support/render_fixture.hpp"
 
 using namespace fidpose;
 
 namespace {
 
-const CameraModel kCamera = CameraModel::radTan(1280, 960, 1000.0, 1000.0, 639.5, 479.5);
-
-Pose boardPose(double distance, double tilt_rad) {
-  const Eigen::Matrix3d R = (Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()) *
-                             Eigen::AngleAxisd(tilt_rad, Eigen::Vector3d::UnitY()) *
-                             Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()))
-                                .toRotationMatrix();
-  return makePose(R, Eigen::Vector3d(0.02, 0.01, distance));
-}
+const CameraModel& kCamera = test::boardCamera();
 
 // Detections of every map marker seen from T_C_T, corners with Gaussian noise sigma_px per axis.
 std::vector<MarkerDetection> observe(const MarkerMap& map, const Pose& T_C_T, double sigma_px,
@@ -58,7 +51,7 @@ TEST_CASE("a 12-marker board: NEES and 95 % coverage of the target pose for know
   TargetPoseEstimator est;
   REQUIRE(est.init(64).ok());
   for (double distance : {0.5, 2.0}) {
-    const Pose truth = boardPose(distance, 0.4);
+    const Pose truth = test::boardFacingPose(distance, 0.4);
     std::mt19937_64 rng(11);
     constexpr int kTrials = 2000;
     double nees = 0.0;
@@ -88,7 +81,7 @@ TEST_CASE("markers with a wrong id and outlier corners do not move the pose", "[
   REQUIRE(makeGridBoard(3, 4, 0.05, 0.01, DictionaryId::DICT_6X6_250, 0, &map).ok());
   TargetPoseEstimator est;
   REQUIRE(est.init(64).ok());
-  const Pose truth = boardPose(0.8, 0.3);
+  const Pose truth = test::boardFacingPose(0.8, 0.3);
   std::mt19937_64 rng(5);
   std::vector<MarkerDetection> dets = observe(map, truth, 0.1, &rng);
   // Two markers read with each other's id (a wrong id: their corners belong elsewhere on the board), and
@@ -113,7 +106,7 @@ TEST_CASE("a dot-marker board: the vertex order of every marker is resolved by c
   REQUIRE(est.init(16).ok());
   std::mt19937_64 rng(9);
   for (int trial = 0; trial < 50; ++trial) {
-    const Pose truth = boardPose(0.7 + 0.01 * trial, 0.2 + 0.01 * trial);
+    const Pose truth = test::boardFacingPose(0.7 + 0.01 * trial, 0.2 + 0.01 * trial);
     std::vector<MarkerDetection> dets = observe(map, truth, 0.1, &rng);
     // The detector reports a dot marker's corners from an arbitrary start: shift each cyclically.
     for (MarkerDetection& d : dets) {

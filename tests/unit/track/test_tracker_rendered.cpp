@@ -3,15 +3,13 @@
 // slide (tools/sim/scenes/mockup_rotation.yaml), the window against frame by frame on the same detections.
 #include <catch2/catch.hpp>
 
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "detect/detector.hpp"
 #include "image/image_buffer.hpp"
 #include "scenario/scenario_renderer.hpp"
 #include "scenario/scene_file.hpp"
-#include "support/test_paths.hpp"
+#include "support/render_fixture.hpp"
 #include "track_stats.hpp"
 
 using namespace fidpose;
@@ -19,12 +17,10 @@ using namespace fidpose::test;
 
 TEST_CASE("on rendered frames of the mock-up the window is at least as accurate as frame by frame",
           "[track][rendered]") {
-  std::ifstream in((fidpose::test::sourceDir() / "tools/sim/scenes").string() + "/mockup_rotation.yaml");
-  REQUIRE(in.good());
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = shippedSceneText("mockup_rotation.yaml");
+  REQUIRE(!text.empty());
   scenario::SceneSpec spec;
-  const scenario::SceneError e = scenario::parseSceneFile(text.str(), &spec);
+  const scenario::SceneError e = scenario::parseSceneFile(text, &spec);
   INFO(e.toString());
   REQUIRE(e.ok());
   REQUIRE(spec.targets.size() == 1);

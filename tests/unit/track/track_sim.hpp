@@ -15,13 +15,11 @@
 #include "geometry/so3.hpp"
 #include "map/grid_board.hpp"
 #include "map/marker_map.hpp"
+#include "support/render_fixture.hpp"
 
 namespace fidpose::test {
 
-inline const CameraModel& trackCamera() {
-  static const CameraModel camera = CameraModel::radTan(1280, 960, 1000.0, 1000.0, 639.5, 479.5);
-  return camera;
-}
+inline const CameraModel& trackCamera() { return boardCamera(); }
 
 /// A 3x4 board of 5 cm DICT_6X6_250 markers with 1 cm gaps, centred.
 inline void makeTrackBoard(MarkerMap* map) {
@@ -35,22 +33,13 @@ struct TruthFrame {
   Pose T_C_T = Pose::Identity();
 };
 
-/// The board facing the camera at `distance` metres (board z towards the camera), tilted slightly.
-inline Pose facingPose(double distance, double tilt_rad) {
-  const Eigen::Matrix3d R = (Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()) *
-                             Eigen::AngleAxisd(tilt_rad, Eigen::Vector3d::UnitY()) *
-                             Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()))
-                                .toRotationMatrix();
-  return makePose(R, Eigen::Vector3d(0.02, 0.01, distance));
-}
-
 /// The constant-velocity model itself: white accelerations of the given densities (m^2/s^3, rad^2/s^3),
 /// sampled exactly per step, velocities and the step's rotation in the camera frame.
 inline std::vector<TruthFrame> randomMotion(int frames, double dt, double accel_psd, double angular_psd,
                                             std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> n01(0.0, 1.0);
-  Pose T = facingPose(0.9, 0.3);
+  Pose T = boardFacingPose(0.9, 0.3);
   Eigen::Vector3d v(0.02, -0.01, 0.03), w(0.02, 0.05, -0.03);
   std::vector<TruthFrame> out;
   for (int k = 0; k < frames; ++k) {
@@ -79,7 +68,7 @@ inline std::vector<TruthFrame> randomMotion(int frames, double dt, double accel_
 /// 3 cm/s (centred 1.1 m away) while it sways by -/+ 0.4 rad about a tilted axis (at most 0.04 rad/s).
 inline std::vector<TruthFrame> gentleTurn(int frames, double dt) {
   std::vector<TruthFrame> out;
-  const Pose T0 = facingPose(0.9, 0.2);
+  const Pose T0 = boardFacingPose(0.9, 0.2);
   const Eigen::Vector3d axis = Eigen::Vector3d(0.2, 1.0, 0.3).normalized();
   for (int k = 0; k < frames; ++k) {
     const double t = k * dt;
