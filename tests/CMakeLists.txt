@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
-# Tests: unit tests mirror src/ and platform/ (tests/unit/<module>/), plus robustness and integration tests.
+# Tests: unit tests laid out as the code is (tests/unit/<module>/ for src/<module>/, tests/unit/platform/...,
+# tests/unit/firmware/... and tests/unit/tools/... for the layers above), plus robustness and integration tests.
 # Tests that need only the core build in every configuration (also cross, run under qemu); tests that need
 # OpenCV or other host libraries build only when FIDPOSE_CORE_ONLY is off.
 find_package(Catch2 2 REQUIRED)
@@ -72,12 +73,15 @@ function(fidpose_add_test)
   catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}:" DISCOVERY_TIMEOUT 60)
 endfunction()
 
-file(GLOB FIDPOSE_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/unit/* ${CMAKE_CURRENT_SOURCE_DIR}/robustness ${CMAKE_CURRENT_SOURCE_DIR}/integration)
-foreach(dir ${FIDPOSE_TEST_DIRS})
-  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+add_subdirectory(integration)
+add_subdirectory(robustness)
+# Every folder below unit/ with a CMakeLists.txt, at any depth (unit/platform/capture/v4l2), in path order:
+# firmware/map (the upload fixture) before firmware/node and tools/map, which test for it.
+file(GLOB_RECURSE FIDPOSE_TEST_LISTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/CMakeLists.txt)
+list(SORT FIDPOSE_TEST_LISTS)
+foreach(list_file ${FIDPOSE_TEST_LISTS})
+  get_filename_component(dir ${list_file} DIRECTORY)
+  add_subdirectory(${dir})
 endforeach()
 
 # The hardening flags, checked on the built programs (readelf); the libFuzzer targets (fuzz preset).

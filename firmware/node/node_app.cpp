@@ -335,7 +335,7 @@ void NodeApp::publishHealth(std::int64_t now_ns) {
   h.map_store_in_doubt = map_manager_ != nullptr && map_manager_->storeInDoubt();
   h.heap_init_bytes = -1;
   h.rss_bytes = residentBytes();
-  h.frame_path_allocations = -1;  // counted by the tests (tests/unit/firmware_node), not by this build
+  h.frame_path_allocations = -1;  // counted by the tests (tests/unit/firmware/node), not by this build
   h.frames_restamped = static_cast<std::int64_t>(stats_.frames_restamped.load());
   h.tracker_resets = static_cast<std::int64_t>(stats_.tracker_resets.load());
   h.images_refused = static_cast<std::int64_t>(pipeline_.captureRefused());

@@ -38,10 +38,10 @@ fidpose_add_fuzzer(NAME json SOURCES fuzz_json.cpp ${tools_dir}/common/json_valu
 fidpose_add_fuzzer(NAME lcm_log SOURCES fuzz_lcm_log.cpp ${tools_dir}/eval/lcm_log_reader.cpp)
 fidpose_add_fuzzer(NAME detector SOURCES fuzz_detector.cpp LIBS fidpose::detect)
 fidpose_add_fuzzer(NAME v4l2 SOURCES fuzz_v4l2.cpp
-  ${PROJECT_SOURCE_DIR}/tests/unit/platform_capture_v4l2/fake_v4l2_device.cpp
-  ${PROJECT_SOURCE_DIR}/tests/unit/platform_capture_v4l2/fake_v4l2_frames.cpp
+  ${PROJECT_SOURCE_DIR}/tests/unit/platform/capture/v4l2/fake_v4l2_device.cpp
+  ${PROJECT_SOURCE_DIR}/tests/unit/platform/capture/v4l2/fake_v4l2_frames.cpp
   LIBS fidpose::platform_v4l2)
-target_include_directories(fuzz_v4l2 PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/platform_capture_v4l2)
+target_include_directories(fuzz_v4l2 PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/platform/capture/v4l2)
 fidpose_add_fuzzer(NAME map_upload SOURCES fuzz_map_upload.cpp LIBS fidpose::node_map)
 
 # The generator of the binary seeds (make_seeds.sh runs it); an ordinary program.

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // The V4L2 capture source (platform/capture/v4l2) through its system-call seam (v4l2_syscalls.hpp),
-// against the fake kernel of the unit tests (tests/unit/platform_capture_v4l2/fake_v4l2_device.hpp) with
+// against the fake kernel of the unit tests (tests/unit/platform/capture/v4l2/fake_v4l2_device.hpp) with
 // the fuzzer choosing, call by call, what the kernel answers: the fake's answer, an errno, or the fake's
 // answer with fields overwritten (DQBUF's index, bytesused, flags, sequence and time stamp; the format's
 // size, stride, image size and fourcc; REQBUFS' and QUERYBUF's counts, lengths and offsets; poll's

@@ -2,8 +2,10 @@
 if(FIDPOSE_CORE_ONLY)
   return()
 endif()
+# Signed uploads and a store for the map manager's tests, the node's and `fidpose map upload`'s
+# (upload_fixture.hpp, found through this folder).
 add_library(fidpose_map_upload_fixture STATIC upload_fixture.cpp)
-target_include_directories(fidpose_map_upload_fixture PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(fidpose_map_upload_fixture PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fidpose_map_upload_fixture PUBLIC fidpose::node_map fidpose::platform_crypto)
 
 # The program the crash test runs and kills: handles a stream of signed uploads on a store.
@@ -17,7 +19,3 @@ fidpose_add_test(NAME test_firmware_map HOST
 target_compile_definitions(test_firmware_map PRIVATE
   FIDPOSE_MAP_CRASH_CHILD="$<TARGET_FILE:firmware_map_crash_child>")
 add_dependencies(test_firmware_map firmware_map_crash_child)
-
-# `fidpose map upload`: messages the node accepts, argument errors, the LCM round trip (ttl=0).
-fidpose_add_test(NAME test_map_upload_tool HOST SOURCES test_map_upload_tool.cpp test_map_upload_round_trip.cpp
-  LIBS fidpose_tool_map fidpose_map_upload_fixture)

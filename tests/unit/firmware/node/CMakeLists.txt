@@ -21,14 +21,12 @@ if(TARGET fidpose-node AND TARGET fidpose_platform_sim_capture AND TARGET fidpos
   fidpose_add_test(NAME test_firmware_node_upload HOST
     SOURCES test_node_upload.cpp
     LIBS fidpose::node_app fidpose_map_upload_fixture)
-  target_include_directories(test_firmware_node_upload PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/firmware_map)
 endif()
 # The shipped node-v4l2.yaml on the fake V4L2 kernel (needs the V4L2 backend and the map fixture).
 if(TARGET fidpose_platform_v4l2 AND TARGET fidpose_map_upload_fixture)
-  set(FAKE_V4L2_DIR ${PROJECT_SOURCE_DIR}/tests/unit/platform_capture_v4l2)
+  set(FAKE_V4L2_DIR ${PROJECT_SOURCE_DIR}/tests/unit/platform/capture/v4l2)
   fidpose_add_test(NAME test_firmware_node_examples HOST
     SOURCES test_node_examples.cpp ${FAKE_V4L2_DIR}/fake_v4l2_device.cpp ${FAKE_V4L2_DIR}/fake_v4l2_frames.cpp
     LIBS fidpose::node_app fidpose::platform_v4l2 fidpose_map_upload_fixture)
-  target_include_directories(test_firmware_node_examples PRIVATE ${FAKE_V4L2_DIR}
-    ${PROJECT_SOURCE_DIR}/tests/unit/firmware_map)
+  target_include_directories(test_firmware_node_examples PRIVATE ${FAKE_V4L2_DIR})
 endif()
