@@ -33,9 +33,11 @@ fidpose_add_fuzzer(NAME scene SOURCES fuzz_scene.cpp LIBS fidpose::scenario)
 fidpose_add_fuzzer(NAME node_config SOURCES fuzz_node_config.cpp LIBS fidpose::node_base fidpose::node_map)
 fidpose_add_fuzzer(NAME map_store SOURCES fuzz_map_store.cpp LIBS fidpose::node_map)
 fidpose_add_fuzzer(NAME key_file SOURCES fuzz_key_file.cpp LIBS fidpose::platform_crypto)
-# The two tool readers are compiled in (their libraries bring OpenCV-heavy code the readers do not use).
+# The two tool readers are compiled in (their libraries bring OpenCV-heavy code the readers do not use); the
+# LCM log reader wraps LCM's own (platform_lcm brings the library).
 fidpose_add_fuzzer(NAME json SOURCES fuzz_json.cpp ${tools_dir}/common/json_value.cpp)
-fidpose_add_fuzzer(NAME lcm_log SOURCES fuzz_lcm_log.cpp ${tools_dir}/eval/lcm_log_reader.cpp)
+fidpose_add_fuzzer(NAME lcm_log SOURCES fuzz_lcm_log.cpp ${tools_dir}/eval/lcm_log_reader.cpp
+  LIBS fidpose::platform_lcm)
 fidpose_add_fuzzer(NAME detector SOURCES fuzz_detector.cpp LIBS fidpose::detect)
 fidpose_add_fuzzer(NAME v4l2 SOURCES fuzz_v4l2.cpp
   ${PROJECT_SOURCE_DIR}/tests/unit/platform_capture_v4l2/fake_v4l2_device.cpp

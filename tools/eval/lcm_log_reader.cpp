@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tools/eval/lcm_log_reader.hpp"
 
-#include <algorithm>
+#include <lcm/eventlog.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <array>
 #include <cstdio>
 #include <memory>
@@ -11,92 +14,140 @@
 namespace fidpose::tools {
 namespace {
 
-constexpr std::uint32_t kSyncWord = 0xEDA1DA01u;
-constexpr std::size_t kHeaderBytes = 4 + 8 + 8 + 4 + 4;
+constexpr std::array<std::uint8_t, 4> kSyncWord = {0xED, 0xA1, 0xDA, 0x01};
+/// Sync word, event number, timestamp, channel length, message length.
+constexpr std::int64_t kHeaderBytes = 4 + 8 + 8 + 4 + 4;
 
-std::uint64_t bigEndian(const std::uint8_t* p, int bytes) {
-  std::uint64_t v = 0;
-  for (int i = 0; i < bytes; ++i) v = (v << 8) | p[i];
-  return v;
+struct LogCloser {
+  void operator()(lcm_eventlog_t* log) const { lcm_eventlog_destroy(log); }
+};
+struct EventFreer {
+  void operator()(lcm_eventlog_event_t* event) const { lcm_eventlog_free_event(event); }
+};
+
+std::int32_t bigEndian32(const std::uint8_t* p) {
+  return static_cast<std::int32_t>(static_cast<std::uint32_t>(p[0]) << 24 |
+                                   static_cast<std::uint32_t>(p[1]) << 16 |
+                                   static_cast<std::uint32_t>(p[2]) << 8 | p[3]);
 }
 
-struct FileCloser {
-  void operator()(std::FILE* f) const { std::fclose(f); }
+/// The header that should start at a byte of the file, as far as the file has it.
+struct HeaderPeek {
+  std::int64_t bytes = 0;  ///< how much of the header the file holds (0..kHeaderBytes)
+  bool sync = false;       ///< those bytes start with (a prefix of) the sync word
+  std::int32_t channel_bytes = 0;
+  std::int32_t data_bytes = 0;
 };
+
+HeaderPeek peekHeader(int fd, std::int64_t at) {
+  std::array<std::uint8_t, kHeaderBytes> header{};
+  HeaderPeek peek;
+  for (;;) {
+    const ssize_t got = pread(fd, header.data() + peek.bytes, header.size() - peek.bytes, at + peek.bytes);
+    if (got <= 0) break;
+    peek.bytes += got;
+  }
+  peek.sync = true;
+  for (std::size_t i = 0; i < kSyncWord.size() && static_cast<std::int64_t>(i) < peek.bytes; ++i) {
+    peek.sync = peek.sync && header[i] == kSyncWord[i];
+  }
+  if (peek.bytes == kHeaderBytes) {
+    peek.channel_bytes = bigEndian32(header.data() + 20);
+    peek.data_bytes = bigEndian32(header.data() + 24);
+  }
+  return peek;
+}
+
+std::int64_t fileBytes(int fd, const std::string& path) {
+  struct stat st {};
+  if (fstat(fd, &st) != 0) throw ToolError(path + ": cannot read the size of the LCM log");
+  return st.st_size;
+}
+
+/// What of the event at `at` is missing in a file of `file_bytes`, for the cut-short warning.
+std::string missingPart(const HeaderPeek& next, std::int64_t at, std::int64_t file_bytes) {
+  if (next.bytes < kHeaderBytes) {
+    return "header: " + std::to_string(next.bytes) + " of " + std::to_string(kHeaderBytes) + " bytes";
+  }
+  const std::int64_t after_header = file_bytes - at - kHeaderBytes;
+  if (after_header < next.channel_bytes) {
+    return "channel name of " + std::to_string(next.channel_bytes) + " bytes, " +
+           std::to_string(after_header) + " there";
+  }
+  return "message of " + std::to_string(next.data_bytes) + " bytes, " +
+         std::to_string(after_header - next.channel_bytes) + " there";
+}
+
+void checkLengths(const HeaderPeek& next, const std::string& where) {
+  if (next.channel_bytes <= 0 || next.channel_bytes > kLcmLogMaxChannelBytes) {
+    throw ToolError(where + ": channel length " + std::to_string(next.channel_bytes) + " outside 1.." +
+                    std::to_string(kLcmLogMaxChannelBytes) + ": the log is corrupt");
+  }
+  if (next.data_bytes < 0 || next.data_bytes > kLcmLogMaxDataBytes) {
+    throw ToolError(where + ": message length " + std::to_string(next.data_bytes) + " outside 0.." +
+                    std::to_string(kLcmLogMaxDataBytes) + ": the log is corrupt");
+  }
+}
 
 }  // namespace
 
 std::int64_t readLcmLog(const std::string& path, const std::string& channel,
                         const std::function<void(const LcmLogEvent&)>& on_event, std::string* warning) {
   warning->clear();
-  std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "rb"));
-  if (!file) throw ToolError(path + ": cannot open the LCM log");
-  std::int64_t offset = 0;
+  const std::unique_ptr<lcm_eventlog_t, LogCloser> log(lcm_eventlog_create(path.c_str(), "r"));
+  if (!log) throw ToolError(path + ": cannot open the LCM log");
+  const int fd = fileno(log->f);
+  std::int64_t end = 0;  // where the last whole event ends: where the next one must start
   std::int64_t events = 0;
-  LcmLogEvent event;
-  std::array<std::uint8_t, kHeaderBytes> header{};
-  std::string where;
-  // The file ended inside the event at `offset`: `what` of it is there, the rest is missing.
-  const auto cutShort = [&](const std::string& what) {
-    *warning = "warning: " + where + ": the last event is cut short (" + what +
-               "): the log ends there, the event is left out";
-    return events;
+  const auto where = [&](std::int64_t at, std::int64_t event) {
+    return path + ": byte " + std::to_string(at) + " (event " + std::to_string(event) + " of the file)";
   };
+  const auto refuseGarbage = [&](const HeaderPeek& peek, std::int64_t at, std::int64_t event) {
+    if (peek.bytes > 0 && !peek.sync) {
+      throw ToolError(where(at, event) + ": no LCM log sync word: not an LCM log, or the log is corrupt");
+    }
+  };
+  HeaderPeek next = peekHeader(fd, 0);
+  LcmLogEvent event;
   for (;;) {
-    const std::size_t got = std::fread(header.data(), 1, header.size(), file.get());
-    if (got == 0) break;
-    where =
-        path + ": byte " + std::to_string(offset) + " (event " + std::to_string(events + 1) + " of the file)";
-    const std::uint64_t sync_prefix =
-        bigEndian(header.data(), static_cast<int>(std::min<std::size_t>(got, 4)));
-    const bool sync = got >= 4 ? static_cast<std::uint32_t>(sync_prefix) == kSyncWord
-                               : sync_prefix == (kSyncWord >> (8 * (4 - got)));
-    if (!sync) throw ToolError(where + ": no LCM log sync word: not an LCM log, or the log is corrupt");
-    if (got < header.size()) {
-      if (std::ferror(file.get())) break;
-      return cutShort("header: " + std::to_string(got) + " of " + std::to_string(kHeaderBytes) + " bytes");
+    refuseGarbage(next, end, events + 1);
+    const std::int64_t next_end = end + kHeaderBytes + next.channel_bytes + next.data_bytes;
+    HeaderPeek after;
+    if (next.bytes == kHeaderBytes) {
+      checkLengths(next, where(end, events + 1));
+      // LCM's reader (Debian's 1.3) reads the sync word after an event and drops the event, with a line on
+      // stderr, when it is not there: that byte is checked first.
+      after = peekHeader(fd, next_end);
+      refuseGarbage(after, next_end, events + 2);
     }
-    event.event_number = static_cast<std::int64_t>(bigEndian(header.data() + 4, 8));
-    event.utime = static_cast<std::int64_t>(bigEndian(header.data() + 12, 8));
-    event.offset = offset;
-    const auto channel_bytes = static_cast<std::int32_t>(bigEndian(header.data() + 20, 4));
-    const auto data_bytes = static_cast<std::int32_t>(bigEndian(header.data() + 24, 4));
-    if (channel_bytes <= 0 || channel_bytes > kLcmLogMaxChannelBytes) {
-      throw ToolError(where + ": channel length " + std::to_string(channel_bytes) + " outside 1.." +
-                      std::to_string(kLcmLogMaxChannelBytes) + ": the log is corrupt");
-    }
-    if (data_bytes < 0 || data_bytes > kLcmLogMaxDataBytes) {
-      throw ToolError(where + ": message length " + std::to_string(data_bytes) + " outside 0.." +
-                      std::to_string(kLcmLogMaxDataBytes) + ": the log is corrupt");
-    }
-    event.channel.resize(static_cast<std::size_t>(channel_bytes));
-    if (std::fread(event.channel.data(), 1, event.channel.size(), file.get()) != event.channel.size()) {
-      if (std::ferror(file.get())) break;
-      return cutShort("channel name of " + std::to_string(channel_bytes) + " bytes");
-    }
-    const bool wanted = channel.empty() || event.channel == channel;
-    const std::string message_cut =
-        "message on '" + event.channel + "' of " + std::to_string(data_bytes) + " bytes";
-    if (wanted) {
-      event.data.resize(static_cast<std::size_t>(data_bytes));
-      const std::size_t read = std::fread(event.data.data(), 1, event.data.size(), file.get());
-      if (read != event.data.size()) {
-        if (std::ferror(file.get())) break;
-        return cutShort(message_cut + ", " + std::to_string(read) + " there");
+    const std::unique_ptr<lcm_eventlog_event_t, EventFreer> e(lcm_eventlog_read_next_event(log.get()));
+    if (!e) {
+      if (std::ferror(log->f)) throw ToolError(path + ": read error in the LCM log");
+      // LCM's reader stops both at the end of the file and inside a cut event.
+      const std::int64_t file_bytes = fileBytes(fd, path);
+      if (end < file_bytes) {
+        *warning = "warning: " + where(end, events + 1) + ": the last event is cut short (" +
+                   missingPart(next, end, file_bytes) + "): the log ends there, the event is left out";
       }
-    } else if (data_bytes > 0) {
-      // Skip, but check the bytes are there: the file may end inside another channel's message.
-      if (std::fseek(file.get(), data_bytes - 1, SEEK_CUR) != 0 || std::fgetc(file.get()) == EOF) {
-        if (std::ferror(file.get())) break;
-        return cutShort(message_cut);
-      }
+      return events;
     }
+    if (e->channellen != next.channel_bytes || e->datalen != next.data_bytes) {
+      throw ToolError(where(end, events + 1) +
+                      ": LCM's reader read another event than the one there (the "
+                      "file changed while it was read?)");
+    }
+    event.event_number = e->eventnum;
+    event.utime = e->timestamp;
+    event.offset = end;
+    event.channel.assign(e->channel, static_cast<std::size_t>(e->channellen));
     ++events;
-    offset += static_cast<std::int64_t>(kHeaderBytes) + channel_bytes + data_bytes;
-    if (wanted) on_event(event);
+    end = next_end;
+    next = after;
+    if (!channel.empty() && event.channel != channel) continue;
+    const auto* data = static_cast<const std::uint8_t*>(e->data);
+    event.data.assign(data, data + e->datalen);
+    on_event(event);
   }
-  if (std::ferror(file.get())) throw ToolError(path + ": read error in the LCM log");
-  return events;
 }
 
 }  // namespace fidpose::tools
