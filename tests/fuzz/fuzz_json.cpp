@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
-// The tools' JSON reader (tools/common/json_value.hpp) on arbitrary text: never crashes; it returns a
+// The tools' JSON reader (tools/common/io/json_value.hpp) on arbitrary text: never crashes; it returns a
 // value or throws ToolError, nothing else.
 #include "fuzz_input.hpp"
-#include "tools/common/json_value.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/io/json_value.hpp"
 
 namespace {
 

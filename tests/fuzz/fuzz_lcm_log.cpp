@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The LCM log reader of `fidpose eval` (tools/eval/lcm_log_reader.hpp) on arbitrary files: never
+// The LCM log reader of `fidpose eval` (tools/common/io/lcm_log_reader.hpp) on arbitrary files: never
 // crashes; it reads the events or throws ToolError, and every event it hands over lies inside the file.
 // The input is the file (held in a memfd, so no disk is touched); its first byte chooses the channel
 // filter (every channel, or only FIDPOSE_POSE).
@@ -9,8 +9,8 @@
 #include <string>
 
 #include "fuzz_input.hpp"
-#include "tools/common/tool_error.hpp"
-#include "tools/eval/lcm_log_reader.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/io/lcm_log_reader.hpp"
 
 namespace {
 

@@ -22,7 +22,7 @@
 
 #include "platform/clock/monotonic_clock.hpp"
 #include "tools/bench/bench_detector.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
 
 namespace fidpose::tools {
 

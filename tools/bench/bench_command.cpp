@@ -17,9 +17,9 @@
 #include "tools/bench/mc_bench.hpp"
 #include "tools/bench/node_bench.hpp"
 #include "tools/bench/pose_bench.hpp"
-#include "tools/common/args.hpp"
-#include "tools/common/synthetic_frames.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/args.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/pipeline/synthetic_frames.hpp"
 
 namespace fidpose::tools {
 

@@ -8,7 +8,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "dict/dictionary.hpp"
-#include "tools/common/truth_match.hpp"
+#include "tools/common/pipeline/truth_match.hpp"
 
 namespace fidpose::tools {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "tools/common/json_writer.hpp"
+#include "tools/common/io/json_writer.hpp"
 
 namespace fidpose::tools {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "tools/bench/bench_detector.hpp"
-#include "tools/common/host_detector.hpp"
+#include "tools/common/pipeline/host_detector.hpp"
 
 namespace fidpose::tools {
 

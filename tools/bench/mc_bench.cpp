@@ -17,11 +17,11 @@
 #include "platform/clock/monotonic_clock.hpp"
 #include "scenario/scenario_renderer.hpp"
 #include "tools/bench/bench_detector.hpp"
-#include "tools/common/host_detector.hpp"
-#include "tools/common/tool_error.hpp"
-#include "tools/detect/pose_stage.hpp"
-#include "tools/eval/monte_carlo.hpp"
-#include "tools/sim/scene_output.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/pipeline/host_detector.hpp"
+#include "tools/common/pipeline/monte_carlo.hpp"
+#include "tools/common/pipeline/pose_stage.hpp"
+#include "tools/common/pipeline/scene_output.hpp"
 
 namespace fidpose::tools {
 

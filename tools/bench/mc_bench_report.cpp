@@ -4,7 +4,7 @@
 #include <cstdio>
 
 #include "tools/bench/mc_bench.hpp"
-#include "tools/common/json_writer.hpp"
+#include "tools/common/io/json_writer.hpp"
 
 namespace fidpose::tools {
 

@@ -10,7 +10,7 @@
 
 #include "tools/bench/node_bench_baselines.hpp"
 #include "tools/bench/node_bench_process.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
 
 namespace fidpose::tools {
 

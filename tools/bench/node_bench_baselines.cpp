@@ -14,8 +14,8 @@
 #include "scenario/scenario_renderer.hpp"
 #include "tools/bench/bench_detector.hpp"
 #include "tools/bench/node_bench_process.hpp"
-#include "tools/common/tool_error.hpp"
-#include "tools/sim/scene_output.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/pipeline/scene_output.hpp"
 
 namespace fidpose::tools {
 

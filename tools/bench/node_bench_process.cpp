@@ -16,7 +16,7 @@
 #include <sstream>
 
 #include "platform/clock/monotonic_clock.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
 
 namespace fidpose::tools {
 

@@ -15,7 +15,7 @@
 #include "platform/clock/monotonic_clock.hpp"
 #include "pose/p3p.hpp"
 #include "tools/bench/pose_problems.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
 
 namespace fidpose::tools {
 

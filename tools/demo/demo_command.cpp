@@ -8,12 +8,12 @@
 #include <memory>
 #include <system_error>
 
-#include "tools/common/args.hpp"
-#include "tools/common/host_detector.hpp"
-#include "tools/common/image_io.hpp"
-#include "tools/common/overlay.hpp"
-#include "tools/common/synthetic_frames.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/args.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/io/image_io.hpp"
+#include "tools/common/pipeline/host_detector.hpp"
+#include "tools/common/pipeline/overlay.hpp"
+#include "tools/common/pipeline/synthetic_frames.hpp"
 #include "tools/demo/photo_check.hpp"
 
 #ifndef FIDPOSE_DEMO_TESTDATA_DIR

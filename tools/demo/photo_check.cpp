@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "detect/quad_fit.hpp"
-#include "tools/common/json_value.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/io/json_value.hpp"
 
 namespace fidpose::tools {
 

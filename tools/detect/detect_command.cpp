@@ -9,15 +9,15 @@
 #include <system_error>
 
 #include "platform/clock/monotonic_clock.hpp"
-#include "tools/common/args.hpp"
-#include "tools/common/dictionary_list.hpp"
-#include "tools/common/host_detector.hpp"
-#include "tools/common/image_io.hpp"
-#include "tools/common/overlay.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/args.hpp"
+#include "tools/common/cli/dictionary_list.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/io/image_io.hpp"
+#include "tools/common/pipeline/host_detector.hpp"
+#include "tools/common/pipeline/overlay.hpp"
+#include "tools/common/pipeline/pose_stage.hpp"
 #include "tools/detect/detect_report.hpp"
 #include "tools/detect/input_frames.hpp"
-#include "tools/detect/pose_stage.hpp"
 
 namespace fidpose::tools {
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
-#include "tools/common/subcommand.hpp"
+#include "tools/common/cli/subcommand.hpp"
 
 namespace fidpose::tools {
 

@@ -3,8 +3,8 @@
 
 #include <cstdio>
 
-#include "tools/common/dictionary_list.hpp"
-#include "tools/common/json_writer.hpp"
+#include "tools/common/cli/dictionary_list.hpp"
+#include "tools/common/io/json_writer.hpp"
 #include "tools/detect/pose_report.hpp"
 
 namespace fidpose::tools {

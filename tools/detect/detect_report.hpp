@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "detect/detection.hpp"
+#include "tools/common/pipeline/pose_stage.hpp"
 #include "tools/detect/input_frames.hpp"
-#include "tools/detect/pose_stage.hpp"
 
 namespace fidpose::tools {
 

@@ -7,9 +7,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "tools/common/image_io.hpp"
-#include "tools/common/quiet_stderr.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/quiet_stderr.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/io/image_io.hpp"
 
 namespace fidpose::tools {
 

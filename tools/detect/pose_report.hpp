@@ -4,8 +4,8 @@
 #include <string>
 
 #include "estimate/pose_refine.hpp"
-#include "tools/common/json_writer.hpp"
-#include "tools/detect/pose_stage.hpp"
+#include "tools/common/io/json_writer.hpp"
+#include "tools/common/pipeline/pose_stage.hpp"
 
 namespace fidpose::tools {
 

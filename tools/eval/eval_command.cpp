@@ -7,15 +7,15 @@
 #include <thread>
 
 #include "platform/lcm/channels.hpp"
-#include "tools/common/args.hpp"
-#include "tools/common/map_file.hpp"
-#include "tools/common/tool_error.hpp"
-#include "tools/eval/eval_frames.hpp"
+#include "tools/common/cli/args.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/evaluation/eval_frames.hpp"
+#include "tools/common/evaluation/lcm_log_poses.hpp"
+#include "tools/common/io/map_file.hpp"
+#include "tools/common/io/pose_log.hpp"
+#include "tools/common/pipeline/monte_carlo.hpp"
+#include "tools/common/pipeline/scene_output.hpp"
 #include "tools/eval/eval_report.hpp"
-#include "tools/eval/lcm_log_poses.hpp"
-#include "tools/eval/monte_carlo.hpp"
-#include "tools/eval/pose_log.hpp"
-#include "tools/sim/scene_output.hpp"
 
 namespace fidpose::tools {
 namespace {

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <system_error>
 
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
 #include "tools/eval/report_tables.hpp"
 
 namespace fidpose::tools {

@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "metrology/correlation.hpp"
-#include "tools/eval/eval_frames.hpp"
-#include "tools/eval/monte_carlo.hpp"
+#include "tools/common/evaluation/eval_frames.hpp"
+#include "tools/common/pipeline/monte_carlo.hpp"
 
 namespace fidpose::tools {
 

@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <utility>
 
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
 
 namespace fidpose::tools {
 

@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <utility>
 
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
 #include "tools/eval/svg_plot_detail.hpp"
 
 namespace fidpose::tools {

@@ -10,8 +10,8 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include "tools/bench/bench_command.hpp"
-#include "tools/common/subcommand.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/subcommand.hpp"
+#include "tools/common/cli/tool_error.hpp"
 #include "tools/demo/demo_command.hpp"
 #include "tools/detect/detect_command.hpp"
 #include "tools/eval/eval_command.hpp"

@@ -15,9 +15,9 @@
 #include "platform/lcm/channels.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
 #include "platform/lcm/map_messages.hpp"
-#include "tools/common/args.hpp"
-#include "tools/common/map_file.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/args.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/io/map_file.hpp"
 #include "tools/map/map_upload_message.hpp"
 
 namespace fidpose::tools {

@@ -8,7 +8,7 @@
 #include "platform/crypto/hmac_sha256.hpp"
 #include "platform/crypto/map_upload_signature.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
 
 namespace fidpose::tools {
 

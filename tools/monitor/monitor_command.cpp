@@ -14,8 +14,8 @@
 #include "platform/lcm/channels.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
 #include "platform/lcm/member_subscription.hpp"
-#include "tools/common/args.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/args.hpp"
+#include "tools/common/cli/tool_error.hpp"
 #include "tools/monitor/monitor_session.hpp"
 
 namespace fidpose::tools {

@@ -13,8 +13,8 @@
 
 #include "fidpose/health_t.hpp"
 #include "fidpose/pose_t.hpp"
-#include "tools/eval/lcm_log_poses.hpp"
-#include "tools/eval/lcm_log_truth.hpp"
+#include "tools/common/evaluation/lcm_log_poses.hpp"
+#include "tools/common/evaluation/lcm_log_truth.hpp"
 
 namespace fidpose::tools {
 

@@ -16,9 +16,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "scenario/scenario_renderer.hpp"
-#include "tools/common/args.hpp"
-#include "tools/common/tool_error.hpp"
-#include "tools/sim/scene_output.hpp"
+#include "tools/common/cli/args.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/pipeline/scene_output.hpp"
 
 namespace fidpose::tools {
 namespace {
@@ -29,7 +29,7 @@ constexpr const char* kUsage =
 Renders every frame of a scene file (src/scenario/scene_format.md) and writes into DIR:
   frame_000000.png ...  the frames (8-bit grey, area-sampled, deterministic by the scene's seed)
   truth.jsonl           the truth: a header line, then per frame its utime, T_C_T of every target, its
-                        motion, and the exact corners of the markers drawn (tools/common/truth_file.hpp)
+                        motion, and the exact corners of the markers drawn (tools/common/io/truth_file.hpp)
   camera.yaml           the calibration the pipeline is given (the scene's calibration error applied)
   <target>.map.yaml     each target's marker map (nominal marker poses, before placement error)
   scene.yaml            a copy of the scene file (fidpose eval re-renders frames from it)

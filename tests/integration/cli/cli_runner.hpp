@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "tools/common/json_value.hpp"
+#include "tools/common/io/json_value.hpp"
 
 namespace fidpose::test {
 

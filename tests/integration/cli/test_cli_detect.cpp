@@ -11,7 +11,7 @@
 
 #include "cli_runner.hpp"
 #include "detect/quad_fit.hpp"
-#include "tools/common/synthetic_frames.hpp"
+#include "tools/common/pipeline/synthetic_frames.hpp"
 
 using fidpose::test::jsonLines;
 using fidpose::test::realDir;

@@ -24,8 +24,8 @@
 #include "platform/lcm/message_rules.hpp"
 #include "scenario/scenario_renderer.hpp"
 #include "support/test_paths.hpp"
-#include "tools/eval/lcm_log_truth.hpp"
-#include "tools/sim/scene_output.hpp"
+#include "tools/common/evaluation/lcm_log_truth.hpp"
+#include "tools/common/pipeline/scene_output.hpp"
 
 namespace fidpose::test {
 namespace fs = std::filesystem;

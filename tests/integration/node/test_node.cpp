@@ -19,9 +19,9 @@
 #include "node_harness.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
 #include "scenario/scenario_renderer.hpp"
-#include "tools/eval/lcm_log_poses.hpp"
-#include "tools/eval/lcm_log_truth.hpp"
-#include "tools/sim/scene_output.hpp"
+#include "tools/common/evaluation/lcm_log_poses.hpp"
+#include "tools/common/evaluation/lcm_log_truth.hpp"
+#include "tools/common/pipeline/scene_output.hpp"
 
 namespace fidpose::test {
 namespace {

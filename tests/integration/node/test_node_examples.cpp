@@ -14,7 +14,7 @@
 #include "platform/lcm/map_messages.hpp"
 #include "scenario/scenario_renderer.hpp"
 #include "support/test_paths.hpp"
-#include "tools/eval/lcm_log_truth.hpp"
+#include "tools/common/evaluation/lcm_log_truth.hpp"
 #include "upload_fixture.hpp"
 
 namespace fidpose::test {

@@ -18,8 +18,8 @@
 #include "firmware/map/upload_map.hpp"
 #include "node_harness.hpp"
 #include "platform/store/atomic_file.hpp"
-#include "tools/eval/lcm_log_truth.hpp"
-#include "tools/sim/scene_output.hpp"
+#include "tools/common/evaluation/lcm_log_truth.hpp"
+#include "tools/common/pipeline/scene_output.hpp"
 #include "upload_fixture.hpp"
 
 namespace fidpose::test {

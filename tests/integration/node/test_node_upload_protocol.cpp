@@ -21,8 +21,8 @@
 #include "platform/lcm/fixed_encoder.hpp"
 #include "platform/lcm/map_messages.hpp"
 #include "scenario/scenario_renderer.hpp"
-#include "tools/eval/lcm_log_truth.hpp"
-#include "tools/sim/scene_output.hpp"
+#include "tools/common/evaluation/lcm_log_truth.hpp"
+#include "tools/common/pipeline/scene_output.hpp"
 #include "upload_fixture.hpp"
 
 namespace fidpose::test {

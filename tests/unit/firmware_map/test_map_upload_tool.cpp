@@ -11,7 +11,7 @@
 #include "map/map_yaml.hpp"
 #include "platform/crypto/hmac_sha256.hpp"
 #include "platform/lcm/fixed_encoder.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
 #include "tools/map/map_command.hpp"
 #include "tools/map/map_upload_message.hpp"
 #include "upload_fixture.hpp"

@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "tools/common/json_value.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/io/json_value.hpp"
 
 using fidpose::tools::JsonValue;
 using fidpose::tools::ToolError;

@@ -18,11 +18,11 @@
 #include "platform/lcm/fixed_encoder.hpp"
 #include "platform/lcm/message_rules.hpp"
 #include "support/test_paths.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/evaluation/lcm_log_poses.hpp"
+#include "tools/common/evaluation/lcm_log_truth.hpp"
+#include "tools/common/io/lcm_log_reader.hpp"
 #include "tools/eval/eval_command.hpp"
-#include "tools/eval/lcm_log_poses.hpp"
-#include "tools/eval/lcm_log_reader.hpp"
-#include "tools/eval/lcm_log_truth.hpp"
 
 namespace fidpose::tools {
 namespace {

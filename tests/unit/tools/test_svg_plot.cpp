@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
 #include "unit/tools/xml_check.hpp"
 
 namespace fidpose::tools {

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "tools/eval/lcm_log_truth.hpp"
+#include "tools/common/evaluation/lcm_log_truth.hpp"
 
 #include <filesystem>
 #include <fstream>
 
 #include "platform/files/text_file.hpp"
 #include "scenario/scene_frames.hpp"
-#include "tools/common/tool_error.hpp"
-#include "tools/sim/scene_output.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/pipeline/scene_output.hpp"
 
 namespace fidpose::tools {
 namespace {

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "scenario/scene_spec.hpp"
-#include "tools/common/truth_file.hpp"
+#include "tools/common/io/truth_file.hpp"
 
 namespace fidpose::tools {
 

@@ -9,7 +9,7 @@
 #include "estimate/marker_pose.hpp"
 #include "estimate/target_pose.hpp"
 #include "map/marker_map.hpp"
-#include "tools/common/camera_file.hpp"
+#include "tools/common/io/camera_file.hpp"
 
 namespace fidpose::tools {
 

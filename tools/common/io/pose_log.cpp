@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "tools/eval/pose_log.hpp"
+#include "tools/common/io/pose_log.hpp"
 
 #include <cmath>
 #include <fstream>
 
 #include "geometry/rotation_conversions.hpp"
-#include "tools/common/json_value.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/io/json_value.hpp"
 
 namespace fidpose::tools {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "tools/common/json_writer.hpp"
+#include "tools/common/io/json_writer.hpp"
 
 #include <cmath>
 #include <cstdio>

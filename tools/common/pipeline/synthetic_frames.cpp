@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "tools/common/synthetic_frames.hpp"
+#include "tools/common/pipeline/synthetic_frames.hpp"
 
 #include <algorithm>
 #include <string>
 
 #include "sim/rng.hpp"
 #include "sim/scene_builder.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
 
 namespace fidpose::tools {
 

@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "fidpose/pose_t.hpp"
-#include "tools/eval/eval_frames.hpp"
-#include "tools/eval/lcm_log_truth.hpp"
-#include "tools/eval/pose_log.hpp"
+#include "tools/common/evaluation/eval_frames.hpp"
+#include "tools/common/evaluation/lcm_log_truth.hpp"
+#include "tools/common/io/pose_log.hpp"
 
 namespace fidpose::tools {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "tools/common/quiet_stderr.hpp"
+#include "tools/common/cli/quiet_stderr.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>

@@ -14,8 +14,8 @@
 #include "metrology/influencing_params.hpp"
 #include "metrology/iso9283.hpp"
 #include "metrology/pose_errors.hpp"
-#include "tools/common/truth_file.hpp"
-#include "tools/eval/pose_log.hpp"
+#include "tools/common/io/pose_log.hpp"
+#include "tools/common/io/truth_file.hpp"
 
 namespace fidpose::tools {
 

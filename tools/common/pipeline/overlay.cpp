@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "tools/common/overlay.hpp"
+#include "tools/common/pipeline/overlay.hpp"
 
 #include <algorithm>
 #include <string>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "tools/sim/scene_output.hpp"
+#include "tools/common/pipeline/scene_output.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -7,7 +7,7 @@
 #include "map/map_yaml.hpp"
 #include "platform/files/text_file.hpp"
 #include "scenario/scene_file.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
 
 namespace fidpose::tools {
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "tools/detect/pose_stage.hpp"
+#include "tools/common/pipeline/pose_stage.hpp"
 
 #include <algorithm>
 #include <limits>
 
-#include "tools/common/map_file.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/io/map_file.hpp"
 
 namespace fidpose::tools {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "tools/common/truth_file.hpp"
+#include "tools/common/io/truth_file.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -7,9 +7,9 @@
 #include <sstream>
 
 #include "geometry/rotation_conversions.hpp"
-#include "tools/common/json_value.hpp"
-#include "tools/common/json_writer.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/io/json_value.hpp"
+#include "tools/common/io/json_writer.hpp"
 
 namespace fidpose::tools {
 namespace {

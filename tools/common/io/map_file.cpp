@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "tools/common/map_file.hpp"
+#include "tools/common/io/map_file.hpp"
 
 #include "map/map_yaml.hpp"
 #include "platform/files/text_file.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
 
 namespace fidpose::tools {
 

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "tools/common/camera_file.hpp"
+#include "tools/common/io/camera_file.hpp"
 
 #include "platform/files/camera_calibration_file.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
 
 namespace fidpose::tools {
 

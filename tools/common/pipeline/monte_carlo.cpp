@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "tools/eval/monte_carlo.hpp"
+#include "tools/common/pipeline/monte_carlo.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -11,9 +11,9 @@
 
 #include "metrology/pose_errors.hpp"
 #include "scenario/scenario_renderer.hpp"
-#include "tools/common/host_detector.hpp"
-#include "tools/common/tool_error.hpp"
-#include "tools/detect/pose_stage.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/pipeline/host_detector.hpp"
+#include "tools/common/pipeline/pose_stage.hpp"
 
 namespace fidpose::tools {
 

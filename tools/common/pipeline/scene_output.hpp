@@ -9,7 +9,7 @@
 #include "scenario/scene_frames.hpp"
 #include "scenario/scene_spec.hpp"
 #include "sim/marker_truth.hpp"
-#include "tools/common/truth_file.hpp"
+#include "tools/common/io/truth_file.hpp"
 
 namespace fidpose::tools {
 

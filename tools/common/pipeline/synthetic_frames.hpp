@@ -8,7 +8,7 @@
 
 #include "dict/dictionary.hpp"
 #include "sim/renderer.hpp"
-#include "tools/common/truth_match.hpp"
+#include "tools/common/pipeline/truth_match.hpp"
 
 namespace fidpose::tools {
 

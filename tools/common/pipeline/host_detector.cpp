@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "tools/common/host_detector.hpp"
+#include "tools/common/pipeline/host_detector.hpp"
 
 #include <algorithm>
 #include <span>
 #include <string>
 
 #include "platform/clock/monotonic_clock.hpp"
-#include "tools/common/image_io.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/io/image_io.hpp"
 
 namespace fidpose::tools {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "tools/common/truth_match.hpp"
+#include "tools/common/pipeline/truth_match.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "tools/eval/lcm_log_poses.hpp"
+#include "tools/common/evaluation/lcm_log_poses.hpp"
 
 #include <algorithm>
 #include <climits>
@@ -8,8 +8,8 @@
 #include <span>
 
 #include "platform/lcm/fixed_encoder.hpp"
-#include "tools/common/tool_error.hpp"
-#include "tools/eval/lcm_log_reader.hpp"
+#include "tools/common/cli/tool_error.hpp"
+#include "tools/common/io/lcm_log_reader.hpp"
 
 namespace fidpose::tools {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "tools/eval/lcm_log_reader.hpp"
+#include "tools/common/io/lcm_log_reader.hpp"
 
 #include <lcm/eventlog.h>
 #include <sys/stat.h>
@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
 
 namespace fidpose::tools {
 namespace {

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "tools/common/dictionary_list.hpp"
+#include "tools/common/cli/dictionary_list.hpp"
 
 #include <algorithm>
 
 #include "detect/detector.hpp"
-#include "tools/common/tool_error.hpp"
+#include "tools/common/cli/tool_error.hpp"
 
 namespace fidpose::tools {
 
