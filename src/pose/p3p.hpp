@@ -2,11 +2,9 @@
 #pragma once
 
 #include <array>
-#include <cstdint>
 
 #include <Eigen/Core>
 
-#include "core/clock.hpp"
 #include "core/status.hpp"
 
 namespace fidpose {
@@ -53,12 +51,5 @@ struct P3PSolutions {
 ///       for (int i = 0; i < sols.count; ++i) use(sols.solutions[i].R_C_T, sols.solutions[i].t_C_T);
 Status solveP3P(const std::array<Eigen::Vector3d, 3>& bearings_C,
                 const std::array<Eigen::Vector3d, 3>& points_T, P3PSolutions* out);
-
-/// Micro-benchmark for `fidpose bench`: solves `problems` random noiseless P3P problems (a fixed cycle of
-/// 256 seeded configurations, camera 1-3 m from points spread over ~1 m) and returns the mean time per
-/// solve in nanoseconds measured with `clock`, or -1 when `clock` is null or `problems` <= 0.
-/// `solutions_found` (optional) receives the total number of solutions, to keep the work observable.
-double benchmarkP3PNsPerSolve(MonotonicClockNs clock, int problems, std::uint64_t seed,
-                              std::int64_t* solutions_found = nullptr);
 
 }  // namespace fidpose

@@ -16,6 +16,7 @@
 #include "tools/bench/bench_report.hpp"
 #include "tools/bench/mc_bench.hpp"
 #include "tools/bench/node_bench.hpp"
+#include "tools/bench/p3p_bench.hpp"
 #include "tools/bench/pose_bench.hpp"
 #include "tools/common/cli/args.hpp"
 #include "tools/common/cli/tool_error.hpp"
@@ -26,6 +27,7 @@ namespace fidpose::tools {
 namespace {
 
 constexpr const char* kUsage = R"(usage: fidpose bench [--json] [--frames N] [--quick] [--pose] [--problems N]
+       fidpose bench --p3p [--solves N] [--json]
        fidpose bench --monte-carlo [--scene FILE] [--frame K] [--realisations N] [--target NAME] [--json]
        fidpose bench --node [--node-binary PATH] [--frames N] [--out DIR]
 
@@ -37,9 +39,11 @@ Per detector and case: median ms per frame, recall, false positives, corner RMS 
 (px) against the renderer's truth, and how many times faster fidpose is ("fidpose x" = the detector's
 median time / fidpose's). Then the issue's targets at 1280x960 with 12 markers, each "holds" or "FAILS".
 
-Then, in the same run, the pose section: P3P nanoseconds per solve; and on synthetic problems with known
-truth and corner noise (sigma 0.1-0.3 px per marker; a 3x4 board of 50 mm markers = 48 corners at
-0.5-2 m, and a single 50 mm marker at 0.3-1 m) fidpose's full target pose (RANSAC + LM + covariance) and
+Then, in the same run, the P3P section: fidpose's P3P (Lambda Twist) against OpenCV's cv::solveP3P
+(P3P, AP3P) on the same noiseless problems: nanoseconds per solve, the ratio to fidpose's, poses per
+solve and how often the truth is among them. Then the pose section: P3P nanoseconds per solve; and on
+synthetic problems with known truth and corner noise (sigma 0.1-0.3 px per marker; a 3x4 board of 50 mm
+markers = 48 corners at 0.5-2 m, and a single 50 mm marker at 0.3-1 m) fidpose's full target pose (RANSAC + LM + covariance) and
 single-marker pose against OpenCV's cv::solvePnP (ITERATIVE, SQPNP, IPPE_SQUARE for the single marker)
 and cv::solvePnPRansac on the same corners: median time, translation (mm) and rotation (deg) errors,
 fidpose's ratios, NEES of its covariance, and the pose targets (P3P <= 0.5 us, full pose <= 50 us, errors
@@ -48,6 +52,8 @@ no worse than the best OpenCV method, a covariance where OpenCV has none).
   --frames N   frames per case (default 10)
   --quick      3 frames per case (unless --frames is given)
   --pose       only the pose section (a few seconds)
+  --p3p        only the P3P section
+  --solves N   P3P solves per method (default 200000)
   --problems N pose problems per case (default 3000)
   --monte-carlo  only the Monte Carlo section: frame K of a bench scene rendered once, then N sensor-noise
                realisations, and on the same images, single-threaded: fidpose (detector + target pose
@@ -70,8 +76,9 @@ no worse than the best OpenCV method, a covariance where OpenCV has none).
                else PATH)
   --frames N   with --node: frames per node run (default 3000)
   --out DIR    with --node: scenes, configs, logs and node_bench.md (default ./node-bench)
-  --json       JSON lines on stdout (one {"row": ...} per row, then {"targets": [...]}; then
-               {"p3p_ns_per_solve"}, one {"pose_row": ...} per pose row, {"pose_targets": [...]};
+  --json       JSON lines on stdout (one {"row": ...} per row, then {"targets": [...]}; one
+               {"p3p_row": ...} per P3P row; then {"p3p_ns_per_solve"}, one {"pose_row": ...} per pose
+               row, {"pose_targets": [...]};
                with --monte-carlo {"mc_frame": ...}, one {"mc_row": ...} per row, {"mc_targets": [...]});
                the tables go to stderr
   -h, --help   this text
@@ -85,6 +92,7 @@ moment: they are not tests.
 constexpr int kDefaultFrames = 10;
 constexpr int kQuickFrames = 3;
 constexpr int kDefaultPoseProblems = 3000;
+constexpr int kDefaultP3PSolves = 200000;
 constexpr std::uint64_t kPoseSeed = 7;
 
 struct BenchCase {
@@ -201,6 +209,7 @@ std::string offsetNotes(const std::vector<BenchRow>& rows) {
 }
 
 void runDetectorSection(int frames, bool json, std::FILE* table_out);
+void runP3PSection(const ParsedArgs& args, bool json, std::FILE* table_out);
 int runMonteCarloSection(const ParsedArgs& args, bool json, std::FILE* table_out);
 int runNodeSection(const ParsedArgs& args);
 
@@ -210,6 +219,8 @@ int runBench(const std::vector<std::string>& argv) {
                                {"quick", false},
                                {"pose", false},
                                {"problems", true},
+                               {"p3p", false},
+                               {"solves", true},
                                {"monte-carlo", false},
                                {"scene", true},
                                {"frame", true},
@@ -232,7 +243,15 @@ int runBench(const std::vector<std::string>& argv) {
 
   cv::setNumThreads(1);  // OpenCV's parallel_for_ would otherwise use every core
   if (args.has("monte-carlo")) return runMonteCarloSection(args, json, table_out);
-  if (!args.has("pose")) runDetectorSection(frames, json, table_out);
+  if (args.has("p3p")) {
+    runP3PSection(args, json, table_out);
+    return 0;
+  }
+  if (!args.has("pose")) {
+    runDetectorSection(frames, json, table_out);
+    std::fputs("\n", table_out);
+    runP3PSection(args, json, table_out);
+  }
   std::fprintf(stderr, "bench: pose, %d problems per case...\n", problems);
   const PoseBenchResult pose = runPoseBench(problems, kPoseSeed);
   std::fputs("\n", table_out);
@@ -260,6 +279,15 @@ void runDetectorSection(int frames, bool json, std::FILE* table_out) {
   std::fputs("\n", table_out);
   std::fputs(targetsText(targets).c_str(), table_out);
   if (json) std::fputs(benchJson(rows, targets).c_str(), stdout);
+}
+
+/// The P3P section (p3p_bench.hpp): the table.
+void runP3PSection(const ParsedArgs& args, bool json, std::FILE* table_out) {
+  const int solves = args.positiveInt("solves").value_or(kDefaultP3PSolves);
+  std::fprintf(stderr, "bench: P3P, %d solves per method...\n", solves);
+  const P3PBenchResult result = runP3PBench(solves, kPoseSeed);
+  std::fputs(p3pBenchText(result).c_str(), table_out);
+  if (json) std::fputs(p3pBenchJson(result).c_str(), stdout);
 }
 
 /// The Monte Carlo section (mc_bench.hpp) alone.

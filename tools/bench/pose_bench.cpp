@@ -13,7 +13,7 @@
 #include "geometry/pose_error.hpp"
 #include "map/grid_board.hpp"
 #include "platform/clock/monotonic_clock.hpp"
-#include "pose/p3p.hpp"
+#include "tools/bench/p3p_bench.hpp"
 #include "tools/bench/pose_problems.hpp"
 #include "tools/common/cli/tool_error.hpp"
 
@@ -244,8 +244,7 @@ std::vector<PoseBenchRow> singleCase(const CameraModel& camera, const cv::Mat& K
 PoseBenchResult runPoseBench(int problems, std::uint64_t seed) {
   PoseBenchResult result;
   result.problems = problems;
-  benchmarkP3PNsPerSolve(&platform::monotonicNs, kP3PSolves / 10, seed);  // warm-up
-  result.p3p_ns = benchmarkP3PNsPerSolve(&platform::monotonicNs, kP3PSolves, seed);
+  result.p3p_ns = fidposeP3PNsPerSolve(kP3PSolves, seed);
 
   const CameraModel camera = poseBenchCamera();
   const cv::Mat K =

@@ -41,7 +41,7 @@ struct PoseBenchRow {
 
 /// Everything the pose section of `fidpose bench` measured.
 struct PoseBenchResult {
-  double p3p_ns = 0.0;  ///< mean nanoseconds per P3P solve (benchmarkP3PNsPerSolve)
+  double p3p_ns = 0.0;  ///< mean nanoseconds per P3P solve (fidposeP3PNsPerSolve)
   int problems = 0;     ///< problems per case
   std::vector<PoseBenchRow> rows;
   std::vector<BenchTarget> targets;

@@ -371,3 +371,29 @@ TEST_CASE("bench --pose runs the pose section alone and writes its rows as JSON 
   CHECK(targets >= 8);
   CHECK(result.err.find("target pose: P3P ns per solve") != std::string::npos);
 }
+
+TEST_CASE("bench --p3p runs the P3P section alone: fidpose and OpenCV's solvers on the same problems",
+          "[cli][pose]") {
+  // The shape of the output and what the noiseless problems guarantee; no time is asserted.
+  const auto result = runFidpose({"bench", "--p3p", "--solves", "2000", "--json"});
+  INFO(result.err);
+  REQUIRE(result.exit_code == 0);
+  std::vector<std::string> methods;
+  for (const JsonValue& line : jsonLines(result.out)) {
+    if (line.has("row") || line.has("pose_row")) FAIL("another section ran");
+    if (!line.has("p3p_row")) continue;
+    const JsonValue& r = line["p3p_row"];
+    methods.push_back(r["method"].asString());
+    CHECK(r["solves"].asInt() == 2000);
+    CHECK(r["ns_per_solve"].asNumber() > 0.0);
+    if (methods.back() == "fidpose") {
+      // Every problem has the truth among its at most four solutions.
+      CHECK(r["truth_found"].asNumber() == Approx(1.0));
+      CHECK(r["solutions_per_solve"].asNumber() >= 1.0);
+      CHECK(r["solutions_per_solve"].asNumber() <= 4.0);
+      CHECK(r["time_ratio"].asNumber() == Approx(1.0));
+    }
+  }
+  CHECK(methods == std::vector<std::string>{"fidpose", "opencv-p3p", "opencv-ap3p"});
+  CHECK(result.err.find("ns/solve") != std::string::npos);
+}

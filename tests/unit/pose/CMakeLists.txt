@@ -1,7 +1,3 @@
 # SPDX-License-Identifier: Apache-2.0
 fidpose_add_test(NAME test_p3p SOURCES test_p3p.cpp LIBS fidpose::pose)
 fidpose_add_test(NAME test_ransac SOURCES test_ransac.cpp LIBS fidpose::pose fidpose_alloc_counter)
-
-# Benchmarks: programs, not tests.
-add_executable(bench_p3p bench_p3p.cpp)
-target_link_libraries(bench_p3p PRIVATE fidpose::pose)
