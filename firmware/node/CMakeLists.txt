@@ -11,7 +11,7 @@ endif()
 find_package(Threads REQUIRED)
 
 add_library(fidpose_node_base STATIC
-  config_fields.cpp node_config.cpp frame_ring.cpp frame_time.cpp node_stats.cpp realtime.cpp pipeline.cpp
+  node_config.cpp frame_ring.cpp frame_time.cpp node_stats.cpp realtime.cpp pipeline.cpp
   stop_signals.cpp)
 add_library(fidpose::node_base ALIAS fidpose_node_base)
 target_include_directories(fidpose_node_base PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

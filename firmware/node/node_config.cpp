@@ -2,14 +2,13 @@
 #include "firmware/node/node_config.hpp"
 
 #include "dict/dictionary.hpp"
-#include "firmware/node/config_fields.hpp"
 #include "platform/crypto/key_file.hpp"
 #include "platform/files/text_file.hpp"
 #include "platform/lcm/channels.hpp"
+#include "text/fields.hpp"
+#include "text/yaml.hpp"
 
 namespace fidpose::node {
-
-using scenario::YamlNode;
 
 namespace {
 
@@ -19,7 +18,7 @@ constexpr int kMinBuffers = 2;
 constexpr int kMaxBuffers = 32;
 constexpr double kMaxFps = 1000.0;
 
-void readV4l2(ConfigFields f, platform::V4l2Config* c) {
+void readV4l2(Fields f, platform::V4l2Config* c) {
   f.allowKeys({"device", "width", "height", "fps", "pixel_format", "buffers", "exposure_us", "gain",
                "reopen_interval_ms"});
   f.text("device", &c->device, true);
@@ -33,7 +32,7 @@ void readV4l2(ConfigFields f, platform::V4l2Config* c) {
   f.integer("reopen_interval_ms", 10, 60'000, &c->reopen_interval_ms);
 }
 
-void readLibcamera(ConfigFields f, platform::LibcameraConfig* c) {
+void readLibcamera(Fields f, platform::LibcameraConfig* c) {
   f.allowKeys({"camera_id", "width", "height", "fps", "pixel_format", "buffers", "reopen_interval_ms"});
   f.text("camera_id", &c->camera_id);
   f.integer("width", kMinSide, kMaxSide, &c->width);
@@ -44,7 +43,7 @@ void readLibcamera(ConfigFields f, platform::LibcameraConfig* c) {
   f.integer("reopen_interval_ms", 10, 60'000, &c->reopen_interval_ms);
 }
 
-void readSim(ConfigFields f, const std::string& base_dir, platform::SimSourceConfig* c) {
+void readSim(Fields f, const std::string& base_dir, platform::SimSourceConfig* c) {
   f.allowKeys({"scene", "paced", "loop", "prerender_frames", "buffers"});
   f.path("scene", base_dir, &c->scene_path);
   f.boolean("paced", &c->paced);
@@ -53,7 +52,7 @@ void readSim(ConfigFields f, const std::string& base_dir, platform::SimSourceCon
   f.integer("buffers", kMinBuffers, kMaxBuffers, &c->buffers);
 }
 
-void readLcmImage(ConfigFields f, platform::LcmImageSourceConfig* c) {
+void readLcmImage(Fields f, platform::LcmImageSourceConfig* c) {
   f.allowKeys({"channel", "max_width", "max_height", "buffers"});
   f.text("channel", &c->channel, true);
   f.integer("max_width", kMinSide, kMaxSide, &c->max_width);
@@ -61,7 +60,7 @@ void readLcmImage(ConfigFields f, platform::LcmImageSourceConfig* c) {
   f.integer("buffers", kMinBuffers, kMaxBuffers, &c->buffers);
 }
 
-void readCamera(ConfigFields f, const std::string& base_dir, CameraSection* c) {
+void readCamera(Fields f, const std::string& base_dir, CameraSection* c) {
   f.allowKeys({"backend", "v4l2", "libcamera", "sim", "lcm"});
   f.require("backend");
   std::string backend;
@@ -81,11 +80,11 @@ void readCamera(ConfigFields f, const std::string& base_dir, CameraSection* c) {
   }
 }
 
-void readDetector(ConfigFields f, DetectorSection* d) {
+void readDetector(Fields f, DetectorSection* d) {
   f.allowKeys({"dictionaries", "dots", "max_candidates", "max_markers"});
   if (const YamlNode* list = f.value("dictionaries"); list != nullptr && f.ok()) {
     if (!list->isSequence() || list->items.empty() || list->items.size() > kMaxDictionariesPerPass) {
-      f.failAt("dictionaries", *list,
+      f.failAt(*list, f.pathOf("dictionaries"),
                "must be a list of 1 to " + std::to_string(kMaxDictionariesPerPass) + " dictionary names");
       return;
     }
@@ -93,14 +92,14 @@ void readDetector(ConfigFields f, DetectorSection* d) {
     for (const YamlNode& item : list->items) {
       const Dictionary* dict = item.isScalar() ? findDictionary(item.text) : nullptr;
       if (dict == nullptr) {
-        f.failAt("dictionaries", item,
+        f.failAt(item, f.pathOf("dictionaries"),
                  "unknown dictionary '" + item.text +
                      "' (OpenCV's names, e.g. DICT_6X6_250, DICT_APRILTAG_36h11)");
         return;
       }
       for (int k = 0; k < count; ++k) {
         if (d->params.dictionaries[k] == dict->id) {
-          f.failAt("dictionaries", item, "dictionary '" + item.text + "' listed twice");
+          f.failAt(item, f.pathOf("dictionaries"), "dictionary '" + item.text + "' listed twice");
           return;
         }
       }
@@ -115,7 +114,7 @@ void readDetector(ConfigFields f, DetectorSection* d) {
 
 // A key file: a path (resolved against the config's folder) or credential:NAME, kept as it is (resolved
 // against $CREDENTIALS_DIRECTORY when the key is read, platform/crypto/key_file.hpp).
-void readKeyPath(ConfigFields* f, std::string_view key, const std::string& base_dir, std::string* out) {
+void readKeyPath(Fields* f, std::string_view key, const std::string& base_dir, std::string* out) {
   std::string raw;
   const bool present = f->has(key);
   f->text(key, &raw);
@@ -130,7 +129,7 @@ void readKeyPath(ConfigFields* f, std::string_view key, const std::string& base_
   *out = credential ? raw : resolvePath(base_dir, raw);
 }
 
-void readMap(ConfigFields f, const std::string& base_dir, MapManagerConfig* m) {
+void readMap(Fields f, const std::string& base_dir, MapManagerConfig* m) {
   f.allowKeys({"initial", "store", "store_provision", "key", "key_id", "next_key", "next_key_id", "node_id",
                "max_markers", "max_acks_per_s"});
   f.path("initial", base_dir, &m->initial_map_path);
@@ -158,7 +157,7 @@ void readMap(ConfigFields f, const std::string& base_dir, MapManagerConfig* m) {
   f.integer("max_acks_per_s", 1, 1000, &m->max_acks_per_s);
 }
 
-void readLcm(ConfigFields f, LcmSection* l) {
+void readLcm(Fields f, LcmSection* l) {
   f.allowKeys({"url", "prefix"});
   f.text("url", &l->url, true);
   if (f.ok() && f.has("url") && l->url.find("://") == std::string::npos) {
@@ -171,7 +170,7 @@ void readLcm(ConfigFields f, LcmSection* l) {
   }
 }
 
-void readTracking(ConfigFields f, TrackerConfig* t) {
+void readTracking(Fields f, TrackerConfig* t) {
   f.allowKeys({"window_frames", "accel_psd", "angular_accel_psd", "max_coast_frames", "max_coast_s", "roi",
                "roi_margin_px", "max_iterations"});
   f.integer("window_frames", 1, 64, &t->window_frames);
@@ -184,7 +183,7 @@ void readTracking(ConfigFields f, TrackerConfig* t) {
   f.integer("max_iterations", 1, 100, &t->max_iterations);
 }
 
-void readPipeline(ConfigFields f, PipelineSection* p) {
+void readPipeline(Fields f, PipelineSection* p) {
   f.allowKeys({"ring_frames", "rt_priority", "cpu", "mlockall", "health_period_s", "thumbnail_period_s",
                "thumbnail_scale", "publish_detections", "timestamp_window_past_ms",
                "timestamp_window_future_ms"});
@@ -224,19 +223,19 @@ int NodeConfig::captureBuffers() const {
 
 bool parseNodeConfig(std::string_view text, const std::string& base_dir, NodeConfig* config,
                      std::string* error) {
+  // The first error, of the YAML or of a field, as one ParseError; its message is the error returned.
   YamlNode root;
-  const scenario::YamlError yaml = scenario::parseYaml(text, &root);
-  if (!yaml.ok()) {
-    *error = yaml.toString();
+  ParseError first_error = parseYaml(text, &root);
+  if (!first_error.ok()) {
+    *error = first_error.message;
     return false;
   }
   if (root.isNull()) {
     *error = "the config is empty (camera.backend is required)";
     return false;
   }
-  std::string first_error;
   NodeConfig c;
-  ConfigFields top(&root, "", &first_error);
+  Fields top(&root, "", &first_error);
   top.allowKeys({"camera", "calibration", "detector", "map", "lcm", "tracking", "pipeline"});
   top.require("camera");
   readCamera(top.section("camera"), base_dir, &c.camera);
@@ -255,14 +254,14 @@ bool parseNodeConfig(std::string_view text, const std::string& base_dir, NodeCon
                                 " (only the sim backend takes its scene's camera)");
   }
   if (top.ok() && !sim && c.map.initial_map_path.empty()) {
-    ConfigFields map = top.section("map");
+    Fields map = top.section("map");
     map.fail("initial", std::string("required with camera.backend ") + cameraBackendName(c.camera.backend) +
                             " (only the sim backend takes its scene's map)");
   }
   if (top.ok() && c.pipeline.ring_frames > c.captureBuffers() - 2) {
     // The capture thread holds the ring's frames, the one being processed and the one it is receiving, and
     // a source lends at most bufferCount() - 1 frames at once.
-    ConfigFields pipeline = top.section("pipeline");
+    Fields pipeline = top.section("pipeline");
     pipeline.fail("ring_frames", "must be at most camera." +
                                      std::string(cameraBackendName(c.camera.backend)) +
                                      ".buffers - 2 = " + std::to_string(c.captureBuffers() - 2));
@@ -270,7 +269,7 @@ bool parseNodeConfig(std::string_view text, const std::string& base_dir, NodeCon
   if (top.ok() && c.detector.max_markers < c.tracking.max_markers)
     c.tracking.max_markers = c.detector.max_markers;
   if (!top.ok()) {
-    *error = first_error;
+    *error = first_error.message;
     return false;
   }
   *config = std::move(c);

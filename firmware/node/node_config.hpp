@@ -73,11 +73,12 @@ struct NodeConfig {
   [[nodiscard]] int captureBuffers() const;
 };
 
-/// Parses the node's YAML config (schema in firmware/README.md). `base_dir` is the folder relative paths
-/// are resolved against ("" leaves them as they are). Every key is known and every value range-checked:
-/// on failure returns false, leaves `config` unchanged and sets `error` to one line naming the key path
-/// (and its line), e.g. "camera.v4l2.width (line 4): must be an integer in [16, 8192]". Init-time
-/// (allocates).
+/// Parses the node's YAML config (schema in firmware/README.md) with the text module (text/yaml.hpp,
+/// text/fields.hpp). `base_dir` is the folder relative paths are resolved against ("" leaves them as they
+/// are). Every key is known and every value range-checked: on failure returns false, leaves `config`
+/// unchanged and sets `error` to the message of the first ParseError, one line naming the key path, line
+/// and column, e.g. "camera.v4l2.width: must be an integer in [16, 8192], not '9000' (line 4, column 10)".
+/// Init-time (allocates).
 bool parseNodeConfig(std::string_view text, const std::string& base_dir, NodeConfig* config,
                      std::string* error);
 

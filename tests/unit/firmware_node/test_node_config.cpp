@@ -214,7 +214,7 @@ TEST_CASE("a refused config leaves the held config unchanged", "[firmware_node][
 
 TEST_CASE("a YAML syntax error names line and column", "[firmware_node][config]") {
   const std::string e = parseError("camera:\n  backend: sim\n   bad: [\n");
-  CHECK(e.rfind("line ", 0) == 0);
+  CHECK(e.find(" (line ") != std::string::npos);
   NodeConfig config;
   std::string error;
   CHECK_FALSE(loadNodeConfig("/nonexistent/node.yaml", &config, &error));
