@@ -2,93 +2,89 @@
 // Scene files: the targets (their kinds and marker layouts) and their trajectories.
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 
 #include "dots/dot_layout.hpp"
-#include "scenario/scene_reader.hpp"
+#include "scenario/scene_fields.hpp"
+#include "scenario/scene_file.hpp"
 #include "scenario/scene_targets.hpp"
 
 namespace fidpose::scenario {
 namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
+constexpr int kMaxMarkerId = 100000;
 
-bool readDictionary(SceneReader& r, const YamlNode& map, const std::string& path, DictionaryId* id) {
+bool readDictionary(Fields& f, DictionaryId* id) {
   std::string name;
-  if (!r.text(map, path, "dictionary", &name, false)) return false;
+  if (!f.text("dictionary", &name, true)) return false;
   if (name.empty()) return true;
   const Dictionary* d = findDictionary(name);
   if (d == nullptr) {
-    return r.fail(*map.find("dictionary"), joinPath(path, "dictionary"),
-                  "unknown dictionary '" + name + "' (OpenCV's names, e.g. DICT_6X6_250)");
+    return f.fail("dictionary", "unknown dictionary '" + name + "' (OpenCV's names, e.g. DICT_6X6_250)");
   }
   *id = d->id;
   return true;
 }
 
-bool readGrid(SceneReader& r, const YamlNode& node, const std::string& path, GridLayout* g) {
-  if (!r.mapping(node, path,
-                 {"rows", "cols", "side_m", "gap_m", "margin_m", "dictionary", "dots", "first_id"})) {
-    return false;
-  }
-  r.integer(node, path, "rows", &g->rows, true, 1, 64);
-  r.integer(node, path, "cols", &g->cols, true, 1, 64);
-  r.number(node, path, "side_m", &g->side_m, true, 1e-4, 100);
+bool readGrid(Fields& f, GridLayout* g) {
+  f.allowKeys({"rows", "cols", "side_m", "gap_m", "margin_m", "dictionary", "dots", "first_id"});
+  f.require("rows");
+  f.integer("rows", 1, 64, &g->rows);
+  f.require("cols");
+  f.integer("cols", 1, 64, &g->cols);
+  f.require("side_m");
+  f.number("side_m", 1e-4, 100, &g->side_m);
   g->gap_m = 0.25 * g->side_m;
-  r.number(node, path, "gap_m", &g->gap_m, false, 0, 100);
+  f.number("gap_m", 0, 100, &g->gap_m);
   g->margin_m = 0.25 * g->side_m;
-  r.number(node, path, "margin_m", &g->margin_m, false, 0, 100);
+  f.number("margin_m", 0, 100, &g->margin_m);
   bool dots = false;
-  r.boolean(node, path, "dots", &dots, false);
+  f.boolean("dots", &dots);
   g->style = dots ? sim::MarkerStyle::kDots : sim::MarkerStyle::kCoded;
-  if (dots && node.find("dictionary") != nullptr) {
-    return r.fail(*node.find("dictionary"), joinPath(path, "dictionary"), "dot markers have no dictionary");
-  }
-  readDictionary(r, node, path, &g->dictionary);
+  if (f.ok() && dots && f.has("dictionary")) return f.fail("dictionary", "dot markers have no dictionary");
+  readDictionary(f, &g->dictionary);
   g->first_id = dots ? 1 : 0;
-  r.integer(node, path, "first_id", &g->first_id, false, 0, 100000);
-  return !r.failed();
+  f.integer("first_id", 0, kMaxMarkerId, &g->first_id);
+  return f.ok();
 }
 
-bool addGridAt(SceneReader& r, const YamlNode& at, const std::string& path, const GridLayout& g,
-               const Pose& T_T_P, double half_w, double half_h, double reflectance, TargetSpec* t) {
+/// addGrid, its refusal reported at the section `at` (the grid, or the marker).
+bool addGridAt(Fields& at, const GridLayout& g, const Pose& T_T_P, double half_w, double half_h,
+               double reflectance, TargetSpec* t) {
   std::string why;
-  if (!addGrid(g, T_T_P, half_w, half_h, reflectance, t, &why)) return r.fail(at, path, why);
+  if (!addGrid(g, T_T_P, half_w, half_h, reflectance, t, &why)) return at.fail("", why);
   return true;
 }
 
-bool readBox(SceneReader& r, const YamlNode& node, const std::string& path, TargetSpec* t) {
+bool readBox(Fields& f, ParseError* error, TargetSpec* t) {
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
-  if (!r.vector3(node, path, "size_m", &size, true)) return false;
-  if (!(size.minCoeff() > 0.0))
-    return r.fail(*node.find("size_m"), joinPath(path, "size_m"), "must be positive");
+  f.require("size_m");
+  if (!readVector3(f, "size_m", &size)) return false;
+  if (!(size.minCoeff() > 0.0)) return f.fail("size_m", "must be positive");
   double reflectance = 0.6;
-  r.number(node, path, "face_reflectance", &reflectance, false, 0, 1);
-  const YamlNode* faces = r.entry(node, path, "faces", true);
+  f.number("face_reflectance", 0, 1, &reflectance);
+  f.require("faces");
+  const YamlNode* faces =
+      readSequence(f, "faces", true, "must be a list of faces, each {face: +x, grid: {...}}");
   if (faces == nullptr) return false;
-  const std::string fp = joinPath(path, "faces");
-  if (faces->kind != YamlNode::Kind::kSequence || faces->items.empty())
-    return r.fail(*faces, fp, "must be a list of faces, each {face: +x, grid: {...}}");
   bool used[6] = {false, false, false, false, false, false};
   for (std::size_t i = 0; i < faces->items.size(); ++i) {
-    const YamlNode& f = faces->items[i];
-    const std::string p = indexPath(fp, i);
-    if (!r.mapping(f, p, {"face", "grid"})) return false;
+    Fields item = itemSection(*faces, f.pathOf("faces"), i, error);
+    item.allowKeys({"face", "grid"});
     std::string name;
-    if (!r.text(f, p, "face", &name, true)) return false;
+    item.require("face");
+    if (!item.text("face", &name, true)) return false;
     BoxFace face;
     if (!boxFaceFromName(name, &face))
-      return r.fail(*f.find("face"), joinPath(p, "face"),
-                    "must be one of +x, -x, +y, -y, +z, -z (got '" + name + "')");
-    if (used[static_cast<int>(face)])
-      return r.fail(*f.find("face"), joinPath(p, "face"), "face " + name + " given twice");
+      return item.fail("face", "must be one of +x, -x, +y, -y, +z, -z (got '" + name + "')");
+    if (used[static_cast<int>(face)]) return item.fail("face", "face " + name + " given twice");
     used[static_cast<int>(face)] = true;
     GridLayout g;
-    const YamlNode* grid = r.entry(f, p, "grid", true);
-    if (grid == nullptr || !readGrid(r, *grid, joinPath(p, "grid"), &g)) return false;
+    Fields grid = requiredSection(item, "grid", error);
+    if (!readGrid(grid, &g)) return false;
     double half_w = 0, half_h = 0;
     const Pose T_T_F = boxFaceFrame(face, size, &half_w, &half_h);
-    if (!addGridAt(r, *grid, joinPath(p, "grid"), g, T_T_F, half_w, half_h, reflectance, t)) return false;
+    if (!addGridAt(grid, g, T_T_F, half_w, half_h, reflectance, t)) return false;
   }
   // The faces without markers are drawn too, so that the box hides what is behind it.
   for (int k = 0; k < 6; ++k) {
@@ -103,118 +99,107 @@ bool readBox(SceneReader& r, const YamlNode& node, const std::string& path, Targ
   return true;
 }
 
-bool readStewartTop(SceneReader& r, const YamlNode& node, const std::string& path, TargetSpec* t) {
+bool readStewartTop(Fields& f, TargetSpec* t) {
   double plate_radius = 0.3, marker_radius = 0.15, side = 0.1, reflectance = 0.85;
-  r.number(node, path, "plate_radius_m", &plate_radius, false, 1e-3, 100);
-  r.number(node, path, "marker_radius_m", &marker_radius, false, 0, 100);
-  r.number(node, path, "side_m", &side, false, 1e-4, 100);
-  r.number(node, path, "plate_reflectance", &reflectance, false, 0, 1);
+  f.number("plate_radius_m", 1e-3, 100, &plate_radius);
+  f.number("marker_radius_m", 0, 100, &marker_radius);
+  f.number("side_m", 1e-4, 100, &side);
+  f.number("plate_reflectance", 0, 1, &reflectance);
   DictionaryId dict = DictionaryId::DICT_ARUCO_ORIGINAL;
-  readDictionary(r, node, path, &dict);
+  readDictionary(f, &dict);
   int ids[3] = {0, 1, 2};
-  if (const YamlNode* n = r.entry(node, path, "ids", false)) {
-    double v[3];
-    if (!r.numbers(*n, joinPath(path, "ids"), v, 3)) return false;
-    for (int k = 0; k < 3; ++k) ids[k] = static_cast<int>(v[k]);
+  double v[3];
+  int n = 0;
+  if (!f.numbers("ids", v, 3, 3, &n)) return false;
+  for (int k = 0; k < n; ++k) {
+    if (!(v[k] >= 0 && v[k] <= kMaxMarkerId && v[k] == std::floor(v[k]))) {
+      return f.fail("ids", "must be three whole numbers in 0.." + std::to_string(kMaxMarkerId));
+    }
+    ids[k] = static_cast<int>(v[k]);
   }
-  if (r.failed()) return false;
   std::string why;
   if (!makeStewartTop(plate_radius, marker_radius, side, dict, ids, reflectance, t, &why))
-    return r.fail(node, path, why);
+    return f.fail("", why);
   return true;
 }
 
-bool readMarkerList(SceneReader& r, const YamlNode& node, const std::string& path, TargetSpec* t) {
-  const YamlNode* list = r.entry(node, path, "list", true);
+bool readPlates(Fields& f, ParseError* error, TargetSpec* t) {
+  const YamlNode* plates = readSequence(f, "plates", false, "must be a list of plates");
+  if (plates == nullptr) return f.ok();
+  for (std::size_t i = 0; i < plates->items.size(); ++i) {
+    Fields pl = itemSection(*plates, f.pathOf("plates"), i, error);
+    pl.allowKeys({"pose", "size_m", "reflectance"});
+    Plate plate;
+    pl.number("reflectance", 0, 1, &plate.reflectance);
+    double wh[2];
+    pl.require("size_m");
+    if (!pl.numbers("size_m", wh, 2, 2)) return false;
+    if (!(wh[0] > 0 && wh[1] > 0)) return pl.fail("size_m", "must be positive");
+    if (!readPose(pl.section("pose"), &plate.T_T_P)) return false;
+    const double hw = 0.5 * wh[0], hh = 0.5 * wh[1];
+    plate.vertices_m = {{-hw, hh}, {hw, hh}, {hw, -hh}, {-hw, -hh}};
+    t->plates.push_back(plate);
+  }
+  return true;
+}
+
+bool readMarkerList(Fields& f, ParseError* error, TargetSpec* t) {
+  f.require("list");
+  const YamlNode* list = readSequence(f, "list", true, "must be a list of markers");
   if (list == nullptr) return false;
-  const std::string lp = joinPath(path, "list");
-  if (list->kind != YamlNode::Kind::kSequence || list->items.empty())
-    return r.fail(*list, lp, "must be a list of markers");
   for (std::size_t i = 0; i < list->items.size(); ++i) {
-    const YamlNode& m = list->items[i];
-    const std::string p = indexPath(lp, i);
-    if (!r.mapping(m, p, {"id", "dictionary", "dots", "side_m", "t_m", "rpy_deg", "q_wxyz"})) return false;
+    Fields m = itemSection(*list, f.pathOf("list"), i, error);
+    m.allowKeys({"id", "dictionary", "dots", "side_m", "t_m", "rpy_deg", "q_wxyz"});
     GridLayout g;
     int dots = 0;
-    r.integer(m, p, "dots", &dots, false, 1, kMaxDots);
+    m.integer("dots", 1, kMaxDots, &dots);
     g.style = dots > 0 ? sim::MarkerStyle::kDots : sim::MarkerStyle::kCoded;
     g.first_id = dots;
     if (dots == 0) {
-      r.integer(m, p, "id", &g.first_id, true, 0, 100000);
-      readDictionary(r, m, p, &g.dictionary);
+      m.require("id");
+      m.integer("id", 0, kMaxMarkerId, &g.first_id);
+      readDictionary(m, &g.dictionary);
     }
-    r.number(m, p, "side_m", &g.side_m, true, 1e-4, 100);
-    YamlNode pose_node = m;
-    pose_node.entries.clear();
-    for (const auto& e : m.entries) {
-      if (e.key == "t_m" || e.key == "rpy_deg" || e.key == "q_wxyz") pose_node.entries.push_back(e);
-    }
+    m.require("side_m");
+    m.number("side_m", 1e-4, 100, &g.side_m);
     Pose T_T_M = Pose::Identity();
-    if (!r.pose(pose_node, p, &T_T_M)) return false;
+    if (!readPoseKeys(m, &T_T_M)) return false;
     g.margin_m = 0.0;
     // One marker, as a 1 x 1 grid on its own plate the size of the marker plus a cell's margin.
     TargetSpec one;
-    if (!addGridAt(r, m, p, g, T_T_M, 0, 0, 1.0, &one)) return false;
+    if (!addGridAt(m, g, T_T_M, 0, 0, 1.0, &one)) return false;
+    const MapMarker& mm = one.markers.front();
     for (const MapMarker& other : t->markers) {
-      const MapMarker& mm = one.markers.front();
       if (other.kind == mm.kind && other.id == mm.id &&
           (mm.kind == MarkerKind::kDots || other.dictionary == mm.dictionary))
-        return r.fail(m, p, "marker appears twice on the target");
+        return m.fail("", "marker appears twice on the target");
     }
-    t->markers.push_back(one.markers.front());
+    t->markers.push_back(mm);
     t->T_T_M_actual.push_back(one.T_T_M_actual.front());
   }
-  if (const YamlNode* plates = r.entry(node, path, "plates", false)) {
-    const std::string pp = joinPath(path, "plates");
-    if (plates->kind != YamlNode::Kind::kSequence) return r.fail(*plates, pp, "must be a list of plates");
-    for (std::size_t i = 0; i < plates->items.size(); ++i) {
-      const YamlNode& pl = plates->items[i];
-      const std::string p = indexPath(pp, i);
-      if (!r.mapping(pl, p, {"pose", "size_m", "reflectance"})) return false;
-      Plate plate;
-      r.number(pl, p, "reflectance", &plate.reflectance, false, 0, 1);
-      const YamlNode* size = r.entry(pl, p, "size_m", true);
-      double wh[2];
-      if (size == nullptr || !r.numbers(*size, joinPath(p, "size_m"), wh, 2)) return false;
-      if (!(wh[0] > 0 && wh[1] > 0)) return r.fail(*size, joinPath(p, "size_m"), "must be positive");
-      if (const YamlNode* pose = r.entry(pl, p, "pose", false)) {
-        if (!r.pose(*pose, joinPath(p, "pose"), &plate.T_T_P)) return false;
-      }
-      const double hw = 0.5 * wh[0], hh = 0.5 * wh[1];
-      plate.vertices_m = {{-hw, hh}, {hw, hh}, {hw, -hh}, {-hw, -hh}};
-      t->plates.push_back(plate);
-    }
-  }
-  return !r.failed();
+  return readPlates(f, error, t);
 }
 
-bool readPoseList(SceneReader& r, const YamlNode& node, const std::string& path, std::vector<Pose>* poses) {
-  if (node.kind != YamlNode::Kind::kSequence || node.items.empty())
-    return r.fail(node, path, "must be a list of poses");
-  for (std::size_t i = 0; i < node.items.size(); ++i) {
+bool readPoseList(Fields& f, std::string_view key, ParseError* error, std::vector<Pose>* poses) {
+  f.require(key);
+  const YamlNode* list = readSequence(f, key, true, "must be a list of poses");
+  if (list == nullptr) return false;
+  for (std::size_t i = 0; i < list->items.size(); ++i) {
     Pose T = Pose::Identity();
-    if (!r.pose(node.items[i], indexPath(path, i), &T)) return false;
+    if (!readPose(itemSection(*list, f.pathOf(key), i, error), &T)) return false;
     poses->push_back(T);
   }
   return true;
 }
 
-bool statusOk(SceneReader& r, const YamlNode& node, const std::string& path, const Status& s) {
+bool statusOk(Fields& f, const Status& s) {
   if (s.ok()) return true;
-  return r.fail(node, path, s.detail != nullptr ? s.detail : "invalid trajectory");
+  return f.fail("", s.detail != nullptr ? s.detail : "invalid trajectory");
 }
 
-bool readTrajectory(SceneReader& r, const YamlNode& node, const std::string& path, double rate_hz,
-                    TargetSpec* t) {
-  if (node.kind != YamlNode::Kind::kMapping) return r.fail(node, path, "must be a mapping");
-  std::string kind;
-  if (!r.text(node, path, "kind", &kind, true)) return false;
-  if (kind != "static" && kind != "poses" && kind != "stewart_table" && kind != "iso9283" &&
-      kind != "rotation_slide") {
-    return r.fail(*node.find("kind"), joinPath(path, "kind"),
-                  "must be static, poses, rotation_slide, stewart_table or iso9283 (got '" + kind + "')");
-  }
-  std::vector<const char*> allowed = {"kind", "runs", "run_gap_s"};
+/// The trajectory keys every kind takes, and each kind's own.
+bool allowTrajectoryKeys(Fields& f, const std::string& kind) {
+  std::vector<std::string_view> allowed = {"kind", "runs", "run_gap_s"};
   if (kind == "static") allowed.insert(allowed.end(), {"pose", "frames"});
   if (kind == "poses") allowed.insert(allowed.end(), {"poses", "frames_per_pose"});
   if (kind == "stewart_table") allowed.insert(allowed.end(), {"base", "frames_per_pose"});
@@ -225,167 +210,176 @@ bool readTrajectory(SceneReader& r, const YamlNode& node, const std::string& pat
   if (kind == "rotation_slide") {
     allowed.insert(allowed.end(), {"start", "axis", "pivot_m", "rate_deg_s", "slide", "speed_m_s", "frames"});
   }
-  for (const YamlEntry& entry : node.entries) {
-    const std::string& key = entry.key;
-    const YamlNode& value = entry.value;
-    if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) ==
-        allowed.end())
-      return r.fail(value, joinPath(path, key.c_str()), "unknown key for a trajectory of kind " + kind);
+  return allowKeysFor(f, allowed, "a trajectory of kind " + kind);
+}
+
+bool readIso9283Poses(Fields& f, std::vector<Pose>* poses) {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero(), size = Eigen::Vector3d::Zero(),
+                  box_rpy = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();
+  f.require("centre_m");
+  readVector3(f, "centre_m", &centre);
+  f.require("size_m");
+  readVector3(f, "size_m", &size);
+  readVector3(f, "box_rpy_deg", &box_rpy);
+  readVector3(f, "orientation_rpy_deg", &rpy);
+  if (!f.ok()) return false;
+  if (!(size.minCoeff() > 0.0)) return f.fail("size_m", "must be positive");
+  auto rot = [](const Eigen::Vector3d& a) -> Eigen::Matrix3d {
+    const Pose T = sim::poseFromXyzMmAlphaBetaGammaDeg(0, 0, 0, a.x(), a.y(), a.z());
+    return T.linear();
+  };
+  *poses = sim::iso9283Poses(centre, size, rot(box_rpy), rot(rpy));
+  return true;
+}
+
+bool readRotationSlide(Fields& f, double rate_hz, ParseError* error,
+                       std::vector<sim::TrajectorySample>* once) {
+  sim::RotationSlideParams p;
+  p.frame_rate_hz = rate_hz;
+  double rate_deg = 0.0;
+  if (!readPose(requiredSection(f, "start", error), &p.T_B_T0)) return false;
+  readVector3(f, "axis", &p.axis_B);
+  readVector3(f, "pivot_m", &p.pivot_B);
+  f.number("rate_deg_s", -36000, 36000, &rate_deg);
+  readVector3(f, "slide", &p.slide_B);
+  f.number("speed_m_s", -1000, 1000, &p.speed_m_s);
+  f.require("frames");
+  f.integer("frames", 1, kMaxSceneFrames, &p.frames);
+  if (!f.ok()) return false;
+  p.rate_rad_s = rate_deg * kDegToRad;
+  return statusOk(f, sim::rotationWithSlide(p, once));
+}
+
+bool readTrajectory(Fields f, double rate_hz, ParseError* error, TargetSpec* t) {
+  std::string kind;
+  f.require("kind");
+  if (!f.text("kind", &kind, true)) return false;
+  if (kind != "static" && kind != "poses" && kind != "stewart_table" && kind != "iso9283" &&
+      kind != "rotation_slide") {
+    return f.fail("kind",
+                  "must be static, poses, rotation_slide, stewart_table or iso9283 (got '" + kind + "')");
   }
+  if (!allowTrajectoryKeys(f, kind)) return false;
   std::vector<sim::TrajectorySample> once;
   int frames_per_pose = 1;
-  r.integer(node, path, "frames_per_pose", &frames_per_pose, false, 1, kMaxSceneFrames);
+  f.integer("frames_per_pose", 1, kMaxSceneFrames, &frames_per_pose);
   if (kind == "static") {
     Pose T = Pose::Identity();
     int frames = 1;
-    r.integer(node, path, "frames", &frames, false, 1, kMaxSceneFrames);
-    const YamlNode* p = r.entry(node, path, "pose", true);
-    if (p == nullptr || !r.pose(*p, joinPath(path, "pose"), &T)) return false;
-    if (!statusOk(r, node, path, sim::poseTableTrajectory({T}, frames, rate_hz, &once))) return false;
+    f.integer("frames", 1, kMaxSceneFrames, &frames);
+    if (!readPose(requiredSection(f, "pose", error), &T)) return false;
+    if (!statusOk(f, sim::poseTableTrajectory({T}, frames, rate_hz, &once))) return false;
     for (sim::TrajectorySample& s : once) s.pose_index = -1;
-  } else if (kind == "poses" || kind == "stewart_table" || kind == "iso9283") {
+  } else if (kind == "rotation_slide") {
+    if (!readRotationSlide(f, rate_hz, error, &once)) return false;
+  } else {
     std::vector<Pose> poses;
     if (kind == "poses") {
-      const YamlNode* list = r.entry(node, path, "poses", true);
-      if (list == nullptr || !readPoseList(r, *list, joinPath(path, "poses"), &poses)) return false;
+      if (!readPoseList(f, "poses", error, &poses)) return false;
     } else if (kind == "stewart_table") {
       Pose T_B_base = Pose::Identity();
-      if (const YamlNode* b = r.entry(node, path, "base", false)) {
-        if (!r.pose(*b, joinPath(path, "base"), &T_B_base)) return false;
-      }
+      if (!readPose(f.section("base"), &T_B_base)) return false;
       for (const Pose& T_base_P : sim::stewartPaperPoses()) poses.push_back(T_B_base * T_base_P);
-    } else {
-      Eigen::Vector3d centre = Eigen::Vector3d::Zero(), size = Eigen::Vector3d::Zero(),
-                      box_rpy = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();
-      r.vector3(node, path, "centre_m", &centre, true);
-      r.vector3(node, path, "size_m", &size, true);
-      r.vector3(node, path, "box_rpy_deg", &box_rpy, false);
-      r.vector3(node, path, "orientation_rpy_deg", &rpy, false);
-      if (r.failed()) return false;
-      if (!(size.minCoeff() > 0.0))
-        return r.fail(*node.find("size_m"), joinPath(path, "size_m"), "must be positive");
-      auto rot = [](const Eigen::Vector3d& a) -> Eigen::Matrix3d {
-        const Pose T = sim::poseFromXyzMmAlphaBetaGammaDeg(0, 0, 0, a.x(), a.y(), a.z());
-        return T.linear();
-      };
-      poses = sim::iso9283Poses(centre, size, rot(box_rpy), rot(rpy));
-    }
-    if (!statusOk(r, node, path, sim::poseTableTrajectory(poses, frames_per_pose, rate_hz, &once)))
+    } else if (!readIso9283Poses(f, &poses)) {
       return false;
-  } else if (kind == "rotation_slide") {
-    sim::RotationSlideParams p;
-    p.frame_rate_hz = rate_hz;
-    double rate_deg = 0.0;
-    const YamlNode* start = r.entry(node, path, "start", true);
-    if (start == nullptr || !r.pose(*start, joinPath(path, "start"), &p.T_B_T0)) return false;
-    r.vector3(node, path, "axis", &p.axis_B, false);
-    r.vector3(node, path, "pivot_m", &p.pivot_B, false);
-    r.number(node, path, "rate_deg_s", &rate_deg, false, -36000, 36000);
-    r.vector3(node, path, "slide", &p.slide_B, false);
-    r.number(node, path, "speed_m_s", &p.speed_m_s, false, -1000, 1000);
-    r.integer(node, path, "frames", &p.frames, true, 1, kMaxSceneFrames);
-    if (r.failed()) return false;
-    p.rate_rad_s = rate_deg * kDegToRad;
-    if (!statusOk(r, node, path, sim::rotationWithSlide(p, &once))) return false;
-  } else {
-    return r.fail(*node.find("kind"), joinPath(path, "kind"),
-                  "must be static, poses, rotation_slide, stewart_table or iso9283 (got '" + kind + "')");
+    }
+    if (!statusOk(f, sim::poseTableTrajectory(poses, frames_per_pose, rate_hz, &once))) return false;
   }
   int runs = 1;
   double gap = 0.0;
-  r.integer(node, path, "runs", &runs, false, 1, 10000);
-  r.number(node, path, "run_gap_s", &gap, false, 0, 1e6);
-  if (r.failed()) return false;
+  f.integer("runs", 1, 10000, &runs);
+  f.number("run_gap_s", 0, 1e6, &gap);
+  if (!f.ok()) return false;
   if (static_cast<long long>(once.size()) * runs > kMaxSceneFrames)
-    return r.fail(node, path, "more than " + std::to_string(kMaxSceneFrames) + " frames");
-  return statusOk(r, node, path, sim::repeatRuns(once, runs, gap, rate_hz, &t->trajectory));
+    return f.fail("", "more than " + std::to_string(kMaxSceneFrames) + " frames");
+  return statusOk(f, sim::repeatRuns(once, runs, gap, rate_hz, &t->trajectory));
+}
+
+/// The keys every target takes, and each kind's own.
+bool allowTargetKeys(Fields& f, const std::string& kind) {
+  std::vector<std::string_view> allowed = {"name", "kind", "marker_reflectance", "placement_error",
+                                           "trajectory"};
+  if (kind == "board") allowed.insert(allowed.end(), {"grid", "plate_reflectance"});
+  if (kind == "box") allowed.insert(allowed.end(), {"size_m", "face_reflectance", "faces"});
+  if (kind == "stewart_top") {
+    allowed.insert(allowed.end(),
+                   {"plate_radius_m", "marker_radius_m", "side_m", "dictionary", "ids", "plate_reflectance"});
+  }
+  if (kind == "markers") allowed.insert(allowed.end(), {"list", "plates"});
+  return allowKeysFor(f, allowed, "a target of kind " + kind);
+}
+
+/// What a target of `kind` holds: its markers and plates.
+bool readTargetKind(Fields& f, const std::string& kind, ParseError* error, TargetSpec* t) {
+  if (kind == "board") {
+    t->kind = TargetKind::kBoard;
+    GridLayout g;
+    double reflectance = 0.92;
+    f.number("plate_reflectance", 0, 1, &reflectance);
+    Fields grid = requiredSection(f, "grid", error);
+    return readGrid(grid, &g) && addGridAt(grid, g, Pose::Identity(), 0, 0, reflectance, t);
+  }
+  if (kind == "box") {
+    t->kind = TargetKind::kBox;
+    return readBox(f, error, t);
+  }
+  if (kind == "stewart_top") {
+    t->kind = TargetKind::kStewartTop;
+    return readStewartTop(f, t);
+  }
+  t->kind = TargetKind::kMarkers;
+  t->marker_quiet_zone_cells = 1.0;
+  return readMarkerList(f, error, t);
+}
+
+/// The errors of a target the pipeline is not told about: its markers' reflectances and placement.
+bool readTargetErrors(Fields& f, TargetSpec* t) {
+  Fields m = f.section("marker_reflectance");
+  m.allowKeys({"black", "white"});
+  m.number("black", 0, 1, &t->marker_black);
+  m.number("white", 0, 1, &t->marker_white);
+  if (m.ok() && m.present() && !(t->marker_white > t->marker_black))
+    return m.fail("", "white must be above black");
+  Fields e = f.section("placement_error");
+  double sigma_deg = 0.0;
+  e.allowKeys({"sigma_m", "sigma_deg"});
+  e.number("sigma_m", 0, 1, &t->placement_sigma_m);
+  e.number("sigma_deg", 0, 90, &sigma_deg);
+  t->placement_sigma_rad = sigma_deg * kDegToRad;
+  return f.ok();
 }
 
 }  // namespace
 
-bool readTargets(SceneReader& r, const YamlNode& targets, SceneSpec* spec) {
-  const std::string path = "targets";
-  if (targets.kind != YamlNode::Kind::kSequence || targets.items.empty())
-    return r.fail(targets, path, "must be a list of at least one target");
-  for (std::size_t i = 0; i < targets.items.size(); ++i) {
-    const YamlNode& node = targets.items[i];
-    const std::string p = indexPath(path, i);
-    if (node.kind != YamlNode::Kind::kMapping) return r.fail(node, p, "must be a mapping");
+bool readTargets(Fields& root, ParseError* error, SceneSpec* spec) {
+  root.require("targets");
+  const YamlNode* targets = readSequence(root, "targets", true, "must be a list of at least one target");
+  if (targets == nullptr) return false;
+  for (std::size_t i = 0; i < targets->items.size(); ++i) {
+    Fields f = itemSection(*targets, "targets", i, error);
     TargetSpec t;
     std::string kind;
-    r.text(node, p, "name", &t.name, true);
-    r.text(node, p, "kind", &kind, true);
-    if (r.failed()) return false;
+    f.require("name");
+    f.text("name", &t.name, true);
+    f.require("kind");
+    f.text("kind", &kind, true);
+    if (!f.ok()) return false;
     for (const TargetSpec& other : spec->targets) {
-      if (other.name == t.name)
-        return r.fail(*node.find("name"), joinPath(p, "name"), "target '" + t.name + "' named twice");
+      if (other.name == t.name) return f.fail("name", "target '" + t.name + "' named twice");
     }
     if (kind != "board" && kind != "box" && kind != "stewart_top" && kind != "markers") {
-      return r.fail(*node.find("kind"), joinPath(p, "kind"),
-                    "must be board, box, stewart_top or markers (got '" + kind + "')");
+      return f.fail("kind", "must be board, box, stewart_top or markers (got '" + kind + "')");
     }
-    const char* const kCommon[] = {"name", "kind", "marker_reflectance", "placement_error", "trajectory"};
-    std::vector<const char*> allowed(std::begin(kCommon), std::end(kCommon));
-    if (kind == "board") allowed.insert(allowed.end(), {"grid", "plate_reflectance"});
-    if (kind == "box") allowed.insert(allowed.end(), {"size_m", "face_reflectance", "faces"});
-    if (kind == "stewart_top") {
-      allowed.insert(allowed.end(), {"plate_radius_m", "marker_radius_m", "side_m", "dictionary", "ids",
-                                     "plate_reflectance"});
-    }
-    if (kind == "markers") allowed.insert(allowed.end(), {"list", "plates"});
-    for (const YamlEntry& entry : node.entries) {
-      const std::string& key = entry.key;
-      const YamlNode& value = entry.value;
-      if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) ==
-          allowed.end())
-        return r.fail(value, joinPath(p, key.c_str()), "unknown key for a target of kind " + kind);
-    }
-    if (kind == "board") {
-      t.kind = TargetKind::kBoard;
-      GridLayout g;
-      double reflectance = 0.92;
-      r.number(node, p, "plate_reflectance", &reflectance, false, 0, 1);
-      const YamlNode* grid = r.entry(node, p, "grid", true);
-      if (grid == nullptr || !readGrid(r, *grid, joinPath(p, "grid"), &g)) return false;
-      if (!addGridAt(r, *grid, joinPath(p, "grid"), g, Pose::Identity(), 0, 0, reflectance, &t)) return false;
-    } else if (kind == "box") {
-      t.kind = TargetKind::kBox;
-      if (!readBox(r, node, p, &t)) return false;
-    } else if (kind == "stewart_top") {
-      t.kind = TargetKind::kStewartTop;
-      if (!readStewartTop(r, node, p, &t)) return false;
-    } else if (kind == "markers") {
-      t.kind = TargetKind::kMarkers;
-      t.marker_quiet_zone_cells = 1.0;
-      if (!readMarkerList(r, node, p, &t)) return false;
-    } else {
-      return r.fail(*node.find("kind"), joinPath(p, "kind"),
-                    "must be board, box, stewart_top or markers (got '" + kind + "')");
-    }
-    if (const YamlNode* m = r.entry(node, p, "marker_reflectance", false)) {
-      const std::string mp = joinPath(p, "marker_reflectance");
-      if (!r.mapping(*m, mp, {"black", "white"})) return false;
-      r.number(*m, mp, "black", &t.marker_black, false, 0, 1);
-      r.number(*m, mp, "white", &t.marker_white, false, 0, 1);
-      if (!r.failed() && !(t.marker_white > t.marker_black))
-        return r.fail(*m, mp, "white must be above black");
-    }
-    if (const YamlNode* e = r.entry(node, p, "placement_error", false)) {
-      const std::string ep = joinPath(p, "placement_error");
-      double sigma_deg = 0.0;
-      if (!r.mapping(*e, ep, {"sigma_m", "sigma_deg"})) return false;
-      r.number(*e, ep, "sigma_m", &t.placement_sigma_m, false, 0, 1);
-      r.number(*e, ep, "sigma_deg", &sigma_deg, false, 0, 90);
-      t.placement_sigma_rad = sigma_deg * kDegToRad;
-    }
-    const YamlNode* traj = r.entry(node, p, "trajectory", true);
-    if (traj == nullptr ||
-        !readTrajectory(r, *traj, joinPath(p, "trajectory"), spec->camera.frame_rate_hz, &t))
+    if (!allowTargetKeys(f, kind) || !readTargetKind(f, kind, error, &t) || !readTargetErrors(f, &t)) {
       return false;
+    }
+    if (!readTrajectory(requiredSection(f, "trajectory", error), spec->camera.frame_rate_hz, error, &t)) {
+      return false;
+    }
     spec->frames = std::max(spec->frames, static_cast<int>(t.trajectory.size()));
     spec->targets.push_back(std::move(t));
   }
-  return !r.failed();
+  return root.ok();
 }
 
 }  // namespace fidpose::scenario

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The scene file reader (scenario/scene_file.hpp, on the YAML tree of scenario/yaml_tree.hpp) on
+// The scene file reader (scenario/scene_file.hpp, on text/yaml.hpp and text/fields.hpp) on
 // arbitrary text: never crashes, and a refusal names the problem.
 #include "fuzz_input.hpp"
 #include "scenario/scene_file.hpp"
@@ -7,7 +7,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace fidpose;
   scenario::SceneSpec spec;
-  const scenario::SceneError error = scenario::parseSceneFile(fuzz::asText(data, size), &spec);
+  const ParseError error = scenario::parseSceneFile(fuzz::asText(data, size), &spec);
   if (!error.ok()) FUZZ_CHECK(!error.toString().empty());
   return 0;
 }

@@ -16,7 +16,7 @@ scenario::SceneSpec loadScene(const std::string& path, std::string* text_out) {
   constexpr std::size_t kMaxSceneBytes = 16u << 20;
   if (!platform::readTextFile(path, &text, &why, kMaxSceneBytes)) throw ToolError(why);
   scenario::SceneSpec spec;
-  const scenario::SceneError e = scenario::parseSceneFile(text, &spec);
+  const ParseError e = scenario::parseSceneFile(text, &spec);
   if (!e.ok()) throw ToolError(path + ": " + e.toString());
   if (text_out != nullptr) *text_out = std::move(text);
   return spec;

@@ -82,7 +82,7 @@ Status SimSource::open(const SimSourceConfig& config, std::string_view scene_tex
     return openFailure(StatusCode::kInvalidArgument, "sim source: prerender_frames must be >= 0 (got " +
                                                          std::to_string(config.prerender_frames) + ")");
   scenario::SceneSpec spec;
-  const scenario::SceneError e = scenario::parseSceneFile(scene_text, &spec);
+  const ParseError e = scenario::parseSceneFile(scene_text, &spec);
   if (!e.ok()) return openFailure(StatusCode::kParseError, where + ": " + e.toString());
   if (spec.frames <= 0 || !(spec.camera.frame_rate_hz > 0.0))
     return openFailure(StatusCode::kInvalidArgument, where + ": the scene has no frames or no frame rate");

@@ -242,8 +242,8 @@ TEST_CASE("bad scene files and mismatched truth and pose files give clear errors
     writeText(dir / "bad.yaml", bad);
     const auto r = runFidpose({"sim", (dir / "bad.yaml").string(), "--out", (dir / "out").string()});
     CHECK(r.exit_code == 1);
-    CHECK(r.err.find("bad.yaml: line 18") != std::string::npos);
-    CHECK(r.err.find("targets[0].faces[0].grid.side_m: must be within") != std::string::npos);
+    CHECK(r.err.find("(line 18, column ") != std::string::npos);
+    CHECK(r.err.find("bad.yaml: targets[0].faces[0].grid.side_m: must be a number in") != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(dir / "out" / "truth.jsonl"));
   }
   SECTION("a missing scene file") {

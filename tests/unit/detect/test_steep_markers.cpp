@@ -49,7 +49,7 @@ CornerStats measure(double side_m, double tilt_deg, int realisations) {
       "    trajectory: {kind: static, pose: {t_m: [0, 0, 1.0], rpy_deg: [180, %g, 0]}, frames: 1}\n",
       side_m, tilt_deg);
   scenario::SceneSpec spec;
-  const scenario::SceneError e = scenario::parseSceneFile(text, &spec);
+  const ParseError e = scenario::parseSceneFile(text, &spec);
   INFO(e.toString());
   REQUIRE(e.ok());
   const CameraModel camera = spec.camera.pipeline_camera.toCameraModel();

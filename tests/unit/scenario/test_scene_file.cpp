@@ -27,7 +27,7 @@ std::string readScene(const std::string& name) {
 
 SceneSpec parseOk(const std::string& text) {
   SceneSpec spec;
-  const SceneError e = parseSceneFile(text, &spec);
+  const ParseError e = parseSceneFile(text, &spec);
   INFO(e.toString());
   REQUIRE(e.ok());
   return spec;
@@ -138,8 +138,8 @@ TEST_CASE("bad scene files are refused with the line and key at fault", "[scenar
   const Case cases[] = {
       {"name: x\n", "starts with 'fidpose_scene: 1'", 0},
       {edited("fidpose_scene: 1", "fidpose_scene: 2"), "unsupported format version 2", 1},
-      {edited("  fx: 500", "  fx: -500"), "camera.fx: must be within", 5},
-      {edited("  fx: 500", "  fx: five"), "camera.fx: must be a finite number", 5},
+      {edited("  fx: 500", "  fx: -500"), "camera.fx: must be a number in [1, 1000000], not '-500'", 5},
+      {edited("  fx: 500", "  fx: five"), "camera.fx: must be a number in [1, 1000000], not 'five'", 5},
       {edited("  fx: 500", "  fx: 500\n  focal: 3"), "camera.focal: unknown key", 6},
       {edited("  fx: 500", "  fx: 500\n  motion_samples: 4"), "must be odd", 6},
       {edited("  fx: 500", "  fx: 500\n  exposure_s: 0.5"), "longer than a frame period", 6},
@@ -150,8 +150,8 @@ TEST_CASE("bad scene files are refused with the line and key at fault", "[scenar
       {edited("kind: board", "kind: board\n    faces: []"), "unknown key for a target of kind board", 9},
       {edited("kind: static", "kind: spiral"), "must be static, poses, rotation_slide", 10},
       {edited("frames: 2}", "frames: 2, rate_deg_s: 3}"), "unknown key for a trajectory of kind static", 10},
-      {edited("rpy_deg: [180, 0, 0]", "rpy_deg: [180, 0]"), "must hold 3 numbers (got 2)", 10},
-      {edited("  fx: 500", "\tfx: 500"), "tab", 5},
+      {edited("rpy_deg: [180, 0, 0]", "rpy_deg: [180, 0]"), "rpy_deg: must hold 3 numbers, not 2", 10},
+      {edited("  fx: 500", "\tfx: 500"), "cannot start any token", 5},  // a tab indenting a key
       {std::string(kMinimal).substr(0, std::string(kMinimal).find("targets:")) + "targets: []\n",
        "at least one target", 6},
       {std::string(kMinimal) +
@@ -176,7 +176,7 @@ TEST_CASE("bad scene files are refused with the line and key at fault", "[scenar
   for (const Case& c : cases) {
     SceneSpec spec;
     spec.name = "untouched";
-    const SceneError e = parseSceneFile(c.text, &spec);
+    const ParseError e = parseSceneFile(c.text, &spec);
     INFO(c.text);
     INFO(e.toString());
     CHECK_FALSE(e.ok());
@@ -210,5 +210,57 @@ TEST_CASE("placement errors are drawn from the seed with the scene's sigmas", "[
   // Without a placement error the actual poses are the nominal ones.
   for (std::size_t i = 0; i < c.targets[0].markers.size(); ++i) {
     CHECK((c.targets[0].T_T_M_actual[i].matrix() - c.targets[0].markers[i].T_T_M().matrix()).norm() == 0.0);
+  }
+}
+
+TEST_CASE("a key with nothing after it is an absent optional section, a refused required one", "[scenario]") {
+  SECTION("an empty optional section keeps its defaults") {
+    const SceneSpec s = parseOk(edited("  fx: 500", "  fx: 500\n  sensor:\n  pose:"));
+    CHECK(s.camera.sensor.white_level == sim::SensorParams{}.white_level);
+    CHECK(s.camera.T_B_C.matrix() == Pose::Identity().matrix());
+  }
+  struct Case {
+    std::string text;
+    std::string expected;
+    int line;
+  };
+  const Case cases[] = {
+      {edited("camera:\n  resolution: [640, 480]\n  fx: 500", "camera:"),
+       "camera: must be a mapping of keys, not nothing", 3},
+      {edited("{kind: static, pose: {t_m: [0, 0, 0.5], rpy_deg: [180, 0, 0]}, frames: 2}",
+              "{kind: poses, poses: [{t_m: [0, 0, 1]}, ]}"),
+       "", 10},
+      {edited("{kind: static, pose: {t_m: [0, 0, 0.5], rpy_deg: [180, 0, 0]}, frames: 2}",
+              "\n      kind: poses\n      poses:\n        - {t_m: [0, 0, 1]}\n        -\n"),
+       "targets[0].trajectory.poses[1]: must be a mapping of keys, not nothing", 0},
+  };
+  for (const Case& c : cases) {
+    SceneSpec spec;
+    spec.name = "untouched";
+    const ParseError e = parseSceneFile(c.text, &spec);
+    INFO(c.text);
+    INFO(e.toString());
+    if (c.expected.empty()) {
+      CHECK(e.ok());  // a trailing comma in a flow sequence adds no item
+      continue;
+    }
+    CHECK_FALSE(e.ok());
+    CHECK(e.toString().find(c.expected) != std::string::npos);
+    if (c.line > 0) CHECK(e.line == c.line);
+    CHECK(spec.name == "untouched");
+  }
+}
+
+TEST_CASE("a Stewart top's ids are whole numbers", "[scenario]") {
+  const std::string top = "kind: stewart_top\n    plate_radius_m: 0.3\n    side_m: 0.1\n    ids: [1, 2, 3]";
+  const std::string from = "kind: board\n    grid: {rows: 2, cols: 2, side_m: 0.05}";
+  CHECK(parseOk(edited(from, top)).targets[0].markers[2].id == 3);
+  for (const char* ids : {"[1, 2.5, 3]", "[1, 2, 1e300]", "[-1, 2, 3]"}) {
+    std::string text = top;
+    text.replace(text.find("[1, 2, 3]"), 9, ids);
+    SceneSpec spec;
+    const ParseError e = parseSceneFile(edited(from, text), &spec);
+    INFO(ids);
+    CHECK(std::string(e.message).find("targets[0].ids: must be three whole numbers") == 0);
   }
 }

@@ -21,7 +21,7 @@ namespace {
 
 SceneSpec parseOk(const std::string& text) {
   SceneSpec spec;
-  const SceneError e = parseSceneFile(text, &spec);
+  const ParseError e = parseSceneFile(text, &spec);
   INFO(e.toString());
   REQUIRE(e.ok());
   return spec;

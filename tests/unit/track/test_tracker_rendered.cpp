@@ -24,7 +24,7 @@ TEST_CASE("on rendered frames of the mock-up the window is at least as accurate 
   std::stringstream text;
   text << in.rdbuf();
   scenario::SceneSpec spec;
-  const scenario::SceneError e = scenario::parseSceneFile(text.str(), &spec);
+  const ParseError e = scenario::parseSceneFile(text.str(), &spec);
   INFO(e.toString());
   REQUIRE(e.ok());
   REQUIRE(spec.targets.size() == 1);
