@@ -20,7 +20,7 @@ TEST_CASE("on rendered frames of the mock-up the window is at least as accurate 
   const std::string text = shippedSceneText("mockup_rotation.yaml");
   REQUIRE(!text.empty());
   scenario::SceneSpec spec;
-  const scenario::SceneError e = scenario::parseSceneFile(text, &spec);
+  const ParseError e = scenario::parseSceneFile(text, &spec);
   INFO(e.toString());
   REQUIRE(e.ok());
   REQUIRE(spec.targets.size() == 1);
