@@ -2,7 +2,7 @@
 // The shipped example configs (firmware/config/) started as they are by the real fidpose-node: node-sim.yaml
 // and node-lcm.yaml run and process frames, with `key: ""` reading no key and refusing (and counting) an
 // upload; node-v4l2.yaml and node-libcamera.yaml need a camera this machine lacks: here they are checked
-// (--check-config), and node-v4l2.yaml runs on a fake V4L2 kernel in tests/unit/firmware_node.
+// (--check-config), and node-v4l2.yaml runs on a fake V4L2 kernel in tests/unit/firmware/node.
 #include <catch2/catch.hpp>
 
 #include <fstream>
@@ -96,7 +96,7 @@ TEST_CASE("the shipped node-lcm.yaml starts as it is with its camera.yaml and ma
 
 TEST_CASE("the shipped node-v4l2.yaml and node-libcamera.yaml pass --check-config", "[node][examples]") {
   // No camera here: the libcamera one is only checked (this build may not even have the backend; see
-  // tests/unit/firmware_node for node-v4l2.yaml running on a fake V4L2 kernel).
+  // tests/unit/firmware/node for node-v4l2.yaml running on a fake V4L2 kernel).
   const fs::path dir = nodeScratchDir("example_check");
   for (const char* name : {"node-v4l2.yaml", "node-libcamera.yaml", "node-sim.yaml", "node-lcm.yaml"}) {
     INFO(name);

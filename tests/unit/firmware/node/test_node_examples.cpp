@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // The shipped firmware/config/node-v4l2.yaml run as it is for a few frames, on a fake of the V4L2 kernel
-// interface standing in for /dev/video0 (tests/unit/platform_capture_v4l2) and with its key read as the
+// interface standing in for /dev/video0 (tests/unit/platform/capture/v4l2) and with its key read as the
 // systemd credential map-key (what LoadCredential= in firmware/systemd/fidpose-node.service provides) and
 // its map store provisioned as fidpose-node --provision does.
 // node-sim.yaml and node-lcm.yaml run with the real node in tests/integration/node.
