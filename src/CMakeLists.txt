@@ -56,7 +56,7 @@ fidpose_module_sources(POSE_SRC pose)
 fidpose_core_module(NAME pose SOURCES ${POSE_SRC} DEPS fidpose::base fidpose::geometry)
 
 fidpose_module_sources(MAP_SRC map)
-fidpose_core_module(NAME map SOURCES ${MAP_SRC} DEPS fidpose::dict fidpose::dots fidpose::detect)
+fidpose_core_module(NAME map SOURCES ${MAP_SRC} DEPS fidpose::dict fidpose::dots)
 
 fidpose_module_sources(ESTIMATE_SRC estimate)
 fidpose_core_module(NAME estimate SOURCES ${ESTIMATE_SRC}

@@ -5,14 +5,9 @@
 
 #include "core/geometry2d.hpp"
 #include "dict/dictionary.hpp"
+#include "dict/marker_kind.hpp"
 
 namespace fidpose {
-
-/// What kind of marker a detection is.
-enum class MarkerKind : std::uint8_t {
-  kDictionary,  ///< an ArUco/AprilTag-style coded marker; `id` is its dictionary id
-  kDots,  ///< a square frame with k internal dots; `id` is k (its vertex order is left to the pose stage)
-};
 
 /// One detected marker.
 ///

@@ -11,8 +11,8 @@
 #include <Eigen/Geometry>
 
 #include "core/status.hpp"
-#include "detect/detection.hpp"
 #include "dict/dictionary.hpp"
+#include "dict/marker_kind.hpp"
 
 namespace fidpose {
 
