@@ -7,19 +7,14 @@
 
 #include <Eigen/Geometry>
 
+#include "core/random.hpp"
+
 namespace fidpose {
 
 namespace {
 
-// SplitMix64 (Steele, Lea, Flood 2014): enough randomness for benchmark configurations.
-double uniform01(std::uint64_t& state) {
-  state += 0x9E3779B97F4A7C15ull;
-  std::uint64_t z = state;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  z ^= z >> 31;
-  return static_cast<double>(z >> 11) * 0x1.0p-53;
-}
+// SplitMix64 (core/random.hpp): enough randomness for benchmark configurations.
+double uniform01(std::uint64_t& state) { return uniformUnit(splitMix64(state)); }
 
 struct BenchProblem {
   std::array<Eigen::Vector3d, 3> bearings_C;

@@ -8,6 +8,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
+#include "core/random.hpp"
 #include "geometry/so3.hpp"
 
 #include "pose/p3p.hpp"
@@ -84,14 +85,7 @@ Status PoseRansac::init(std::size_t max_correspondences) {
   return Status::success();
 }
 
-std::uint64_t PoseRansac::nextRandom() {
-  // SplitMix64 (Steele, Lea, Flood 2014).
-  rng_state_ += 0x9E3779B97F4A7C15ull;
-  std::uint64_t z = rng_state_;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
+std::uint64_t PoseRansac::nextRandom() { return splitMix64(rng_state_); }
 
 int PoseRansac::uniformBelow(int n) {
   // Multiply-shift of 32 random bits: bias below n / 2^32, negligible for these sizes.

@@ -138,7 +138,7 @@ class PoseRansac {
   ProjectFn project_ = nullptr;
   const void* ctx_ = nullptr;
   double threshold_sq_ = 9.0;
-  std::uint64_t rng_state_ = 0;
+  std::uint64_t rng_state_ = 0;  // SplitMix64 state (core/random.hpp), set to the seed by run
 
   std::unique_ptr<Unit[]> units_;  // sampling units (capacity_)
   int unit_count_ = 0;

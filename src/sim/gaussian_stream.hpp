@@ -3,6 +3,8 @@
 
 #include <cstdint>
 
+#include "core/random.hpp"
+
 namespace fidpose::sim {
 
 /// The standard normal sequence of `Rng(seed).gaussian()`, sample for sample and bit for bit, written in
@@ -30,7 +32,7 @@ class GaussianStream {
   std::uint64_t bits();
   double uniform();
 
-  std::uint64_t s_[4] = {0, 0, 0, 0};
+  Xoshiro256StarStar gen_;
 };
 
 }  // namespace fidpose::sim

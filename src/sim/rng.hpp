@@ -3,27 +3,28 @@
 
 #include <cstdint>
 
+#include "core/random.hpp"
+
 namespace fidpose::sim {
 
-/// SplitMix64 step: advances `state` and returns a well-mixed 64-bit value (Steele, Lea, Flood 2014).
-/// Used to seed Rng and to hash lattice coordinates.
-std::uint64_t splitMix64(std::uint64_t& state);
+// The core's SplitMix64 step and mix (core/random.hpp), named here too for the simulator's callers
+// (seeds of scenes, frames and placement errors; hashes of lattice coordinates).
+using fidpose::mix64;
+using fidpose::splitMix64;
 
-/// A stateless 64-bit mix of `x` (SplitMix64's finaliser), for deterministic hashing.
-std::uint64_t mix64(std::uint64_t x);
-
-/// A small deterministic PRNG: xoshiro256** (Blackman, Vigna 2018), seeded through SplitMix64.
-/// The same seed gives the same sequence on every platform. Not for cryptography.
+/// The simulator's deterministic PRNG: the core's xoshiro256** (core/random.hpp), seeded through
+/// SplitMix64, with the distributions the simulator draws. The same seed gives the same sequence on
+/// every platform. Not for cryptography.
 class Rng {
  public:
   /// Seeds the generator; any value (0 included) is a valid seed.
   explicit Rng(std::uint64_t seed = 0) { reseed(seed); }
-  void reseed(std::uint64_t seed);
+  void reseed(std::uint64_t seed) { gen_.seed(seed); }
 
   /// The next 64 random bits.
-  std::uint64_t next();
+  std::uint64_t next() { return gen_.next(); }
   /// Uniform in [0, 1) with 53 random bits.
-  double uniform();
+  double uniform() { return uniformUnit(next()); }
   /// Uniform in [lo, hi).
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   /// Uniform integer in [0, n) (n > 0), without modulo bias.
@@ -34,7 +35,7 @@ class Rng {
   double gaussian(double mean, double sigma) { return mean + sigma * gaussian(); }
 
  private:
-  std::uint64_t s_[4] = {0, 0, 0, 0};
+  Xoshiro256StarStar gen_;
 };
 
 }  // namespace fidpose::sim

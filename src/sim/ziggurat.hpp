@@ -1,15 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
-// Internal to the sim module (rng.cpp, gaussian_stream.cpp): the ziggurat tables of Rng::gaussian and the
-// xoshiro rotation, defined once so that GaussianStream draws exactly what Rng draws.
+// Internal to the sim module (rng.cpp, gaussian_stream.cpp): the ziggurat tables and sampling loop of
+// Rng::gaussian, defined once so that GaussianStream draws exactly what Rng draws.
 
 #include <cmath>
 #include <cstdint>
 
 namespace fidpose::sim::detail {
-
-inline std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 
 /// Tables of a 128-layer ziggurat for the half-normal density f(x) = exp(-x^2 / 2) (Marsaglia and Tsang
 /// 2000, J. Stat. Software 5(8)): layer i (1..127) is the box [0, x[i]] x [f(x[i]), f(x[i+1])], layer 0

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "image/image_buffer.hpp"
+#include "sim/gaussian_stream.hpp"
 #include "sim/renderer.hpp"
 
 using namespace fidpose;
@@ -54,6 +55,28 @@ TEST_CASE("the generator is deterministic by seed and its samples have the right
     CHECK(s4 / kN == Approx(3.0).margin(0.03));                     // kurtosis of a normal
     CHECK(beyond3 / double(kN) == Approx(0.0026998).margin(3e-4));  // P(|g| > 3)
   }
+}
+
+TEST_CASE("the generator draws the sequences it always drew", "[sim][rng]") {
+  // Pinned before its xoshiro256** and SplitMix64 moved to core/random.hpp: the scenes, the renderer's
+  // noise and the statistics of the tests with fixed seeds are drawn from these.
+  Rng r(42);
+  const std::uint64_t bits[] = {0x15780B2E0C2EC716ull, 0x6104D9866D113A7Eull, 0xAE17533239E499A1ull};
+  for (std::uint64_t e : bits) CHECK(r.next() == e);
+  Rng b(0);
+  for (std::uint32_t e : {601u, 747u, 103u, 416u, 732u}) CHECK(b.below(1000) == e);
+  // The normals go through exp and log (the ziggurat's tables): equal to the last bits on one platform,
+  // close to them on any.
+  Rng g(42);
+  for (double e : {-1.8598715145482621, -0.087829219266083058, 0.72238236985461057, 1.7039818039036101,
+                   1.0139326901173653})
+    CHECK(g.gaussian() == Approx(e).epsilon(1e-12));
+  GaussianStream stream(42);
+  float block[3];
+  stream.fill(block, 3);
+  CHECK(block[0] == Approx(-1.85987151).epsilon(1e-7));
+  CHECK(block[1] == Approx(-0.0878292173).epsilon(1e-7));
+  CHECK(block[2] == Approx(0.722382367).epsilon(1e-7));
 }
 
 TEST_CASE("the blur kernel is normalised and has the Gaussian's variance", "[sim][sensor]") {
