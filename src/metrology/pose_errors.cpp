@@ -2,6 +2,7 @@
 #include "metrology/pose_errors.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include <Eigen/Eigenvalues>
 
@@ -12,7 +13,7 @@
 namespace fidpose {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2.0 * kPi;
 // Smallest eigenvalue of a covariance, relative to its largest, below which its inverse is not trusted.
 constexpr double kMinRelativeEigenvalue = 1e-12;

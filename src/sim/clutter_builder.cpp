@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "sim/rng.hpp"
 #include "sim/scene_builder.hpp"
@@ -9,7 +10,7 @@ namespace fidpose::sim {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 /// Appends a polygon with the given plane-frame vertices.
 void addPolygon(Scene* scene, const Eigen::Isometry3d& T_C_P, const Eigen::Vector2d* v, int n, double refl) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <utility>
 
 #include "sim/background_fill.hpp"
@@ -13,7 +14,7 @@ namespace fidpose::sim {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 constexpr int kMaxPiecesPerEdge = 1 << 14;
 
 /// Largest normalised radius^2 up to which the radial distortion r * radial(r) increases (the model is

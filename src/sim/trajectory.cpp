@@ -2,6 +2,7 @@
 #include "sim/trajectory.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include "geometry/rotation_conversions.hpp"
 #include "geometry/so3.hpp"
@@ -9,7 +10,7 @@
 namespace fidpose::sim {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 std::int64_t frameUtime(int frame, double frame_rate_hz) {
   return static_cast<std::int64_t>(std::llround(1e6 * frame / frame_rate_hz));
