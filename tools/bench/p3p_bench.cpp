@@ -11,9 +11,9 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
+#include "core/random.hpp"
 #include "platform/clock/monotonic_clock.hpp"
 #include "pose/p3p.hpp"
-#include "sim/rng.hpp"
 #include "tools/common/io/json_writer.hpp"
 
 namespace fidpose::tools {
@@ -31,9 +31,7 @@ struct P3PProblem {
   Eigen::Vector3d t_C_T;
 };
 
-double uniform01(std::uint64_t& state) {
-  return static_cast<double>(sim::splitMix64(state) >> 11) * 0x1.0p-53;
-}
+double uniform01(std::uint64_t& state) { return uniformUnit(splitMix64(state)); }
 
 std::vector<P3PProblem> makeProblems(std::uint64_t seed) {
   std::vector<P3PProblem> problems(kProblems);
