@@ -10,14 +10,14 @@ namespace fidpose {
 
 std::string ParseError::toString() const { return ok() ? std::string("ok") : std::string(message); }
 
-ParseError ParseError::failure(StatusCode code, int line, int column, std::string_view path, const char* format,
-                               ...) {
+ParseError ParseError::failure(StatusCode code, int line, int column, std::string_view path,
+                               const char* format, ...) {
   ParseError e;
   e.code = code == StatusCode::kOk ? StatusCode::kParseError : code;
   e.line = std::max(line, 0);
   e.column = e.line > 0 ? std::max(column, 0) : 0;
   const std::size_t path_bytes = std::min(path.size(), static_cast<std::size_t>(kPathCapacity - 1));
-  std::memcpy(e.path, path.data(), path_bytes);
+  if (path_bytes > 0) std::memcpy(e.path, path.data(), path_bytes);  // an empty view may hold null
   e.path[path_bytes] = '\0';
 
   int used = 0;

@@ -43,12 +43,9 @@ std::string shownValue(const YamlNode& node) {
       s.append(node.text.size() > 40 ? "...'" : "'");
       return s;
     }
-    case YamlNode::Kind::kMapping:
-      return "a mapping";
-    case YamlNode::Kind::kSequence:
-      return "a sequence";
-    case YamlNode::Kind::kNull:
-      break;
+    case YamlNode::Kind::kMapping: return "a mapping";
+    case YamlNode::Kind::kSequence: return "a sequence";
+    case YamlNode::Kind::kNull: break;
   }
   return "nothing";
 }
@@ -64,11 +61,13 @@ Fields::Fields(const YamlNode* node, std::string path, ParseError* error, std::s
   if (node_ != nullptr && node_->isNull()) node_ = nullptr;  // `key:` with nothing below: all defaults
   if (node_ == nullptr || !ok()) return;
   if (!node_->isMapping()) {
-    failAt(*node_, path_.empty() ? "the document" : path_, "must be a mapping of keys, not " + shownValue(*node_));
+    failAt(*node_, path_.empty() ? "the document" : path_,
+           "must be a mapping of keys, not " + shownValue(*node_));
     node_ = nullptr;
-  } else if (node_->tag != tag) {
-    failAt(*node_, path_, "unexpected tag '!!" + node_->tag + "'" +
-                              (tag.empty() ? std::string() : " (expected !!" + std::string(tag) + ")"));
+  } else if (!node_->tag.empty() && node_->tag != tag) {
+    failAt(*node_, path_,
+           "unexpected tag '!!" + node_->tag + "'" +
+               (tag.empty() ? std::string() : " (expected !!" + std::string(tag) + ")"));
     node_ = nullptr;
   }
 }
@@ -100,23 +99,23 @@ Fields Fields::section(std::string_view key, std::string_view tag) {
 bool Fields::require(std::string_view key) {
   if (!ok()) return false;
   if (value(key) != nullptr) return true;
-  if (node_ == nullptr) {
+  if (node_ == nullptr || path_.empty()) {  // an absent section, or the document: no useful position
     *error_ = ParseError::failure(StatusCode::kNotFound, 0, 0, pathOf(key), "required key missing");
     return false;
   }
   return failAt(*node_, pathOf(key), "required key missing", StatusCode::kNotFound);
 }
 
-bool Fields::fail(std::string_view key, std::string_view message) {
+bool Fields::fail(std::string_view key, std::string_view message, StatusCode code) {
   if (!ok()) return false;
-  const YamlNode* node = key.empty() ? node_ : value(key);
-  if (node == nullptr) node = node_;
+  const YamlNode* node = key.empty() ? nullptr : value(key);
+  if (node == nullptr && !path_.empty()) node = node_;
   if (node == nullptr) {
-    *error_ = ParseError::failure(StatusCode::kParseError, 0, 0, pathOf(key), "%.*s",
-                                  static_cast<int>(message.size()), message.data());
+    *error_ = ParseError::failure(code, 0, 0, pathOf(key), "%.*s", static_cast<int>(message.size()),
+                                  message.data());
     return false;
   }
-  return failAt(*node, pathOf(key), message);
+  return failAt(*node, pathOf(key), message, code);
 }
 
 bool Fields::failAt(const YamlNode& node, std::string_view path, std::string_view message, StatusCode code) {
@@ -215,9 +214,11 @@ bool Fields::numbersAt(const YamlNode& node, std::string_view path, double* out,
                        int* count) {
   if (count != nullptr) *count = 0;
   if (!ok()) return false;
-  const std::string expected = n_min == n_max ? std::to_string(n_max) + " numbers"
-                                              : std::to_string(n_min) + " to " + std::to_string(n_max) + " numbers";
-  if (!node.isSequence()) return failAt(node, path, "must be a sequence of " + expected + ", not " + shownValue(node));
+  const std::string expected = n_min == n_max
+                                   ? std::to_string(n_max) + " numbers"
+                                   : std::to_string(n_min) + " to " + std::to_string(n_max) + " numbers";
+  if (!node.isSequence())
+    return failAt(node, path, "must be a sequence of " + expected + ", not " + shownValue(node));
   const int n = static_cast<int>(node.items.size());
   if (n < n_min || n > n_max) {
     return failAt(node, path, "must hold " + expected + ", not " + std::to_string(n));

@@ -32,7 +32,8 @@ class Fields {
  public:
   /// `node` may be null or a YAML null (the section is absent: reads keep their defaults). `path` is the
   /// section's key path ("" for the root). `error` collects the first failure, shared by nested sections.
-  /// A present node that is not a mapping is an error; so is a tag other than `tag` ("" = none allowed).
+  /// A present node that is not a mapping is an error; so is a tag other than `tag` (no tag is always
+  /// accepted; `tag` "" accepts none).
   Fields(const YamlNode* node, std::string path, ParseError* error, std::string_view tag = {});
 
   /// True while no error has been recorded (by this or any section sharing the error).
@@ -52,12 +53,13 @@ class Fields {
 
   /// Fails on the first key not among `keys` ("camera.widht: unknown key (known here: width, height)").
   bool allowKeys(std::initializer_list<std::string_view> keys);
-  /// The nested mapping `key` (absent when `key` is absent or null), with an optional tag.
+  /// The nested mapping `key` (absent when `key` is absent or null), which may carry the tag `tag`.
   Fields section(std::string_view key, std::string_view tag = {});
   /// Fails when `key` is absent ("camera.fx: required key missing").
   bool require(std::string_view key);
-  /// Records `message` for `key` (at its value, or at the section for an absent key or ""); false.
-  bool fail(std::string_view key, std::string_view message);
+  /// Records `message` for `key` (at its value, or at the section for an absent key or "", but with no
+  /// position at the document's root); false.
+  bool fail(std::string_view key, std::string_view message, StatusCode code = StatusCode::kParseError);
   /// Records `message` for `path` at `node` (a value found with value() or inside it); false.
   bool failAt(const YamlNode& node, std::string_view path, std::string_view message,
               StatusCode code = StatusCode::kParseError);

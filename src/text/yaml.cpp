@@ -3,11 +3,14 @@
 
 #include <yaml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <memory>
 #include <unordered_set>
 #include <utility>
+
+#include "text/fields.hpp"
 
 namespace fidpose {
 
@@ -27,9 +30,12 @@ struct Frame {
 /// libyaml's parser and event, released on every path out.
 class EventSource {
  public:
-  EventSource(const unsigned char* data, std::size_t size) {
+  explicit EventSource(std::string_view text) : text_(text) {
     ready_ = yaml_parser_initialize(&parser_) != 0;
-    if (ready_) yaml_parser_set_input_string(&parser_, data, size);
+    if (ready_) {
+      yaml_parser_set_input_string(&parser_, reinterpret_cast<const unsigned char*>(text.data()),
+                                   text.size());
+    }
   }
   ~EventSource() {
     if (have_event_) yaml_event_delete(&event_);
@@ -49,6 +55,7 @@ class EventSource {
 
   /// libyaml's own account of why it stopped: its problem, where, and the construct it was in.
   [[nodiscard]] ParseError error() const {
+    if (parser_.error == YAML_READER_ERROR) return readerError();
     const yaml_mark_t& at = parser_.problem_mark;
     const char* problem = parser_.problem != nullptr ? parser_.problem : "malformed YAML";
     if (parser_.context != nullptr) {
@@ -61,6 +68,25 @@ class EventSource {
   }
 
  private:
+  /// A bad byte (invalid UTF-8, a control character): libyaml gives its offset only, not a mark.
+  [[nodiscard]] ParseError readerError() const {
+    const std::size_t offset = std::min(parser_.problem_offset, text_.size());
+    int line = 1;
+    int column = 1;
+    for (std::size_t i = 0; i < offset; ++i) {
+      const char c = text_[i];
+      if (c == '\n' || (c == '\r' && (i + 1 >= text_.size() || text_[i + 1] != '\n'))) {
+        ++line;
+        column = 1;
+      } else if ((static_cast<unsigned char>(c) & 0xC0) != 0x80) {
+        ++column;  // a character starts here (not a UTF-8 continuation byte)
+      }
+    }
+    const char* problem = parser_.problem != nullptr ? parser_.problem : "unreadable text";
+    return ParseError::failure(StatusCode::kParseError, line, column, {}, "%s", problem);
+  }
+
+  std::string_view text_;
   yaml_parser_t parser_{};
   yaml_event_t event_{};
   bool ready_ = false;
@@ -94,18 +120,13 @@ class TreeBuilder {
       case YAML_DOCUMENT_START_EVENT:
         if (documents_++ > 0) return errorAt(e.start_mark, "a second document (only one is read)");
         return ParseError::success();
-      case YAML_ALIAS_EVENT:
-        return errorAt(e.start_mark, "aliases (*name) are not accepted");
-      case YAML_SCALAR_EVENT:
-        return scalar(e);
+      case YAML_ALIAS_EVENT: return errorAt(e.start_mark, "aliases (*name) are not accepted");
+      case YAML_SCALAR_EVENT: return scalar(e);
       case YAML_SEQUENCE_START_EVENT:
-      case YAML_MAPPING_START_EVENT:
-        return open(e);
+      case YAML_MAPPING_START_EVENT: return open(e);
       case YAML_SEQUENCE_END_EVENT:
-      case YAML_MAPPING_END_EVENT:
-        return close();
-      default:
-        return ParseError::success();
+      case YAML_MAPPING_END_EVENT: return close();
+      default: return ParseError::success();
     }
   }
 
@@ -116,6 +137,16 @@ class TreeBuilder {
                                  "more than %zu values (the reader's limit)", limits_.max_nodes);
     }
     return ParseError::success();
+  }
+
+  /// The key path of `key` in the mapping being built ("markers[2].id").
+  [[nodiscard]] std::string pathTo(std::string_view key) const {
+    std::string path;
+    for (std::size_t i = 0; i + 1 < stack_.size(); ++i) {
+      const Frame& f = stack_[i];
+      path = f.node.isSequence() ? indexPath(path, f.node.items.size()) : joinPath(path, f.pending.key);
+    }
+    return joinPath(path, key);
   }
 
   [[nodiscard]] bool expectingKey() const {
@@ -134,7 +165,8 @@ class TreeBuilder {
     if (expectingKey()) {
       Frame& f = stack_.back();
       if (!f.keys.emplace(text).second) {
-        return ParseError::failure(StatusCode::kParseError, line, column, {}, "duplicate key '%.*s'",
+        return ParseError::failure(StatusCode::kParseError, line, column, pathTo(text),
+                                   "duplicate key '%.*s'",
                                    static_cast<int>(std::min<std::size_t>(text.size(), 64)), text.data());
       }
       f.pending = YamlEntry{};
@@ -243,14 +275,10 @@ const YamlNode* YamlNode::find(std::string_view key) const {
 
 const char* yamlKindName(YamlNode::Kind kind) {
   switch (kind) {
-    case YamlNode::Kind::kNull:
-      return "null";
-    case YamlNode::Kind::kScalar:
-      return "scalar";
-    case YamlNode::Kind::kSequence:
-      return "sequence";
-    case YamlNode::Kind::kMapping:
-      return "mapping";
+    case YamlNode::Kind::kNull: return "null";
+    case YamlNode::Kind::kScalar: return "scalar";
+    case YamlNode::Kind::kSequence: return "sequence";
+    case YamlNode::Kind::kMapping: return "mapping";
   }
   return "?";
 }
@@ -270,7 +298,7 @@ ParseError parseYaml(std::string_view text, YamlNode* root, const YamlLimits& li
     patched[bom] = '#';
     text = patched;
   }
-  EventSource events(reinterpret_cast<const unsigned char*>(text.data()), text.size());
+  EventSource events(text);
   if (!events.ready()) return ParseError::failure(StatusCode::kCapacityExceeded, 0, 0, {}, "out of memory");
   TreeBuilder builder(limits);
   ParseError error = builder.run(events);

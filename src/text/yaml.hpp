@@ -18,11 +18,13 @@
 // - Scalars keep their text: numbers, `true`, `null` and `~` are interpreted by the helpers below on
 //   request, by one rule (parseDecimal, parseInteger). A plain empty scalar (`key:` with nothing) is null.
 //
-// Lines and columns are 1-based; columns count characters, as libyaml does.
+// Lines and columns are 1-based; columns count characters, as libyaml does. A duplicate key's error also
+// names its key path; a bad byte (invalid UTF-8, a control character) is placed at its own line and column.
 //
 //   YamlNode root;
 //   const ParseError error = parseYaml(text, &root);
-//   if (!error.ok()) { report(error.message); return; }  // "line 12, column 5: duplicate key 'fx'"
+//   if (!error.ok()) { report(error.message); return; }  // "camera.fx: duplicate key 'fx' (line 12, column
+//   5)"
 
 #include <cstddef>
 #include <cstdint>
