@@ -112,9 +112,10 @@ class MarkerMap {
   /// full; the map is unchanged on failure. The detail names the rule.
   Status add(const MapMarker& marker);
 
-  /// Sets the map's name (at most kMaxNameLength bytes, no control characters); kInvalidArgument otherwise.
+  /// Sets the map's name (at most kMaxNameLength bytes of printable UTF-8: no control characters, no line
+  /// separators, what a map file reads back unchanged); kInvalidArgument otherwise.
   Status setName(std::string_view name);
-  /// Sets the description of the target frame T (at most kMaxFrameLength bytes, no control characters).
+  /// Sets the description of the target frame T (at most kMaxFrameLength bytes, printable UTF-8 as a name).
   Status setFrame(std::string_view frame);
   /// Sets the map's version (>= 0, increased by whoever changes the map); kInvalidArgument if negative.
   Status setVersion(std::int64_t version);

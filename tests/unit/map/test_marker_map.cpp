@@ -229,6 +229,13 @@ TEST_CASE("MarkerMap metadata, init, swap and copy", "[map]") {
   CHECK(map.setVersion(-1).code == StatusCode::kInvalidArgument);
   CHECK(map.setName(std::string(MarkerMap::kMaxNameLength + 1, 'x')).code == StatusCode::kInvalidArgument);
   CHECK(map.setName("tab\there").code == StatusCode::kInvalidArgument);
+  CHECK(map.setFrame("caf\xc3\xa9 \xe2\x9c\x93").ok());                 // UTF-8 text
+  CHECK(map.setName("caf\xe9").code == StatusCode::kInvalidArgument);   // not UTF-8
+  CHECK(map.setName("\xc2\x85").code == StatusCode::kInvalidArgument);  // C1 control (NEL)
+  CHECK(map.setFrame("a\xe2\x80\xa8"
+                     "b")
+            .code == StatusCode::kInvalidArgument);                      // line separator
+  CHECK(map.setFrame("\xc0\xaf").code == StatusCode::kInvalidArgument);  // overlong '/'
   CHECK(map.setFrame(std::string(MarkerMap::kMaxFrameLength, 'f')).ok());
   CHECK(map.setFrame("board centre").ok());
   CHECK(map.name() == "bench-board");
