@@ -213,7 +213,7 @@ Status MapManagerImpl::loadInitialMap(MarkerMap* active, std::string* error) {
     *error = "initial map: " + *error;
     return Status::failure(StatusCode::kIoError, "initial map cannot be read");
   }
-  const MapParseError parsed = parseMarkerMap(text, active, &candidate_);
+  const ParseError parsed = parseMarkerMap(text, active, &candidate_);
   if (!parsed.ok()) {
     *error = "initial map '" + config_.initial_map_path + "': " + parsed.message;
     return Status::failure(parsed.code, "initial map does not read");

@@ -1,54 +1,44 @@
 // SPDX-License-Identifier: Apache-2.0
-// Reading the marker map format (marker_map_format.md): the schema on top of the YAML-subset cursor.
+// Reading the marker map format (marker_map_format.md): its schema over the project's YAML tree
+// (text/yaml.hpp) and field reader (text/fields.hpp).
 
-#include <cmath>
+#include <algorithm>
+#include <cstdarg>
 #include <cstdint>
-#include <cstring>
+#include <cstdio>
+#include <string>
 #include <string_view>
 
 #include "map/map_yaml.hpp"
-#include "map/yaml_cursor.hpp"
+#include "text/fields.hpp"
+#include "text/yaml.hpp"
 
 namespace fidpose {
 namespace {
 
-using map_yaml::Cursor;
-using map_yaml::NumberList;
-using map_yaml::Token;
-
 constexpr std::size_t kMaxTextBytes = std::size_t{64} << 20;
+// The most YAML values (keys included) a marker entry can hold is 68 (a coded marker with a covariance in
+// rows); with room, this bounds the tree a text may build for the map's capacity.
+constexpr std::size_t kValuesPerMarker = 80;
+constexpr std::size_t kValuesOutsideMarkers = 64;
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
-enum Field : int { kId, kDictionary, kDots, kSide, kT, kQ, kRpy, kCov, kFieldCount };
-constexpr const char* kFieldNames[kFieldCount] = {"id",  "dictionary", "dots",    "side_m",
-                                                  "t_m", "q_wxyz",     "rpy_deg", "cov"};
-
-int fieldIndex(std::string_view name) {
-  for (int f = 0; f < kFieldCount; ++f) {
-    if (name == kFieldNames[f]) return f;
-  }
-  return -1;
+std::string printed(const char* format, ...) __attribute__((format(printf, 1, 2)));
+std::string printed(const char* format, ...) {
+  char buf[ParseError::kMessageCapacity];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buf, sizeof buf, format, args);
+  va_end(args);
+  return buf;
 }
 
-// One entry of `markers` as read, before the schema check.
-struct Draft {
-  MapMarker marker;
-  std::int64_t id = 0;
-  std::int64_t dots = 0;
-  double rpy_deg[3] = {0, 0, 0};
-  int line_of[kFieldCount] = {};  // line where each field was given, 0 = absent
-  int line = 0;                   // line of the entry's '-'
-};
-
-// A key copied into a NUL-terminated buffer for error messages.
-struct KeyName {
-  char text[24];
-  explicit KeyName(std::string_view key) {
-    const std::size_t n = key.size() < sizeof(text) - 1 ? key.size() : sizeof(text) - 1;
-    std::memcpy(text, key.data(), n);
-    text[n] = '\0';
-  }
-};
+/// "must be <expected>, not <what the node holds>", naming a quoted scalar as such: a number in quotes is
+/// a string.
+std::string refusal(const YamlNode& node, std::string_view expected) {
+  const std::string what = node.isScalar() && node.quoted ? "a quoted string" : shownValue(node);
+  return "must be " + std::string(expected) + ", not " + what;
+}
 
 int clampToInt(std::int64_t v) {
   if (v < -1) return -1;
@@ -56,308 +46,220 @@ int clampToInt(std::int64_t v) {
   return static_cast<int>(v);
 }
 
-class Reader {
- public:
-  Reader(std::string_view text, MarkerMap* map, MapParseError* error) : c_(text, error), map_(map) {}
-
-  bool readDocument();
-
- private:
-  bool readTopLevel(std::string_view key, int line);
-  bool readString(const char* field, char* out, std::size_t capacity, std::size_t* length);
-  bool readMarkers(int key_line);
-  bool readFlowMarker(Draft* d);
-  bool readBlockMarker(int column, Draft* d);
-  bool readField(std::string_view key, int line, bool flow, Draft* d);
-  bool finishMarker(Draft* d);
-
-  Cursor c_;
-  MarkerMap* map_;
-  int top_line_[5] = {};  // lines of fidpose_map, name, version, frame, markers
-  int marker_count_ = 0;
+/// One entry of `markers` as read, before the schema check.
+struct Draft {
+  MapMarker marker;
+  std::int64_t id = 0;
+  std::int64_t dots = 0;
+  double rpy_deg[3] = {0, 0, 0};
 };
 
-constexpr const char* kTopKeys[5] = {"fidpose_map", "name", "version", "frame", "markers"};
+/// Reads the document into a map; the first error goes to the ParseError shared with every Fields.
+class MapReader {
+ public:
+  MapReader(MarkerMap* map, ParseError* error) : map_(map), error_(error) {}
 
-bool Reader::readDocument() {
-  c_.skipBlankLines();
-  if (c_.peek() == '-' && c_.peek(1) == '-' && c_.peek(2) == '-') {
-    c_.skipChars(3);
-    if (!c_.endOfLine("")) return false;
-    c_.skipBlankLines();
+  void read(const YamlNode& root);
+
+ private:
+  bool failAtKey(const YamlEntry& entry, const std::string& message);
+  bool readFormat(Fields& doc);
+  bool readVersion(Fields& doc);
+  bool readText(Fields& doc, std::string_view key, std::size_t max_bytes);
+  bool readMarkers(Fields& doc, const YamlEntry& entry);
+  bool readMarker(const YamlNode& item, const std::string& path);
+  bool readField(Fields& fields, std::string_view key, Draft* d);
+  bool readCovariance(Fields& fields, MapMarker* m);
+  bool finishMarker(Fields& fields, Draft* d);
+
+  MarkerMap* map_;
+  ParseError* error_;
+};
+
+/// An integer of any size (the schema checks its range after).
+bool readInteger(Fields& fields, std::string_view key, std::int64_t* out) {
+  const YamlNode* node = fields.value(key);
+  if (!fields.ok() || node == nullptr) return fields.ok();
+  if (scalarToInt(*node, out)) return true;
+  return fields.failAt(*node, fields.pathOf(key), refusal(*node, "an integer"));
+}
+
+/// A finite number (the schema checks its range after).
+bool readNumber(Fields& fields, std::string_view key, double* out) {
+  const YamlNode* node = fields.value(key);
+  if (!fields.ok() || node == nullptr) return fields.ok();
+  if (scalarToDouble(*node, out)) return true;
+  return fields.failAt(*node, fields.pathOf(key), refusal(*node, "a finite number"));
+}
+
+void MapReader::read(const YamlNode& root) {
+  if (root.isNull()) {
+    *error_ = ParseError::failure(StatusCode::kParseError, 0, 0, {}, "empty text: not a fidpose marker map");
+    return;
   }
-  if (c_.atEnd()) return c_.fail(StatusCode::kParseError, 0, "", "empty text: not a fidpose marker map");
-  while (!c_.atEnd()) {
-    int indent = 0;
-    if (!c_.readIndent(&indent)) return false;
-    const int line = c_.line();
-    if (indent != 0 || c_.atDash()) {
-      return c_.fail(StatusCode::kParseError, line, "", "expected a top-level key at the start of the line");
+  Fields doc(&root, "", error_);
+  if (!doc.ok()) return;
+  if (root.entries.empty() || root.entries.front().key != "fidpose_map") {
+    const std::string first = printed("the first key must be 'fidpose_map: %d' (not a fidpose marker map?)",
+                                      kMarkerMapFormatVersion);
+    if (root.entries.empty()) {
+      doc.fail("", first);
+    } else {
+      failAtKey(root.entries.front(), first);
     }
-    std::string_view key;
-    if (!c_.readKey(&key)) return false;
-    if (top_line_[0] == 0 && key != "fidpose_map") {
-      return c_.fail(StatusCode::kParseError, line, KeyName(key).text,
-                     "the first key must be 'fidpose_map: %d' (not a fidpose marker map?)",
-                     kMarkerMapFormatVersion);
-    }
-    if (!readTopLevel(key, line)) return false;
-    c_.skipBlankLines();
+    return;
   }
-  for (int k = 1; k < 5; ++k) {
-    if (k != 3 && top_line_[k] == 0) {
-      return c_.fail(StatusCode::kParseError, 0, kTopKeys[k], "missing required top-level key");
+  if (!doc.allowKeys({"fidpose_map", "name", "version", "frame", "markers"})) return;
+  for (const YamlEntry& entry : root.entries) {
+    const std::string_view key = entry.key;
+    const bool read = key == "fidpose_map" ? readFormat(doc)
+                      : key == "version"   ? readVersion(doc)
+                      : key == "name"      ? readText(doc, key, MarkerMap::kMaxNameLength)
+                      : key == "frame"     ? readText(doc, key, MarkerMap::kMaxFrameLength)
+                                           : readMarkers(doc, entry);
+    if (!read) return;
+  }
+  for (const char* key : {"name", "version", "markers"}) {
+    if (!doc.has(key)) {
+      *error_ = ParseError::failure(StatusCode::kParseError, 0, 0, key, "missing required top-level key");
+      return;
     }
+  }
+}
+
+bool MapReader::failAtKey(const YamlEntry& entry, const std::string& message) {
+  if (error_->ok()) {
+    *error_ = ParseError::failure(StatusCode::kParseError, entry.line, entry.column, entry.key, "%s",
+                                  message.c_str());
+  }
+  return false;
+}
+
+bool MapReader::readFormat(Fields& doc) {
+  std::int64_t format = 0;
+  if (!readInteger(doc, "fidpose_map", &format)) return false;
+  if (format == kMarkerMapFormatVersion) return true;
+  return doc.fail("fidpose_map", printed("unsupported format version %lld (this reader knows %d)",
+                                         static_cast<long long>(format), kMarkerMapFormatVersion));
+}
+
+bool MapReader::readVersion(Fields& doc) {
+  const YamlNode& node = *doc.value("version");
+  std::int64_t version = -1;
+  if (!scalarToInt(node, &version) || !map_->setVersion(version).ok()) {
+    return doc.failAt(node, "version", refusal(node, "a non-negative integer"));
   }
   return true;
 }
 
-bool Reader::readString(const char* field, char* out, std::size_t capacity, std::size_t* length) {
-  Token t;
-  if (!c_.readScalar(&t, false, field)) return false;
-  if (t.text.empty() && !t.quoted) {
-    return c_.fail(StatusCode::kParseError, t.line, field, "missing value (a string; \"\" for an empty one)");
-  }
-  return c_.decodeString(t, field, out, capacity, length) && c_.endOfLine(field);
+bool MapReader::readText(Fields& doc, std::string_view key, std::size_t max_bytes) {
+  const YamlEntry& entry = *doc.node()->findEntry(key);
+  if (entry.value.isNull()) return failAtKey(entry, "missing value (a string; \"\" for an empty one)");
+  std::string text;
+  if (!doc.text(key, &text)) return false;
+  if (text.size() > max_bytes) return doc.fail(key, printed("longer than %zu bytes", max_bytes));
+  const Status set = key == "name" ? map_->setName(text) : map_->setFrame(text);
+  return set.ok() || doc.fail(key, set.detail);
 }
 
-bool Reader::readTopLevel(std::string_view key, int line) {
-  int k = 0;
-  while (k < 5 && key != kTopKeys[k]) ++k;
-  if (k == 5) {
-    return c_.fail(StatusCode::kParseError, line, KeyName(key).text,
-                   "unknown top-level key (known: fidpose_map, name, version, frame, markers)");
+bool MapReader::readMarkers(Fields& doc, const YamlEntry& entry) {
+  const YamlNode& list = entry.value;
+  if (list.isNull())
+    return failAtKey(entry, "expected marker entries ('- {...}' lines below it), or [] for none");
+  if (!list.isSequence()) {
+    return doc.failAt(list, "markers",
+                      refusal(list, "a sequence of marker entries ('- {...}' lines), or []"));
   }
-  if (top_line_[k] != 0) {
-    return c_.fail(StatusCode::kParseError, line, kTopKeys[k], "given twice (first on line %d)",
-                   top_line_[k]);
-  }
-  top_line_[k] = line;
-  const char* field = kTopKeys[k];
-  if (k == 0 || k == 2) {
-    Token t;
-    std::int64_t v = 0;
-    if (!c_.readScalar(&t, false, field) || !c_.parseInteger(t, field, &v)) return false;
-    if (k == 0 && v != kMarkerMapFormatVersion) {
-      return c_.fail(StatusCode::kParseError, line, field,
-                     "unsupported format version %lld (this reader knows %d)", static_cast<long long>(v),
-                     kMarkerMapFormatVersion);
-    }
-    if (k == 2 && !map_->setVersion(v).ok()) {
-      return c_.fail(StatusCode::kParseError, line, field, "must be a non-negative integer");
-    }
-    return c_.endOfLine(field);
-  }
-  if (k == 1 || k == 3) {
-    char text[MarkerMap::kMaxFrameLength];
-    std::size_t n = 0;
-    const std::size_t cap = k == 1 ? MarkerMap::kMaxNameLength : MarkerMap::kMaxFrameLength;
-    if (!readString(field, text, cap, &n)) return false;
-    const std::string_view s(text, n);
-    const Status st = k == 1 ? map_->setName(s) : map_->setFrame(s);
-    if (!st.ok()) return c_.fail(StatusCode::kParseError, line, field, "%s", st.detail);
-    return true;
-  }
-  // markers: a block sequence on the following lines, or [] for none.
-  c_.skipSpaces();
-  if (c_.peek() == '[') {
-    NumberList empty;
-    if (!c_.readNumberList(&empty, field)) return false;
-    if (empty.count + empty.rows != 0) {
-      return c_.fail(StatusCode::kParseError, line, field,
-                     "write the markers as a block sequence ('- {...}' lines), or [] for none");
-    }
-    return c_.endOfLine(field);
-  }
-  if (!c_.endOfLine(field)) return false;
-  return readMarkers(line);
-}
-
-bool Reader::readMarkers(int key_line) {
-  int seq_indent = -1;
-  for (;;) {
-    c_.skipBlankLines();
-    if (c_.atEnd()) break;
-    const Cursor::Mark start = c_.mark();
-    int indent = 0;
-    if (!c_.readIndent(&indent)) return false;
-    if (seq_indent < 0) {
-      if (!c_.atDash()) break;
-      seq_indent = indent;
-    }
-    if (indent < seq_indent || (indent == 0 && !c_.atDash())) {
-      c_.reset(start);
-      break;
-    }
-    if (indent != seq_indent || !c_.atDash()) {
-      return c_.fail(StatusCode::kParseError, c_.line(), "markers",
-                     "expected a marker entry '- ' in column %d", seq_indent + 1);
-    }
-    Draft d;
-    d.line = c_.line();
-    c_.setMarker(marker_count_);
-    int column = 0;
-    c_.consumeDash(indent, &column);
-    if (c_.peek() == '{') {
-      if (!readFlowMarker(&d) || !c_.endOfLine("")) return false;
-    } else if (c_.peek() == '\n' || c_.peek() == '\r' || c_.atEnd() || c_.peek() == '#') {
-      return c_.fail(StatusCode::kParseError, d.line, "",
-                     "expected the marker's fields after '- ' on the same line");
-    } else if (!readBlockMarker(column, &d)) {
-      return false;
-    }
-    if (!finishMarker(&d)) return false;
-    c_.setMarker(-1);
-    ++marker_count_;
-  }
-  if (seq_indent < 0) {
-    return c_.fail(StatusCode::kParseError, key_line, "markers",
-                   "expected marker entries ('- {...}' lines below it), or [] for none");
+  for (std::size_t i = 0; i < list.items.size(); ++i) {
+    if (!readMarker(list.items[i], indexPath("markers", i))) return false;
   }
   return true;
 }
 
-bool Reader::readFlowMarker(Draft* d) {
-  const int open_line = c_.line();
-  c_.skipChars(1);  // '{'
-  c_.skipFlowSpace();
-  if (c_.peek() == '}') {
-    c_.skipChars(1);
-    return true;
+bool MapReader::readMarker(const YamlNode& item, const std::string& path) {
+  Fields fields(&item, path, error_);
+  if (!fields.ok()) return false;
+  if (!fields.present()) return fields.failAt(item, path, "an empty marker entry (its fields are missing)");
+  if (!fields.allowKeys({"id", "dictionary", "dots", "side_m", "t_m", "q_wxyz", "rpy_deg", "cov"}))
+    return false;
+  Draft d;
+  for (const YamlEntry& entry : item.entries) {
+    if (!readField(fields, entry.key, &d)) return false;
   }
-  for (;;) {
-    c_.skipFlowSpace();
-    const int line = c_.line();
-    std::string_view key;
-    if (!c_.readKey(&key) || !readField(key, line, true, d)) return false;
-    c_.skipFlowSpace();
-    const char ch = c_.peek();
-    if (c_.atEnd())
-      return c_.fail(StatusCode::kParseError, open_line, "", "unterminated '{' (no closing '}')");
-    c_.skipChars(1);
-    if (ch == '}') return true;
-    if (ch != ',') {
-      return c_.fail(StatusCode::kParseError, c_.line(), KeyName(key).text,
-                     "expected ',' or '}' after the value");
-    }
-  }
+  return finishMarker(fields, &d);
 }
 
-bool Reader::readBlockMarker(int column, Draft* d) {
-  for (;;) {
-    const int line = c_.line();
-    std::string_view key;
-    if (!c_.readKey(&key) || !readField(key, line, false, d)) return false;
-    if (!c_.endOfLine(KeyName(key).text)) return false;
-    c_.skipBlankLines();
-    if (c_.atEnd()) return true;
-    const Cursor::Mark next = c_.mark();
-    int indent = 0;
-    if (!c_.readIndent(&indent)) return false;
-    if (indent < column) {
-      c_.reset(next);
-      return true;
-    }
-    if (indent > column || c_.atDash()) {
-      return c_.fail(StatusCode::kParseError, c_.line(), "",
-                     "unexpected indentation (the marker's keys line up in column %d)", column + 1);
-    }
-  }
-}
-
-bool Reader::readField(std::string_view key, int line, bool flow, Draft* d) {
-  const int f = fieldIndex(key);
-  if (f < 0) {
-    return c_.fail(StatusCode::kParseError, line, KeyName(key).text,
-                   "unknown field (known: id, dictionary, dots, side_m, t_m, q_wxyz, rpy_deg, cov)");
-  }
-  const char* name = kFieldNames[f];
-  if (d->line_of[f] != 0) {
-    return c_.fail(StatusCode::kParseError, line, name, "given twice (first on line %d)", d->line_of[f]);
-  }
-  d->line_of[f] = line;
-  Token t;
-  if (f == kId || f == kDots || f == kDictionary || f == kSide) {
-    if (!c_.readScalar(&t, flow, name)) return false;
-  }
-  NumberList list;
-  switch (f) {
-    case kId: return c_.parseInteger(t, name, &d->id);
-    case kDots: return c_.parseInteger(t, name, &d->dots);
-    case kSide: return c_.parseNumber(t, name, &d->marker.side_m);
-    case kDictionary: {
-      const Dictionary* dict = findDictionary(t.text);
-      if (dict == nullptr) {
-        return c_.fail(StatusCode::kParseError, t.line, name,
-                       "unknown dictionary '%.*s' (names as OpenCV spells them, e.g. DICT_6X6_250)",
-                       static_cast<int>(t.text.size() < 40 ? t.text.size() : 40), t.text.data());
-      }
-      d->marker.dictionary = dict->id;
-      return true;
-    }
-    case kT:
-    case kRpy:
-      if (!c_.readNumberList(&list, name)) return false;
-      if (list.count != 3 || list.rows != 0) {
-        return c_.fail(StatusCode::kParseError, list.line, name, "must be a list of 3 numbers, [%s]",
-                       f == kT ? "x, y, z] in metres" : "roll, pitch, yaw] in degrees");
-      }
-      if (f == kT) {
-        d->marker.t_T_M = Eigen::Vector3d(list.values[0], list.values[1], list.values[2]);
-      } else {
-        std::memcpy(d->rpy_deg, list.values, sizeof(d->rpy_deg));
-      }
-      return true;
-    case kQ:
-      if (!c_.readNumberList(&list, name)) return false;
-      if (list.count != 4 || list.rows != 0) {
-        return c_.fail(StatusCode::kParseError, list.line, name, "must be a list of 4 numbers, [w, x, y, z]");
-      }
-      d->marker.q_T_M = Eigen::Quaterniond(list.values[0], list.values[1], list.values[2], list.values[3]);
-      return true;
-    case kCov:
-      if (!c_.readNumberList(&list, name)) return false;
-      if (list.count != 36 || list.ragged || (list.rows != 0 && list.rows != 6)) {
-        return c_.fail(StatusCode::kParseError, list.line, name,
-                       "must be 36 numbers, or 6 rows of 6, row-major");
-      }
-      for (int i = 0; i < 36; ++i) d->marker.cov_T_M(i / 6, i % 6) = list.values[i];
-      d->marker.has_covariance = true;
-      return true;
-    default: return false;
-  }
-}
-
-bool Reader::finishMarker(Draft* d) {
+bool MapReader::readField(Fields& fields, std::string_view key, Draft* d) {
   MapMarker& m = d->marker;
-  const auto missing = [&](int f, const char* hint) {
-    return c_.fail(StatusCode::kParseError, d->line, kFieldNames[f], "missing required field%s", hint);
+  if (key == "id") return readInteger(fields, key, &d->id);
+  if (key == "dots") return readInteger(fields, key, &d->dots);
+  if (key == "side_m") return readNumber(fields, key, &m.side_m);
+  if (key == "t_m") return fields.numbers(key, m.t_T_M.data(), 3, 3);
+  if (key == "rpy_deg") return fields.numbers(key, d->rpy_deg, 3, 3);
+  if (key == "q_wxyz") {
+    double q[4] = {};
+    if (!fields.numbers(key, q, 4, 4)) return false;
+    m.q_T_M = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+    return true;
+  }
+  if (key == "cov") return readCovariance(fields, &m);
+  std::string name;  // the dictionary
+  if (!fields.text(key, &name)) return false;
+  const Dictionary* dict = findDictionary(name);
+  if (dict == nullptr) {
+    return fields.fail(
+        key,
+        printed("unknown dictionary '%.40s' (names as OpenCV spells them, e.g. DICT_6X6_250)", name.c_str()));
+  }
+  m.dictionary = dict->id;
+  return true;
+}
+
+bool MapReader::readCovariance(Fields& fields, MapMarker* m) {
+  const YamlNode& node = *fields.value("cov");
+  const std::string path = fields.pathOf("cov");
+  const auto isRow = [](const YamlNode& row) { return row.isSequence() && row.items.size() == 6; };
+  const bool flat = node.isSequence() && node.items.size() == 36;
+  const bool rows =
+      node.isSequence() && node.items.size() == 6 && std::all_of(node.items.begin(), node.items.end(), isRow);
+  if (!flat && !rows) {
+    return fields.failAt(node, path,
+                         node.isSequence() ? std::string("must be 36 numbers, or 6 rows of 6, row-major")
+                                           : refusal(node, "36 numbers, or 6 rows of 6, row-major"));
+  }
+  double values[36] = {};
+  if (flat && !fields.numbersAt(node, path, values, 36, 36)) return false;
+  for (std::size_t r = 0; rows && r < 6; ++r) {
+    if (!fields.numbersAt(node.items[r], indexPath(path, r), values + 6 * r, 6, 6)) return false;
+  }
+  for (int i = 0; i < 36; ++i) m->cov_T_M(i / 6, i % 6) = values[i];
+  m->has_covariance = true;
+  return true;
+}
+
+bool MapReader::finishMarker(Fields& fields, Draft* d) {
+  MapMarker& m = d->marker;
+  const auto missing = [&](const char* key, const char* hint) {
+    return fields.fail(key, std::string("missing required field") + hint);
   };
-  if (d->line_of[kDots] != 0) {
-    if (d->line_of[kId] != 0) {
-      return c_.fail(StatusCode::kParseError, d->line_of[kId], "id",
-                     "not allowed for a dot marker (its id is its dot count, 'dots')");
-    }
-    if (d->line_of[kDictionary] != 0) {
-      return c_.fail(StatusCode::kParseError, d->line_of[kDictionary], "dictionary",
-                     "not allowed for a dot marker");
-    }
+  if (fields.has("dots")) {
+    if (fields.has("id"))
+      return fields.fail("id", "not allowed for a dot marker (its id is its dot count, 'dots')");
+    if (fields.has("dictionary")) return fields.fail("dictionary", "not allowed for a dot marker");
     m.kind = MarkerKind::kDots;
     m.id = clampToInt(d->dots);
   } else {
-    if (d->line_of[kDictionary] == 0) return missing(kDictionary, " (or 'dots' for a dot marker)");
-    if (d->line_of[kId] == 0) return missing(kId, "");
+    if (!fields.has("dictionary")) return missing("dictionary", " (or 'dots' for a dot marker)");
+    if (!fields.has("id")) return missing("id", "");
     m.kind = MarkerKind::kDictionary;
     m.id = clampToInt(d->id);
   }
-  if (d->line_of[kSide] == 0) return missing(kSide, "");
-  if (d->line_of[kT] == 0) return missing(kT, "");
-  if (d->line_of[kQ] != 0 && d->line_of[kRpy] != 0) {
-    return c_.fail(StatusCode::kParseError, d->line_of[kRpy], "rpy_deg",
-                   "give either q_wxyz or rpy_deg, not both");
-  }
-  if (d->line_of[kQ] == 0 && d->line_of[kRpy] == 0) return missing(kQ, " (or rpy_deg)");
-  if (d->line_of[kRpy] != 0) {
+  if (!fields.has("side_m")) return missing("side_m", "");
+  if (!fields.has("t_m")) return missing("t_m", "");
+  if (fields.has("q_wxyz") && fields.has("rpy_deg"))
+    return fields.fail("rpy_deg", "give either q_wxyz or rpy_deg, not both");
+  if (!fields.has("q_wxyz") && !fields.has("rpy_deg")) return missing("q_wxyz", " (or rpy_deg)");
+  if (fields.has("rpy_deg")) {
     // Z-Y-X (yaw, pitch, roll) angles: R_T_M = Rz(yaw) * Ry(pitch) * Rx(roll).
     m.q_T_M = Eigen::AngleAxisd(d->rpy_deg[2] * kDegToRad, Eigen::Vector3d::UnitZ()) *
               Eigen::AngleAxisd(d->rpy_deg[1] * kDegToRad, Eigen::Vector3d::UnitY()) *
@@ -366,69 +268,64 @@ bool Reader::finishMarker(Draft* d) {
 
   const MarkerFault fault = checkMarker(m);
   if (!fault.ok()) {
-    const int f = fieldIndex(fault.field);
-    const int line = f >= 0 && d->line_of[f] != 0 ? d->line_of[f] : d->line;
-    if (f == kId) {
+    const std::string_view field = fault.field;
+    if (field == "id") {
       const Dictionary& dict = dictionary(m.dictionary);
-      return c_.fail(StatusCode::kParseError, line, "id", "%lld is outside %s's ids 0..%d",
-                     static_cast<long long>(d->id), dict.name, dict.marker_count - 1);
+      return fields.fail("id", printed("%lld is outside %s's ids 0..%d", static_cast<long long>(d->id),
+                                       dict.name, dict.marker_count - 1));
     }
-    if (f == kDots) {
-      return c_.fail(StatusCode::kParseError, line, "dots", "%lld: %s", static_cast<long long>(d->dots),
-                     fault.reason);
+    if (field == "dots")
+      return fields.fail("dots", printed("%lld: %s", static_cast<long long>(d->dots), fault.reason));
+    if (field == "side_m") {
+      return fields.fail("side_m",
+                         std::string(fault.reason) + ", not " + shownValue(*fields.value("side_m")));
     }
-    if (f == kSide) {
-      return c_.fail(StatusCode::kParseError, line, "side_m", "%s (got %g)", fault.reason, m.side_m);
-    }
-    return c_.fail(StatusCode::kParseError, line, fault.field, "%s", fault.reason);
+    const std::string_view at = field == "q_wxyz" && !fields.has("q_wxyz") ? "rpy_deg" : field;
+    return fields.fail(at, fault.reason);
   }
   const int previous = map_->find(m.kind, m.dictionary, m.id);
   if (previous >= 0) {
     if (m.kind == MarkerKind::kDots) {
-      return c_.fail(StatusCode::kParseError, d->line_of[kDots], "dots",
-                     "duplicate: a dot marker with %d dots is already markers[%d]", m.id, previous);
+      return fields.fail(
+          "dots", printed("duplicate: a dot marker with %d dots is already markers[%d]", m.id, previous));
     }
-    return c_.fail(StatusCode::kParseError, d->line_of[kId], "id",
-                   "duplicate: %s id %d is already markers[%d]", dictionary(m.dictionary).name, m.id,
-                   previous);
+    return fields.fail("id", printed("duplicate: %s id %d is already markers[%d]",
+                                     dictionary(m.dictionary).name, m.id, previous));
   }
   if (map_->size() >= map_->capacity()) {
-    return c_.fail(StatusCode::kCapacityExceeded, d->line, "", "more markers than the map's capacity of %zu",
-                   map_->capacity());
+    return fields.failAt(*fields.node(), fields.path(),
+                         printed("more markers than the map's capacity of %zu", map_->capacity()),
+                         StatusCode::kCapacityExceeded);
   }
-  const Status s = map_->add(m);
-  if (!s.ok()) return c_.fail(StatusCode::kParseError, d->line, "", "%s", s.detail);
-  return true;
+  const Status added = map_->add(m);
+  return added.ok() || fields.fail("", added.detail);
 }
 
 }  // namespace
 
-MapParseError parseMarkerMap(std::string_view text, MarkerMap* map, MarkerMap* scratch) {
-  MapParseError error;
-  Cursor guard(text, &error);
+ParseError parseMarkerMap(std::string_view text, MarkerMap* map, MarkerMap* scratch) {
   if (map == nullptr || scratch == nullptr || map == scratch || scratch->capacity() == 0) {
-    guard.fail(StatusCode::kInvalidArgument, 0, "",
-               "parseMarkerMap needs a map and a distinct initialised scratch map");
-    return error;
+    return ParseError::failure(StatusCode::kInvalidArgument, 0, 0, {},
+                               "parseMarkerMap needs a map and a distinct initialised scratch map");
   }
-  if (text.size() > kMaxTextBytes) {
-    guard.fail(StatusCode::kParseError, 0, "", "text larger than %zu bytes", kMaxTextBytes);
-    return error;
-  }
+  YamlLimits limits;
+  limits.max_bytes = kMaxTextBytes;
+  limits.max_nodes = kValuesOutsideMarkers + kValuesPerMarker * scratch->capacity();
+  YamlNode root;
+  ParseError error = parseYaml(text, &root, limits);
+  if (!error.ok()) return error;
   scratch->clear();
-  Reader reader(text, scratch, &error);
-  if (reader.readDocument() && error.ok()) map->swap(*scratch);
+  MapReader(scratch, &error).read(root);
+  if (error.ok()) map->swap(*scratch);
   return error;
 }
 
-MapParseError parseMarkerMap(std::string_view text, MarkerMap* map) {
+ParseError parseMarkerMap(std::string_view text, MarkerMap* map) {
   MarkerMap scratch;
   const std::size_t capacity =
       map != nullptr && map->capacity() > 0 ? map->capacity() : MarkerMap::kDefaultCapacity;
   if (!scratch.init(capacity).ok()) {
-    MapParseError error;
-    Cursor(text, &error).fail(StatusCode::kInvalidArgument, 0, "", "cannot size a scratch map");
-    return error;
+    return ParseError::failure(StatusCode::kInvalidArgument, 0, 0, {}, "cannot size a scratch map");
   }
   return parseMarkerMap(text, map, &scratch);
 }

@@ -26,7 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace fidpose;
   static Maps maps;
   maps.map.clear();
-  const MapParseError error = parseMarkerMap(fuzz::asText(data, size), &maps.map, &maps.scratch);
+  const ParseError error = parseMarkerMap(fuzz::asText(data, size), &maps.map, &maps.scratch);
   FUZZ_CHECK(std::memchr(error.message, '\0', sizeof error.message) != nullptr);
   if (!error.ok()) {
     FUZZ_CHECK(error.message[0] != '\0');
@@ -35,7 +35,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   const std::string text = formatMarkerMap(maps.map);
   FUZZ_CHECK(!text.empty());
-  const MapParseError again = parseMarkerMap(text, &maps.again, &maps.again_scratch);
+  const ParseError again = parseMarkerMap(text, &maps.again, &maps.again_scratch);
   FUZZ_CHECK(again.ok());
   FUZZ_CHECK(maps.again == maps.map);
   return 0;

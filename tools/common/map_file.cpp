@@ -14,7 +14,7 @@ void loadMarkerMapFile(const std::string& path, MarkerMap* map) {
   if (map->capacity() == 0 && !map->init(MarkerMap::kDefaultCapacity).ok()) {
     throw ToolError("map: cannot allocate the marker map");
   }
-  const MapParseError e = parseMarkerMap(text, map);
+  const ParseError e = parseMarkerMap(text, map);
   if (!e.ok()) throw ToolError("map '" + path + "': " + e.message);
 }
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// Every schema and syntax error of the marker map format names its line, marker and field.
+// Every schema and syntax error of the marker map format names its line and key path.
 
 #include <catch2/catch.hpp>
 
@@ -27,164 +27,158 @@ std::string coded(const std::string& extra, const std::string& side = "0.05") {
 struct ErrorCase {
   const char* what;
   std::string text;
-  int line;           // expected line (0: not tied to a line)
-  int marker;         // expected marker index (-1: none)
-  const char* field;  // expected field ("" for none)
-  const char* says;   // a piece of the message
+  int line;          // expected line (0: not tied to a line)
+  const char* path;  // expected key path ("markers[2].side_m"; "" for none)
+  const char* says;  // a piece of the message
 };
 
 std::vector<ErrorCase> errorCases() {
   const std::string h = kHeader;
   return {
-      {"empty text", "", 0, -1, "", "empty"},
-      {"only comments", "# nothing\n\n", 0, -1, "", "empty"},
-      {"not a marker map", "camera_matrix: 1\n", 1, -1, "camera_matrix", "first key must be 'fidpose_map"},
-      {"a newer format", "fidpose_map: 2\nname: b\nversion: 1\nmarkers: []\n", 1, -1, "fidpose_map",
+      {"empty text", "", 0, "", "empty"},
+      {"only comments", "# nothing\n\n", 0, "", "empty"},
+      {"not a marker map", "camera_matrix: 1\n", 1, "camera_matrix", "first key must be 'fidpose_map"},
+      {"a newer format", "fidpose_map: 2\nname: b\nversion: 1\nmarkers: []\n", 1, "fidpose_map",
        "unsupported format version 2"},
-      {"format not an integer", "fidpose_map: one\n", 1, -1, "fidpose_map", "not an integer"},
-      {"unknown top-level key", "fidpose_map: 1\nowner: me\n", 2, -1, "owner", "unknown top-level key"},
-      {"top-level key twice", "fidpose_map: 1\nname: a\nname: b\n", 3, -1, "name",
-       "given twice (first on line 2)"},
-      {"name missing", "fidpose_map: 1\nversion: 1\nmarkers: []\n", 0, -1, "name", "missing required"},
-      {"version missing", "fidpose_map: 1\nname: a\nmarkers: []\n", 0, -1, "version", "missing required"},
-      {"markers missing", "fidpose_map: 1\nname: a\nversion: 1\n", 0, -1, "markers", "missing required"},
-      {"negative version", "fidpose_map: 1\nname: a\nversion: -3\n", 3, -1, "version", "non-negative"},
-      {"fractional version", "fidpose_map: 1\nname: a\nversion: 1.5\n", 3, -1, "version", "not an integer"},
-      {"name too long", "fidpose_map: 1\nname: " + std::string(64, 'n') + "\n", 2, -1, "name",
-       "longer than 63"},
-      {"name empty", "fidpose_map: 1\nname:\n", 2, -1, "name", "missing value"},
-      {"single quotes", "fidpose_map: 1\nname: 'a'\n", 2, -1, "name", "double quotes"},
-      {"unterminated string", "fidpose_map: 1\nname: \"abc\n", 2, -1, "name", "unterminated string"},
-      {"bad escape", "fidpose_map: 1\nname: \"a\\nb\"\n", 2, -1, "name", "unsupported escape"},
-      {"text after a value", "fidpose_map: 1\nname: \"a\" b\n", 2, -1, "name", "unexpected text"},
-      {"unquoted colon", "fidpose_map: 1\nname: a: b\n", 2, -1, "name", "double-quoted"},
-      {"no space after colon", "fidpose_map: 1\nname:x\n", 2, -1, "", "a space after the colon"},
-      {"indented top-level key", "fidpose_map: 1\n  name: a\n", 2, -1, "", "top-level key"},
-      {"tab indentation", h + "\t- {id: 1}\n", 5, -1, "", "tab"},
-      {"markers without entries", "fidpose_map: 1\nname: a\nversion: 1\nmarkers:\n", 4, -1, "markers",
+      {"format not an integer", "fidpose_map: one\n", 1, "fidpose_map", "must be an integer, not 'one'"},
+      {"unknown top-level key", "fidpose_map: 1\nowner: me\n", 2, "owner",
+       "unknown key (known here: fidpose_map, name"},
+      {"top-level key twice", "fidpose_map: 1\nname: a\nname: b\n", 3, "name", "duplicate key 'name'"},
+      {"name missing", "fidpose_map: 1\nversion: 1\nmarkers: []\n", 0, "name", "missing required"},
+      {"version missing", "fidpose_map: 1\nname: a\nmarkers: []\n", 0, "version", "missing required"},
+      {"markers missing", "fidpose_map: 1\nname: a\nversion: 1\n", 0, "markers", "missing required"},
+      {"negative version", "fidpose_map: 1\nname: a\nversion: -3\n", 3, "version", "non-negative"},
+      {"fractional version", "fidpose_map: 1\nname: a\nversion: 1.5\n", 3, "version",
+       "must be a non-negative integer, not '1.5'"},
+      {"name too long", "fidpose_map: 1\nname: " + std::string(64, 'n') + "\n", 2, "name", "longer than 63"},
+      {"name empty", "fidpose_map: 1\nname:\n", 2, "name", "missing value"},
+      {"unterminated string", "fidpose_map: 1\nname: \"abc\n", 3, "",
+       "while scanning a quoted scalar (line 2)"},
+      {"bad escape", "fidpose_map: 1\nname: \"a\\nb\"\n", 2, "name", "control characters"},
+      {"text after a value", "fidpose_map: 1\nname: \"a\" b\n", 2, "", "did not find expected key"},
+      {"unquoted colon", "fidpose_map: 1\nname: a: b\n", 2, "", "mapping values are not allowed"},
+      {"no space after colon", "fidpose_map: 1\nname:x\n", 3, "", "could not find expected ':'"},
+      {"indented top-level key", "fidpose_map: 1\n  name: a\n", 2, "", "mapping values are not allowed"},
+      {"tab indentation", h + "\t- {id: 1}\n", 5, "", "cannot start any token"},
+      {"markers without entries", "fidpose_map: 1\nname: a\nversion: 1\nmarkers:\n", 4, "markers",
        "expected marker entries"},
-      {"markers as a non-empty flow list", "fidpose_map: 1\nname: a\nversion: 1\nmarkers: [1]\n", 4, -1,
-       "markers", "block sequence"},
-      {"misaligned entry", h + kGood + "   - {dots: 1}\n", 6, -1, "markers", "column 3"},
-      {"unknown field", h + coded(", colour: red"), 5, 0, "colour", "unknown field"},
-      {"field twice", h + coded(", id: 9"), 5, 0, "id", "given twice"},
-      {"dictionary missing", h + marker("id: 1, side_m: 0.05, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]"), 5, 0,
-       "dictionary", "missing required field"},
+      {"markers as a non-empty flow list", "fidpose_map: 1\nname: a\nversion: 1\nmarkers: [1]\n", 4,
+       "markers[0]", "must be a mapping of keys, not '1'"},
+      {"misaligned entry", h + kGood + "   - {dots: 1}\n", 6, "", "did not find expected '-' indicator"},
+      {"unknown field", h + coded(", colour: red"), 5, "markers[0].colour",
+       "unknown key (known here: id, dictionary"},
+      {"field twice", h + coded(", id: 9"), 5, "markers[0].id", "duplicate key 'id'"},
+      {"dictionary missing", h + marker("id: 1, side_m: 0.05, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]"), 5,
+       "markers[0].dictionary", "missing required field"},
       {"id missing",
-       h + marker("dictionary: DICT_6X6_250, side_m: 0.05, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]"), 5, 0, "id",
+       h + marker("dictionary: DICT_6X6_250, side_m: 0.05, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]"), 5,
+       "markers[0].id", "missing required field"},
+      {"side missing", h + marker("dots: 2, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]"), 5, "markers[0].side_m",
        "missing required field"},
-      {"side missing", h + marker("dots: 2, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]"), 5, 0, "side_m",
+      {"position missing", h + marker("dots: 2, side_m: 0.1, q_wxyz: [1, 0, 0, 0]"), 5, "markers[0].t_m",
        "missing required field"},
-      {"position missing", h + marker("dots: 2, side_m: 0.1, q_wxyz: [1, 0, 0, 0]"), 5, 0, "t_m",
+      {"rotation missing", h + marker("dots: 2, side_m: 0.1, t_m: [0, 0, 0]"), 5, "markers[0].q_wxyz",
        "missing required field"},
-      {"rotation missing", h + marker("dots: 2, side_m: 0.1, t_m: [0, 0, 0]"), 5, 0, "q_wxyz",
-       "missing required field"},
-      {"two rotations", h + coded(", rpy_deg: [0, 0, 0]"), 5, 0, "rpy_deg", "not both"},
-      {"negative side", h + kGood + coded("", "-0.05"), 6, 1, "side_m", "positive"},
-      {"zero side", h + coded("", "0"), 5, 0, "side_m", "positive"},
-      {"nan side", h + coded("", "nan"), 5, 0, "side_m", "not a finite number"},
-      {"YAML infinity", h + coded("", ".inf"), 5, 0, "side_m", "not a number"},
-      {"quoted number", h + coded("", "\"0.05\""), 5, 0, "side_m", "not a quoted string"},
-      {"side not a number", h + coded("", "5cm"), 5, 0, "side_m", "not a number"},
-      {"huge side", h + coded("", "1e999"), 5, 0, "side_m", "out of the range"},
-      {"short position", h + marker("dots: 1, side_m: 0.1, t_m: [0, 0], q_wxyz: [1, 0, 0, 0]"), 5, 0, "t_m",
-       "3 numbers"},
-      {"position not a list", h + marker("dots: 1, side_m: 0.1, t_m: 0, q_wxyz: [1, 0, 0, 0]"), 5, 0, "t_m",
-       "list of numbers"},
+      {"two rotations", h + coded(", rpy_deg: [0, 0, 0]"), 5, "markers[0].rpy_deg", "not both"},
+      {"negative side", h + kGood + coded("", "-0.05"), 6, "markers[1].side_m", "positive"},
+      {"zero side", h + coded("", "0"), 5, "markers[0].side_m", "positive"},
+      {"nan side", h + coded("", "nan"), 5, "markers[0].side_m", "must be a finite number, not 'nan'"},
+      {"YAML infinity", h + coded("", ".inf"), 5, "markers[0].side_m", "must be a finite number, not '.inf'"},
+      {"quoted number", h + coded("", "\"0.05\""), 5, "markers[0].side_m", "not a quoted string"},
+      {"side not a number", h + coded("", "5cm"), 5, "markers[0].side_m",
+       "must be a finite number, not '5cm'"},
+      {"huge side", h + coded("", "1e999"), 5, "markers[0].side_m", "must be a finite number, not '1e999'"},
+      {"short position", h + marker("dots: 1, side_m: 0.1, t_m: [0, 0], q_wxyz: [1, 0, 0, 0]"), 5,
+       "markers[0].t_m", "3 numbers"},
+      {"position not a list", h + marker("dots: 1, side_m: 0.1, t_m: 0, q_wxyz: [1, 0, 0, 0]"), 5,
+       "markers[0].t_m", "must be a sequence of 3 numbers, not '0'"},
       {"non-finite position", h + marker("dots: 1, side_m: 0.1, t_m: [0, inf, 0], q_wxyz: [1, 0, 0, 0]"), 5,
-       0, "t_m", "not a finite number"},
-      {"missing list value", h + marker("dots: 1, side_m: 0.1, t_m: [0, , 0], q_wxyz: [1, 0, 0, 0]"), 5, 0,
-       "t_m", "missing value"},
-      {"trailing comma in a list", h + marker("dots: 1, side_m: 0.1, t_m: [0, 0, 0,], q_wxyz: [1, 0, 0, 0]"),
-       5, 0, "t_m", "missing value before ']'"},
+       "markers[0].t_m[1]", "must be a finite number, not 'inf'"},
+      {"missing list value", h + marker("dots: 1, side_m: 0.1, t_m: [0, , 0], q_wxyz: [1, 0, 0, 0]"), 5, "",
+       "did not find expected node content"},
       {"not a unit quaternion", h + marker("dots: 1, side_m: 0.1, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0.01]"),
-       5, 0, "q_wxyz", "unit quaternion"},
-      {"short quaternion", h + marker("dots: 1, side_m: 0.1, t_m: [0, 0, 0], q_wxyz: [1, 0, 0]"), 5, 0,
-       "q_wxyz", "4 numbers"},
+       5, "markers[0].q_wxyz", "unit quaternion"},
+      {"short quaternion", h + marker("dots: 1, side_m: 0.1, t_m: [0, 0, 0], q_wxyz: [1, 0, 0]"), 5,
+       "markers[0].q_wxyz", "4 numbers"},
       {"unknown dictionary",
-       h + marker("id: 1, dictionary: DICT_9X9_1, side_m: 0.1, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]"), 5, 0,
-       "dictionary", "unknown dictionary 'DICT_9X9_1'"},
+       h + marker("id: 1, dictionary: DICT_9X9_1, side_m: 0.1, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]"), 5,
+       "markers[0].dictionary", "unknown dictionary 'DICT_9X9_1'"},
       {"id beyond the dictionary",
        h + marker("id: 250, dictionary: DICT_6X6_250, side_m: 0.1, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]"), 5,
-       0, "id", "250 is outside DICT_6X6_250's ids 0..249"},
+       "markers[0].id", "250 is outside DICT_6X6_250's ids 0..249"},
       {"negative id",
-       h + marker("id: -1, dictionary: DICT_4X4_50, side_m: 0.1, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]"), 5, 0,
-       "id", "-1 is outside"},
+       h + marker("id: -1, dictionary: DICT_4X4_50, side_m: 0.1, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]"), 5,
+       "markers[0].id", "-1 is outside"},
       {"fractional id",
        h + marker("id: 7.5, dictionary: DICT_4X4_50, side_m: 0.1, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]"), 5,
-       0, "id", "not an integer"},
+       "markers[0].id", "must be an integer, not '7.5'"},
       {"duplicate id",
        h + kGood + "\n" +
            marker("id: 7, dictionary: DICT_6X6_250, side_m: 0.1, t_m: [1, 0, 0], q_wxyz: [1, 0, 0, 0]"),
-       7, 1, "id", "duplicate: DICT_6X6_250 id 7 is already markers[0]"},
-      {"too many dots", h + marker("dots: 10, side_m: 0.1, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]"), 5, 0,
-       "dots", "from 1 to 9"},
-      {"no dots", h + marker("dots: 0, side_m: 0.1, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]"), 5, 0, "dots",
-       "from 1 to 9"},
+       7, "markers[1].id", "duplicate: DICT_6X6_250 id 7 is already markers[0]"},
+      {"too many dots", h + marker("dots: 10, side_m: 0.1, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]"), 5,
+       "markers[0].dots", "from 1 to 9"},
+      {"no dots", h + marker("dots: 0, side_m: 0.1, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]"), 5,
+       "markers[0].dots", "from 1 to 9"},
       {"duplicate dots",
        h + marker("dots: 4, side_m: 0.1, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]") +
            marker("dots: 4, side_m: 0.2, t_m: [1, 0, 0], q_wxyz: [1, 0, 0, 0]"),
-       6, 1, "dots", "already markers[0]"},
+       6, "markers[1].dots", "already markers[0]"},
       {"dots with an id", h + marker("dots: 4, id: 4, side_m: 0.1, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]"), 5,
-       0, "id", "not allowed for a dot marker"},
+       "markers[0].id", "not allowed for a dot marker"},
       {"dots with a dictionary",
        h + marker("dots: 4, dictionary: DICT_4X4_50, side_m: 0.1, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]"), 5,
-       0, "dictionary", "not allowed for a dot marker"},
-      {"short covariance", h + coded(", cov: [1, 2, 3]"), 5, 0, "cov", "36 numbers"},
+       "markers[0].dictionary", "not allowed for a dot marker"},
+      {"short covariance", h + coded(", cov: [1, 2, 3]"), 5, "markers[0].cov", "36 numbers"},
       {"ragged covariance rows",
        h + coded(", cov: [[1, 0, 0, 0, 0, 0, 0], [0, 1, 0, 0, 0], [0, 0, 1, 0, 0, 0], [0, 0, 0, 1, 0, 0], "
                  "[0, 0, 0, 0, 1, 0], [0, 0, 0, 0, 0, 1]]"),
-       5, 0, "cov", "6 rows of 6"},
+       5, "markers[0].cov", "6 rows of 6"},
       {"asymmetric covariance",
        h + coded(", cov: [1, 0.5, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, "
                  "0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1]"),
-       5, 0, "cov", "symmetric"},
+       5, "markers[0].cov", "symmetric"},
       {"negative variance",
        h + coded(", cov: [1, 0, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, "
                  "0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1]"),
-       5, 0, "cov", "non-negative diagonal"},
-      {"deeply nested list", h + coded(", cov: [[[1]]]"), 5, 0, "cov", "nested too deeply"},
-      {"unterminated list", h + "  - {dots: 1, side_m: 0.1, t_m: [0, 0, 0,\n", 5, 0, "t_m",
-       "unterminated '['"},
-      {"unterminated mapping", h + "  - {dots: 1, side_m: 0.1\n", 5, 0, "", "unterminated '{'"},
-      {"mapping separator missing", h + "  - {dots: 1 side_m: 0.1}\n", 5, 0, "dots", "double-quoted"},
+       5, "markers[0].cov", "non-negative diagonal"},
+      {"deeply nested list", h + coded(", cov: [[[1]]]"), 5, "markers[0].cov", "6 rows of 6"},
+      {"unterminated list", h + "  - {dots: 1, side_m: 0.1, t_m: [0, 0, 0,\n", 6, "",
+       "did not find expected node content"},
+      {"unterminated mapping", h + "  - {dots: 1, side_m: 0.1\n", 6, "", "did not find expected ',' or '}'"},
+      {"mapping separator missing", h + "  - {dots: 1 side_m: 0.1}\n", 5, "",
+       "did not find expected ',' or '}'"},
       {"text after an entry", h + "  - {dots: 1, side_m: 0.1, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]} x\n", 5,
-       0, "", "unexpected text"},
-      {"empty entry", h + "  -\n    dots: 1\n", 5, 0, "", "on the same line"},
-      {"block entry misaligned key",
-       h + "  - dots: 1\n    side_m: 0.1\n     t_m: [0, 0, 0]\n    q_wxyz: [1, 0, 0, 0]\n", 7, 0, "",
-       "unexpected indentation"},
-      {"block entry unknown key", h + "  - dots: 1\n    side: 0.1\n", 6, 0, "side", "unknown field"},
-      {"block entry missing field", h + "  - dots: 1\n    side_m: 0.1\n    t_m: [0, 0, 0]\n", 5, 0, "q_wxyz",
+       "", "did not find expected '-' indicator"},
+      {"an entry below its dash, incomplete", h + "  -\n    dots: 1\n", 6, "markers[0].side_m",
        "missing required field"},
-      {"entry outside markers", "fidpose_map: 1\n- {dots: 1}\n", 2, -1, "", "top-level key"},
+      {"block entry misaligned key",
+       h + "  - dots: 1\n    side_m: 0.1\n     t_m: [0, 0, 0]\n    q_wxyz: [1, 0, 0, 0]\n", 7, "",
+       "mapping values are not allowed"},
+      {"block entry unknown key", h + "  - dots: 1\n    side: 0.1\n", 6, "markers[0].side", "unknown key"},
+      {"block entry missing field", h + "  - dots: 1\n    side_m: 0.1\n    t_m: [0, 0, 0]\n", 5,
+       "markers[0].q_wxyz", "missing required field"},
+      {"entry outside markers", "fidpose_map: 1\n- {dots: 1}\n", 2, "", "did not find expected key"},
   };
 }
 
 }  // namespace
 
-TEST_CASE("Every schema and syntax error names its line, marker and field", "[map]") {
+TEST_CASE("Every schema and syntax error names its line and key path", "[map]") {
   MarkerMap map;
   REQUIRE(map.init(16).ok());
   REQUIRE(map.setName("kept").ok());
   for (const ErrorCase& c : errorCases()) {
-    const MapParseError e = parseMarkerMap(c.text, &map);
+    const ParseError e = parseMarkerMap(c.text, &map);
     INFO(c.what << "\n--- text:\n" << c.text << "--- message: " << e.message);
     REQUIRE_FALSE(e.ok());
     CHECK(e.code == StatusCode::kParseError);
     CHECK(e.line == c.line);
-    CHECK(e.marker == c.marker);
-    CHECK(std::string(e.field) == c.field);
+    CHECK(std::string(e.path) == c.path);
     const std::string message = e.message;
     CHECK(message.find(c.says) != std::string::npos);
-    if (c.line > 0) CHECK(message.rfind("line " + std::to_string(c.line) + ": ", 0) == 0);
-    if (c.marker >= 0) {
-      const std::string where =
-          "markers[" + std::to_string(c.marker) + "]" + (c.field[0] ? "." : "") + c.field;
-      CHECK(message.find(where) != std::string::npos);
-    } else if (c.field[0]) {
-      CHECK(message.find(std::string(c.field) + ": ") != std::string::npos);
-    }
+    if (c.line > 0) CHECK(message.find("(line " + std::to_string(c.line) + ", column ") != std::string::npos);
+    if (c.path[0]) CHECK(message.rfind(std::string(c.path) + ": ", 0) == 0);
     CHECK(map.name() == "kept");
   }
 }
@@ -193,7 +187,7 @@ TEST_CASE("Valid variations of the syntax are accepted", "[map]") {
   MarkerMap map;
   REQUIRE(map.init(16).ok());
   const auto reads = [&](const std::string& text) {
-    const MapParseError e = parseMarkerMap(text, &map);
+    const ParseError e = parseMarkerMap(text, &map);
     INFO(text << "--- message: " << e.message);
     CHECK(e.ok());
     return e.ok();
@@ -215,6 +209,17 @@ TEST_CASE("Valid variations of the syntax are accepted", "[map]") {
     CHECK(map.frame() == "plain words");
     CHECK(map.size() == 2);
     CHECK(map.findDots(8) == 1);
+  }
+  SECTION("any YAML spelling: single quotes, flow entries, a trailing comma, an entry below its dash") {
+    REQUIRE(
+        reads("fidpose_map: 1\nname: 'it''s'\nversion: 2\n"
+              "markers: [{dots: 1, side_m: 0.1, t_m: [0, 0, 0,], q_wxyz: [1, 0, 0, 0]},\n"
+              "          {dots: 2, side_m: 0.1, t_m: [1, 0, 0], q_wxyz: [1, 0, 0, 0]}]\n"));
+    CHECK(map.name() == "it's");
+    CHECK(map.size() == 2);
+    REQUIRE(reads(kHeader + "  -\n    dots: 3\n    side_m: 0.1\n    t_m:\n      - 0\n      - 0\n      - 0\n"
+                            "    q_wxyz: [1, 0, 0, 0]\n"));
+    CHECK(map.findDots(3) == 0);
   }
   SECTION("a nearly unit quaternion is normalised") {
     REQUIRE(reads(kHeader + marker("dots: 1, side_m: 0.1, t_m: [0, 0, 0], q_wxyz: [1.0000005, 0, 0, 0]")));
@@ -257,7 +262,7 @@ TEST_CASE("Corrupted and truncated map texts are read or refused, never half-rea
       }
       if (t.empty()) t.push_back('x');
     }
-    const MapParseError e = parseMarkerMap(t, &map, &scratch);
+    const ParseError e = parseMarkerMap(t, &map, &scratch);
     if (e.ok()) {
       REQUIRE(map.size() <= 5);  // whatever was read is a consistent map; put the old one back
       REQUIRE(map.setName("kept").ok());

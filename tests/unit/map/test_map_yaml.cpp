@@ -11,7 +11,6 @@
 
 #include "dots/dot_layout.hpp"
 #include "map/grid_board.hpp"
-#include "support/alloc_counter.hpp"
 
 namespace fidpose {
 namespace {
@@ -86,7 +85,7 @@ void fillRandomMap(std::uint64_t seed, MarkerMap* map) {
 TEST_CASE("A hand-written map reads as written", "[map]") {
   MarkerMap map;
   REQUIRE(map.init(8).ok());
-  const MapParseError e = parseMarkerMap(kExample, &map);
+  const ParseError e = parseMarkerMap(kExample, &map);
   INFO(e.message);
   REQUIRE(e.ok());
   CHECK(map.name() == "bench-board");
@@ -127,7 +126,7 @@ TEST_CASE("A hand-written map reads as written", "[map]") {
     }
     MarkerMap other;
     REQUIRE(other.init(8).ok());
-    const MapParseError e2 = parseMarkerMap(crlf, &other);
+    const ParseError e2 = parseMarkerMap(crlf, &other);
     INFO(e2.message);
     REQUIRE(e2.ok());
     CHECK(other == map);
@@ -144,7 +143,7 @@ TEST_CASE("Round trip text -> map -> text -> map is exact", "[map]") {
   for (std::uint64_t seed = 1; seed <= 200; ++seed) {
     fillRandomMap(seed, &original);
     const std::string text1 = formatMarkerMap(original);
-    const MapParseError e1 = parseMarkerMap(text1, &read);
+    const ParseError e1 = parseMarkerMap(text1, &read);
     INFO("seed " << seed << ": " << e1.message << "\n" << text1);
     REQUIRE(e1.ok());
     REQUIRE(read == original);
@@ -207,27 +206,25 @@ TEST_CASE("The writer's text is plain YAML with the documented layout", "[map]")
   }
 }
 
-TEST_CASE("Reading into an initialised scratch map allocates nothing and keeps the old map there", "[map]") {
+TEST_CASE("Reading into a scratch map keeps the old map there and the maps' storage", "[map]") {
   MarkerMap map;
   REQUIRE(map.init(8).ok());
   MarkerMap scratch;
   REQUIRE(scratch.init(8).ok());
   REQUIRE(makeDotGridBoard(1, 2, 0.1, 0.02, 1, &map).ok());
+  const MapMarker* const old_storage = &map.marker(0);
   const std::string text = kExample;
-  const test::AllocationScope scope;
-  const MapParseError e = parseMarkerMap(text, &map, &scratch);
+  const ParseError e = parseMarkerMap(text, &map, &scratch);  // allocates the YAML tree only
   REQUIRE(e.ok());
   CHECK(map.name() == "bench-board");
   CHECK(scratch.name() == "grid 1x2 dots");  // the previous map, for the caller to reuse or drop
+  CHECK(&scratch.marker(0) == old_storage);  // swapped, not reallocated
+  CHECK(map.capacity() == 8);
+  CHECK(scratch.capacity() == 8);
   // A failed read overwrites the scratch map only.
-  const MapParseError bad = parseMarkerMap("fidpose_map: 1\nname: x\nversion: nope\n", &map, &scratch);
+  const ParseError bad = parseMarkerMap("fidpose_map: 1\nname: x\nversion: nope\n", &map, &scratch);
   CHECK(bad.code == StatusCode::kParseError);
   CHECK(map.name() == "bench-board");
-  if (test::allocationCountingActive()) {
-    CHECK(scope.count() == 0);
-  } else {
-    WARN("allocation counting inactive (sanitizer build): not counted");
-  }
 }
 
 TEST_CASE("A failed read leaves the caller's map untouched", "[map]") {
@@ -239,9 +236,9 @@ TEST_CASE("A failed read leaves the caller's map untouched", "[map]") {
   REQUIRE(before.copyFrom(map).ok());
   std::string broken = kExample;
   broken.replace(broken.find("side_m: 0.1"), 11, "side_m: -0.1");  // the third marker, after two good ones
-  const MapParseError e = parseMarkerMap(broken, &map);
+  const ParseError e = parseMarkerMap(broken, &map);
   CHECK_FALSE(e.ok());
-  CHECK(e.marker == 2);
+  CHECK(std::string(e.path) == "markers[2].side_m");
   CHECK(map == before);
   CHECK(map.capacity() == 8);
 
@@ -257,10 +254,10 @@ TEST_CASE("A failed read leaves the caller's map untouched", "[map]") {
 TEST_CASE("The map's capacity bounds what a text may hold", "[map]") {
   MarkerMap map;
   REQUIRE(map.init(2).ok());
-  const MapParseError e = parseMarkerMap(kExample, &map);
+  const ParseError e = parseMarkerMap(kExample, &map);
   CHECK(e.code == StatusCode::kCapacityExceeded);
   CHECK(e.line == 12);
-  CHECK(e.marker == 2);
+  CHECK(std::string(e.path) == "markers[2]");
   CHECK(std::string(e.message).find("capacity of 2") != std::string::npos);
   CHECK(map.empty());
 
