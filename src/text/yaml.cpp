@@ -10,6 +10,8 @@
 #include <unordered_set>
 #include <utility>
 
+#include "text/fields.hpp"
+
 namespace fidpose {
 
 namespace {
@@ -28,9 +30,12 @@ struct Frame {
 /// libyaml's parser and event, released on every path out.
 class EventSource {
  public:
-  EventSource(const unsigned char* data, std::size_t size) : data_(data), size_(size) {
+  explicit EventSource(std::string_view text) : text_(text) {
     ready_ = yaml_parser_initialize(&parser_) != 0;
-    if (ready_) yaml_parser_set_input_string(&parser_, data, size);
+    if (ready_) {
+      yaml_parser_set_input_string(&parser_, reinterpret_cast<const unsigned char*>(text.data()),
+                                   text.size());
+    }
   }
   ~EventSource() {
     if (have_event_) yaml_event_delete(&event_);
@@ -67,25 +72,25 @@ class EventSource {
   }
 
  private:
-  /// An error of libyaml's reader (bad encoding, a control character) comes with a byte offset only.
+  /// A bad byte (invalid UTF-8, a control character): libyaml gives its offset only, not a mark.
   [[nodiscard]] ParseError readerError() const {
-    const std::size_t offset = std::min(parser_.problem_offset, size_);
+    const std::size_t offset = std::min(parser_.problem_offset, text_.size());
     int line = 1;
-    std::size_t line_start = 0;
+    int column = 1;
     for (std::size_t i = 0; i < offset; ++i) {
-      if (data_[i] == '\n') {
+      const char c = text_[i];
+      if (c == '\n' || (c == '\r' && (i + 1 >= text_.size() || text_[i + 1] != '\n'))) {
         ++line;
-        line_start = i + 1;
+        column = 1;
+      } else if ((static_cast<unsigned char>(c) & 0xC0) != 0x80) {
+        ++column;  // a character starts here (not a UTF-8 continuation byte)
       }
     }
     const char* problem = parser_.problem != nullptr ? parser_.problem : "unreadable text";
-    return ParseError::failure(StatusCode::kParseError, line, static_cast<int>(offset - line_start) + 1, {},
-                               "%s (byte 0x%02X)", problem,
-                               static_cast<unsigned>(parser_.problem_value & 0xFF));
+    return ParseError::failure(StatusCode::kParseError, line, column, {}, "%s", problem);
   }
 
-  const unsigned char* data_;
-  std::size_t size_;
+  std::string_view text_;
   yaml_parser_t parser_{};
   yaml_event_t event_{};
   bool ready_ = false;
@@ -138,6 +143,16 @@ class TreeBuilder {
     return ParseError::success();
   }
 
+  /// The key path of `key` in the mapping being built ("markers[2].id").
+  [[nodiscard]] std::string pathTo(std::string_view key) const {
+    std::string path;
+    for (std::size_t i = 0; i + 1 < stack_.size(); ++i) {
+      const Frame& f = stack_[i];
+      path = f.node.isSequence() ? indexPath(path, f.node.items.size()) : joinPath(path, f.pending.key);
+    }
+    return joinPath(path, key);
+  }
+
   [[nodiscard]] bool expectingKey() const {
     return !stack_.empty() && stack_.back().node.isMapping() && !stack_.back().have_key;
   }
@@ -154,7 +169,8 @@ class TreeBuilder {
     if (expectingKey()) {
       Frame& f = stack_.back();
       if (!f.keys.emplace(text).second) {
-        return ParseError::failure(StatusCode::kParseError, line, column, {}, "duplicate key '%.*s'",
+        return ParseError::failure(StatusCode::kParseError, line, column, pathTo(text),
+                                   "duplicate key '%.*s'",
                                    static_cast<int>(std::min<std::size_t>(text.size(), 64)), text.data());
       }
       f.pending = YamlEntry{};
@@ -291,7 +307,7 @@ ParseError parseYaml(std::string_view text, YamlNode* root, const YamlLimits& li
     patched[bom] = '#';
     text = patched;
   }
-  EventSource events(reinterpret_cast<const unsigned char*>(text.data()), text.size());
+  EventSource events(text);
   if (!events.ready()) return ParseError::failure(StatusCode::kCapacityExceeded, 0, 0, {}, "out of memory");
   TreeBuilder builder(limits);
   ParseError error = builder.run(events);
