@@ -3,12 +3,12 @@
 
 #include <algorithm>
 
-namespace fidpose::scenario {
+namespace fidpose {
 
 Status ScenarioRenderer::init(const SceneSpec& spec) {
   spec_ = &spec;
   frame_ = -1;
-  sim::RendererLimits limits;
+  RendererLimits limits;
   limits.max_width = spec.camera.camera.width;
   limits.max_height = spec.camera.camera.height;
   limits.max_supersample = spec.camera.supersample;
@@ -24,7 +24,7 @@ Status ScenarioRenderer::renderFrame(int frame) {
   if (frame < 0 || frame >= spec_->frames)
     return Status::failure(StatusCode::kInvalidArgument, "frame out of range");
   buildFrame(*spec_, frame, &scenes_, &truth_);
-  sim::RenderParams params;
+  RenderParams params;
   params.supersample = spec_->camera.supersample;
   const Status s = renderer_.renderCleanExposure(scenes_.data(), static_cast<int>(scenes_.size()),
                                                  spec_->camera.camera, params, frameTimeSubExposure(*spec_));
@@ -38,4 +38,4 @@ Status ScenarioRenderer::exposeFrame(int realisation, ImageViewMut out) {
   return renderer_.applySensor(spec_->camera.sensor, frameNoiseSeed(spec_->seed, frame_, realisation), out);
 }
 
-}  // namespace fidpose::scenario
+}  // namespace fidpose

@@ -13,7 +13,7 @@
 #include "scenario/scene_spec.hpp"
 #include "sim/renderer.hpp"
 
-namespace fidpose::scenario {
+namespace fidpose {
 
 /// One scenario's frames through the renderer. Allocates at init (and the per-frame scene lists grow to
 /// the largest frame once); the spec must outlive it.
@@ -36,15 +36,15 @@ class ScenarioRenderer {
 
   /// The truth of the last rendered frame, and the renderer's marker truth (FrameTruth::owners order).
   [[nodiscard]] const FrameTruth& truth() const { return truth_; }
-  [[nodiscard]] const FixedVector<sim::MarkerTruth>& markerTruth() const { return renderer_.truth(); }
-  [[nodiscard]] const sim::RenderStats& stats() const { return renderer_.stats(); }
+  [[nodiscard]] const FixedVector<MarkerTruth>& markerTruth() const { return renderer_.truth(); }
+  [[nodiscard]] const RenderStats& stats() const { return renderer_.stats(); }
 
  private:
   const SceneSpec* spec_ = nullptr;
-  sim::Renderer renderer_;
-  std::vector<sim::Scene> scenes_;
+  Renderer renderer_;
+  std::vector<Scene> scenes_;
   FrameTruth truth_;
   int frame_ = -1;
 };
 
-}  // namespace fidpose::scenario
+}  // namespace fidpose

@@ -7,7 +7,7 @@
 
 #include "geometry/rotation_conversions.hpp"
 
-namespace fidpose::scenario {
+namespace fidpose {
 namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
@@ -91,4 +91,4 @@ bool allowKeysFor(Fields& f, const std::vector<std::string_view>& allowed, std::
   return true;
 }
 
-}  // namespace fidpose::scenario
+}  // namespace fidpose

@@ -13,7 +13,7 @@
 #include "scenario/scene_spec.hpp"
 #include "text/fields.hpp"
 
-namespace fidpose::scenario {
+namespace fidpose {
 
 /// A 3-vector `key: [x, y, z]`; absent: `*v` keeps its value.
 bool readVector3(Fields& f, std::string_view key, Eigen::Vector3d* v);
@@ -44,4 +44,4 @@ bool allowKeysFor(Fields& f, const std::vector<std::string_view>& allowed, std::
 /// trajectories).
 bool readTargets(Fields& root, ParseError* error, SceneSpec* spec);
 
-}  // namespace fidpose::scenario
+}  // namespace fidpose

@@ -7,13 +7,13 @@
 #include "scenario/scene_targets.hpp"
 #include "sim/rng.hpp"
 
-namespace fidpose::scenario {
+namespace fidpose {
 namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
 constexpr double kBig = 1e9;
 
-bool readSensor(Fields f, sim::SensorParams* s) {
+bool readSensor(Fields f, SensorParams* s) {
   f.allowKeys({"black_level", "white_level", "blur_sigma_px", "read_noise_dn", "gain_e_per_dn", "full_well_e",
                "vignetting"});
   f.number("black_level", 0, 255, &s->black_level);
@@ -95,7 +95,7 @@ bool readCamera(Fields f, CameraSpec* c) {
   f.number("frame_rate_hz", 0.01, 10000, &c->frame_rate_hz);
   f.number("exposure_s", 0, 10, &c->exposure_s);
   f.integer("motion_samples", 1, 63, &c->motion_samples);
-  f.integer("supersample", 1, sim::kMaxSupersample, &c->supersample);
+  f.integer("supersample", 1, kMaxSupersample, &c->supersample);
   if (!f.ok()) return false;
   if (c->motion_samples % 2 == 0) {
     return f.fail("motion_samples", "must be odd, so that the middle sub-exposure is at the frame time");
@@ -106,15 +106,15 @@ bool readCamera(Fields f, CameraSpec* c) {
   return readCalibrationError(f.section("calibration_error"), c);
 }
 
-bool readBackground(Fields f, sim::Background* b) {
+bool readBackground(Fields f, Background* b) {
   f.allowKeys({"kind", "reflectance", "amplitude", "slope_per_px", "angle_deg", "cell_px", "octaves",
                "second_reflectance"});
   std::string kind = "uniform";
   f.choice("kind", {"uniform", "gradient", "noise", "checkerboard"}, &kind);
-  if (kind == "uniform") b->kind = sim::BackgroundKind::kUniform;
-  if (kind == "gradient") b->kind = sim::BackgroundKind::kLinearGradient;
-  if (kind == "noise") b->kind = sim::BackgroundKind::kValueNoise;
-  if (kind == "checkerboard") b->kind = sim::BackgroundKind::kCheckerboard;
+  if (kind == "uniform") b->kind = BackgroundKind::kUniform;
+  if (kind == "gradient") b->kind = BackgroundKind::kLinearGradient;
+  if (kind == "noise") b->kind = BackgroundKind::kValueNoise;
+  if (kind == "checkerboard") b->kind = BackgroundKind::kCheckerboard;
   double angle_deg = 0.0;
   f.number("reflectance", 0, 1, &b->a);
   f.number("amplitude", 0, 1, &b->b);
@@ -166,9 +166,9 @@ ParseError parseSceneFile(std::string_view text, SceneSpec* out) {
   if (!error.ok()) return error;
   // Placement errors: one stream per target, from the scene's seed and the target's position in the list.
   std::uint64_t state = spec.seed ^ 0x5ce9e5eedULL;
-  for (TargetSpec& target : spec.targets) applyPlacementError(sim::splitMix64(state), &target);
+  for (TargetSpec& target : spec.targets) applyPlacementError(splitMix64(state), &target);
   *out = std::move(spec);
   return error;
 }
 
-}  // namespace fidpose::scenario
+}  // namespace fidpose

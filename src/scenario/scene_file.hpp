@@ -9,7 +9,7 @@
 #include "core/parse_error.hpp"
 #include "scenario/scene_spec.hpp"
 
-namespace fidpose::scenario {
+namespace fidpose {
 
 /// Largest accepted frame count of a scene (all trajectories).
 inline constexpr int kMaxSceneFrames = 1000000;
@@ -20,4 +20,4 @@ inline constexpr int kMaxSceneFrames = 1000000;
 /// [-36000, 36000], not '4e5' (line 23, column 19)".
 ParseError parseSceneFile(std::string_view text, SceneSpec* spec);
 
-}  // namespace fidpose::scenario
+}  // namespace fidpose

@@ -8,7 +8,7 @@
 #include "scenario/scene_file.hpp"
 #include "scenario/scene_targets.hpp"
 
-namespace fidpose::scenario {
+namespace fidpose {
 namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
@@ -40,7 +40,7 @@ bool readGrid(Fields& f, GridLayout* g) {
   f.number("margin_m", 0, 100, &g->margin_m);
   bool dots = false;
   f.boolean("dots", &dots);
-  g->style = dots ? sim::MarkerStyle::kDots : sim::MarkerStyle::kCoded;
+  g->style = dots ? MarkerStyle::kDots : MarkerStyle::kCoded;
   if (f.ok() && dots && f.has("dictionary")) return f.fail("dictionary", "dot markers have no dictionary");
   readDictionary(f, &g->dictionary);
   g->first_id = dots ? 1 : 0;
@@ -153,7 +153,7 @@ bool readMarkerList(Fields& f, ParseError* error, TargetSpec* t) {
     GridLayout g;
     int dots = 0;
     m.integer("dots", 1, kMaxDots, &dots);
-    g.style = dots > 0 ? sim::MarkerStyle::kDots : sim::MarkerStyle::kCoded;
+    g.style = dots > 0 ? MarkerStyle::kDots : MarkerStyle::kCoded;
     g.first_id = dots;
     if (dots == 0) {
       m.require("id");
@@ -225,16 +225,15 @@ bool readIso9283Poses(Fields& f, std::vector<Pose>* poses) {
   if (!f.ok()) return false;
   if (!(size.minCoeff() > 0.0)) return f.fail("size_m", "must be positive");
   auto rot = [](const Eigen::Vector3d& a) -> Eigen::Matrix3d {
-    const Pose T = sim::poseFromXyzMmAlphaBetaGammaDeg(0, 0, 0, a.x(), a.y(), a.z());
+    const Pose T = poseFromXyzMmAlphaBetaGammaDeg(0, 0, 0, a.x(), a.y(), a.z());
     return T.linear();
   };
-  *poses = sim::iso9283Poses(centre, size, rot(box_rpy), rot(rpy));
+  *poses = iso9283Poses(centre, size, rot(box_rpy), rot(rpy));
   return true;
 }
 
-bool readRotationSlide(Fields& f, double rate_hz, ParseError* error,
-                       std::vector<sim::TrajectorySample>* once) {
-  sim::RotationSlideParams p;
+bool readRotationSlide(Fields& f, double rate_hz, ParseError* error, std::vector<TrajectorySample>* once) {
+  RotationSlideParams p;
   p.frame_rate_hz = rate_hz;
   double rate_deg = 0.0;
   if (!readPose(requiredSection(f, "start", error), &p.T_B_T0)) return false;
@@ -247,7 +246,7 @@ bool readRotationSlide(Fields& f, double rate_hz, ParseError* error,
   f.integer("frames", 1, kMaxSceneFrames, &p.frames);
   if (!f.ok()) return false;
   p.rate_rad_s = rate_deg * kDegToRad;
-  return statusOk(f, sim::rotationWithSlide(p, once));
+  return statusOk(f, rotationWithSlide(p, once));
 }
 
 bool readTrajectory(Fields f, double rate_hz, ParseError* error, TargetSpec* t) {
@@ -260,7 +259,7 @@ bool readTrajectory(Fields f, double rate_hz, ParseError* error, TargetSpec* t) 
                   "must be static, poses, rotation_slide, stewart_table or iso9283 (got '" + kind + "')");
   }
   if (!allowTrajectoryKeys(f, kind)) return false;
-  std::vector<sim::TrajectorySample> once;
+  std::vector<TrajectorySample> once;
   int frames_per_pose = 1;
   f.integer("frames_per_pose", 1, kMaxSceneFrames, &frames_per_pose);
   if (kind == "static") {
@@ -268,8 +267,8 @@ bool readTrajectory(Fields f, double rate_hz, ParseError* error, TargetSpec* t) 
     int frames = 1;
     f.integer("frames", 1, kMaxSceneFrames, &frames);
     if (!readPose(requiredSection(f, "pose", error), &T)) return false;
-    if (!statusOk(f, sim::poseTableTrajectory({T}, frames, rate_hz, &once))) return false;
-    for (sim::TrajectorySample& s : once) s.pose_index = -1;
+    if (!statusOk(f, poseTableTrajectory({T}, frames, rate_hz, &once))) return false;
+    for (TrajectorySample& s : once) s.pose_index = -1;
   } else if (kind == "rotation_slide") {
     if (!readRotationSlide(f, rate_hz, error, &once)) return false;
   } else {
@@ -279,11 +278,11 @@ bool readTrajectory(Fields f, double rate_hz, ParseError* error, TargetSpec* t) 
     } else if (kind == "stewart_table") {
       Pose T_B_base = Pose::Identity();
       if (!readPose(f.section("base"), &T_B_base)) return false;
-      for (const Pose& T_base_P : sim::stewartPaperPoses()) poses.push_back(T_B_base * T_base_P);
+      for (const Pose& T_base_P : stewartPaperPoses()) poses.push_back(T_B_base * T_base_P);
     } else if (!readIso9283Poses(f, &poses)) {
       return false;
     }
-    if (!statusOk(f, sim::poseTableTrajectory(poses, frames_per_pose, rate_hz, &once))) return false;
+    if (!statusOk(f, poseTableTrajectory(poses, frames_per_pose, rate_hz, &once))) return false;
   }
   int runs = 1;
   double gap = 0.0;
@@ -292,7 +291,7 @@ bool readTrajectory(Fields f, double rate_hz, ParseError* error, TargetSpec* t) 
   if (!f.ok()) return false;
   if (static_cast<long long>(once.size()) * runs > kMaxSceneFrames)
     return f.fail("", "more than " + std::to_string(kMaxSceneFrames) + " frames");
-  return statusOk(f, sim::repeatRuns(once, runs, gap, rate_hz, &t->trajectory));
+  return statusOk(f, repeatRuns(once, runs, gap, rate_hz, &t->trajectory));
 }
 
 /// The keys every target takes, and each kind's own.
@@ -382,4 +381,4 @@ bool readTargets(Fields& root, ParseError* error, SceneSpec* spec) {
   return root.ok();
 }
 
-}  // namespace fidpose::scenario
+}  // namespace fidpose

@@ -5,7 +5,7 @@
 
 #include "sim/rng.hpp"
 
-namespace fidpose::scenario {
+namespace fidpose {
 namespace {
 
 // A plane (z out of its printed side, origin on it) faces a camera at the origin of C when the camera
@@ -15,9 +15,9 @@ bool facesCamera(const Pose& T_C_P) {
   return n.dot(T_C_P.translation()) < 0.0;
 }
 
-sim::MarkerItem markerItem(const MapMarker& m, const TargetSpec& target, const Pose& T_C_M) {
-  sim::MarkerItem item;
-  item.style = m.kind == MarkerKind::kDots ? sim::MarkerStyle::kDots : sim::MarkerStyle::kCoded;
+MarkerItem markerItem(const MapMarker& m, const TargetSpec& target, const Pose& T_C_M) {
+  MarkerItem item;
+  item.style = m.kind == MarkerKind::kDots ? MarkerStyle::kDots : MarkerStyle::kCoded;
   item.dictionary = m.dictionary;
   item.id = m.id;
   item.side_m = m.side_m;
@@ -45,12 +45,12 @@ void drawingOrder(const Pose* T_C_T, std::size_t n, std::size_t* order) {
 // Fills the sub-exposure scenes of a frame from each target's trajectory sample and pose at the frame
 // time (T_C_T_frame), in drawing order (a nearer target drawn over a farther one); appends the owner of every
 // marker drawn when `owners` is not null. Allocates only when a list outgrows its capacity.
-void drawScenes(const SceneSpec& spec, const sim::TrajectorySample* samples, const Pose* T_C_T_frame,
-                const std::size_t* order, sim::Scene* scenes, int n_sub, std::vector<MarkerOwner>* owners) {
+void drawScenes(const SceneSpec& spec, const TrajectorySample* samples, const Pose* T_C_T_frame,
+                const std::size_t* order, Scene* scenes, int n_sub, std::vector<MarkerOwner>* owners) {
   const Pose T_C_B = inversePose(spec.camera.T_B_C);
   const int mid = n_sub / 2;
   for (int k = 0; k < n_sub; ++k) {
-    sim::Scene& scene = scenes[k];
+    Scene& scene = scenes[k];
     scene.clear();
     scene.background = spec.background;
     const double dt = n_sub > 1 ? spec.camera.exposure_s * ((k + 0.5) / n_sub - 0.5) : 0.0;
@@ -58,10 +58,10 @@ void drawScenes(const SceneSpec& spec, const sim::TrajectorySample* samples, con
       const std::size_t t = order[i_order];
       const TargetSpec& target = spec.targets[t];
       const Pose& T_C_T_mid = T_C_T_frame[t];
-      const Pose T_C_T = k == mid && (n_sub % 2 == 1) ? T_C_T_mid : T_C_B * sim::poseAtOffset(samples[t], dt);
+      const Pose T_C_T = k == mid && (n_sub % 2 == 1) ? T_C_T_mid : T_C_B * poseAtOffset(samples[t], dt);
       for (const Plate& plate : target.plates) {
         if (!facesCamera(T_C_T_mid * plate.T_T_P)) continue;
-        sim::PolygonItem poly;
+        PolygonItem poly;
         poly.T_C_P = T_C_T * plate.T_T_P;
         poly.first_vertex = static_cast<int>(scene.polygon_vertices.size());
         poly.vertex_count = static_cast<int>(plate.vertices_m.size());
@@ -81,11 +81,11 @@ void drawScenes(const SceneSpec& spec, const sim::TrajectorySample* samples, con
 }  // namespace
 
 std::uint64_t frameNoiseSeed(std::uint64_t scene_seed, int frame, int realisation) {
-  return sim::mix64(sim::mix64(scene_seed ^ 0x6e015e5eedULL) + (static_cast<std::uint64_t>(frame) << 24) +
-                    static_cast<std::uint64_t>(realisation));
+  return mix64(mix64(scene_seed ^ 0x6e015e5eedULL) + (static_cast<std::uint64_t>(frame) << 24) +
+               static_cast<std::uint64_t>(realisation));
 }
 
-void buildFrame(const SceneSpec& spec, int frame, std::vector<sim::Scene>* sub_scenes, FrameTruth* truth) {
+void buildFrame(const SceneSpec& spec, int frame, std::vector<Scene>* sub_scenes, FrameTruth* truth) {
   const int n_sub = std::max(1, spec.camera.motion_samples);
   sub_scenes->resize(static_cast<std::size_t>(n_sub));
   const Pose T_C_B = inversePose(spec.camera.T_B_C);
@@ -95,9 +95,9 @@ void buildFrame(const SceneSpec& spec, int frame, std::vector<sim::Scene>* sub_s
   truth->utime = 0;
   truth->targets.clear();
   truth->owners.clear();
-  std::vector<sim::TrajectorySample> samples;
+  std::vector<TrajectorySample> samples;
   for (std::size_t t = 0; t < spec.targets.size(); ++t) {
-    const sim::TrajectorySample s = targetSample(spec.targets[t], frame);
+    const TrajectorySample s = targetSample(spec.targets[t], frame);
     samples.push_back(s);
     TargetTruth tt;
     tt.target = static_cast<int>(t);
@@ -135,13 +135,13 @@ Status FrameBuilder::init(const SceneSpec& spec) {
     plates += t.plates.size();
     for (const Plate& p : t.plates) vertices += p.vertices_m.size();
   }
-  scenes_.assign(static_cast<std::size_t>(std::max(1, spec.camera.motion_samples)), sim::Scene{});
-  for (sim::Scene& s : scenes_) {
+  scenes_.assign(static_cast<std::size_t>(std::max(1, spec.camera.motion_samples)), Scene{});
+  for (Scene& s : scenes_) {
     s.markers.reserve(markers);
     s.polygons.reserve(plates);
     s.polygon_vertices.reserve(vertices);
   }
-  samples_.assign(spec.targets.size(), sim::TrajectorySample{});
+  samples_.assign(spec.targets.size(), TrajectorySample{});
   T_C_T_.assign(spec.targets.size(), Pose::Identity());
   order_.assign(spec.targets.size(), 0);
   return Status::success();
@@ -161,4 +161,4 @@ Status FrameBuilder::build(int frame) {
   return Status::success();
 }
 
-}  // namespace fidpose::scenario
+}  // namespace fidpose

@@ -13,14 +13,14 @@
 #include "sim/scene.hpp"
 #include "sim/trajectory.hpp"
 
-namespace fidpose::scenario {
+namespace fidpose {
 
 /// The truth of one target at a frame's time (the middle of its exposure).
 struct TargetTruth {
   int target = -1;                ///< index in SceneSpec::targets
   Pose T_C_T = Pose::Identity();  ///< the target in the camera frame
   /// Motion in C: the target origin's velocity (m/s), angular velocity (rad/s) and the centre it turns
-  /// about (sim::TrajectorySample::rotation_centre_B, in C).
+  /// about (TrajectorySample::rotation_centre_B, in C).
   Eigen::Vector3d v_C = Eigen::Vector3d::Zero();
   Eigen::Vector3d w_C = Eigen::Vector3d::Zero();
   Eigen::Vector3d rotation_centre_C = Eigen::Vector3d::Zero();
@@ -48,7 +48,7 @@ struct FrameTruth {
 /// The renderer draws every plate before every marker, so targets must not overlap in the image: a
 /// nearer target's plate does not hide a farther target's markers (a box's own faces never overlap).
 /// Reuses the scenes' capacity.
-void buildFrame(const SceneSpec& spec, int frame, std::vector<sim::Scene>* sub_scenes, FrameTruth* truth);
+void buildFrame(const SceneSpec& spec, int frame, std::vector<Scene>* sub_scenes, FrameTruth* truth);
 
 /// buildFrame's scenes, frame after frame, without allocating: storage for the largest frame the scene can
 /// produce is reserved once, so that a live synthetic camera renders allocation-free. The scenes are those
@@ -69,15 +69,15 @@ class FrameBuilder {
   Status build(int frame);
 
   /// The sub-exposure scenes of the last build (CameraSpec::motion_samples of them, at least one).
-  [[nodiscard]] const sim::Scene* scenes() const { return scenes_.data(); }
+  [[nodiscard]] const Scene* scenes() const { return scenes_.data(); }
   [[nodiscard]] int sceneCount() const { return static_cast<int>(scenes_.size()); }
 
  private:
   const SceneSpec* spec_ = nullptr;
-  std::vector<sim::Scene> scenes_;
-  std::vector<sim::TrajectorySample> samples_;  ///< per target, at the frame
-  std::vector<Pose> T_C_T_;                     ///< per target, at the frame time
-  std::vector<std::size_t> order_;              ///< targets, farthest first
+  std::vector<Scene> scenes_;
+  std::vector<TrajectorySample> samples_;  ///< per target, at the frame
+  std::vector<Pose> T_C_T_;                ///< per target, at the frame time
+  std::vector<std::size_t> order_;         ///< targets, farthest first
 };
 
 /// The sensor-noise seed of a frame's realisation: realisation 0 is the frame `fidpose sim` writes,
@@ -87,4 +87,4 @@ std::uint64_t frameNoiseSeed(std::uint64_t scene_seed, int frame, int realisatio
 /// The index of the sub-exposure at the frame time (the middle one).
 inline int frameTimeSubExposure(const SceneSpec& spec) { return spec.camera.motion_samples / 2; }
 
-}  // namespace fidpose::scenario
+}  // namespace fidpose

@@ -18,7 +18,7 @@
 #include "sim/sensor.hpp"
 #include "sim/trajectory.hpp"
 
-namespace fidpose::scenario {
+namespace fidpose {
 
 /// The camera that renders the frames, and the one the pipeline is told about.
 struct CameraSpec {
@@ -30,7 +30,7 @@ struct CameraSpec {
   double exposure_s = 0.0;
   int motion_samples = 1;  ///< sub-exposures per frame (odd, so that the middle one is the frame time)
   int supersample = 1;     ///< the renderer's supersampling factor (RenderParams::supersample)
-  sim::SensorParams sensor;
+  SensorParams sensor;
   Pose T_B_C = Pose::Identity();  ///< the camera in the bench frame B
 };
 
@@ -69,7 +69,7 @@ struct TargetSpec {
   /// its axes, radians.
   double placement_sigma_m = 0.0;
   double placement_sigma_rad = 0.0;
-  std::vector<sim::TrajectorySample> trajectory;  ///< T_B_T per frame (one sample: the target stands still)
+  std::vector<TrajectorySample> trajectory;  ///< T_B_T per frame (one sample: the target stands still)
 };
 
 /// A whole scene, resolved.
@@ -77,13 +77,13 @@ struct SceneSpec {
   std::string name;
   std::uint64_t seed = 1;  ///< drives every random choice: noise, placement errors
   CameraSpec camera;
-  sim::Background background;
+  Background background;
   std::vector<TargetSpec> targets;
   int frames = 0;  ///< the longest trajectory; shorter ones hold their last pose
 };
 
 /// The trajectory sample of `target` at frame `frame` (the last one beyond the trajectory's end, with
 /// its velocities zeroed there).
-sim::TrajectorySample targetSample(const TargetSpec& target, int frame);
+TrajectorySample targetSample(const TargetSpec& target, int frame);
 
-}  // namespace fidpose::scenario
+}  // namespace fidpose

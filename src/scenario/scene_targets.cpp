@@ -6,7 +6,7 @@
 #include "geometry/so3.hpp"
 #include "sim/rng.hpp"
 
-namespace fidpose::scenario {
+namespace fidpose {
 namespace {
 
 bool sameMarker(const MapMarker& a, const MapMarker& b) {
@@ -81,7 +81,7 @@ bool addGrid(const GridLayout& g, const Pose& T_T_P, double plate_half_w_m, doub
       Pose T_P_M = Pose::Identity();
       T_P_M.translation() =
           Eigen::Vector3d((c - 0.5 * (g.cols - 1)) * pitch, (0.5 * (g.rows - 1) - r) * pitch, 0);
-      const MapMarker m = g.style == sim::MarkerStyle::kDots
+      const MapMarker m = g.style == MarkerStyle::kDots
                               ? MapMarker::dotted(id, g.side_m, Pose::Identity())
                               : MapMarker::coded(g.dictionary, id, g.side_m, Pose::Identity());
       if (!addMarker(m, T_T_P * T_P_M, target, error)) return false;
@@ -185,7 +185,7 @@ bool makeStewartTop(double plate_radius_m, double marker_radius_m, double side_m
 
 void applyPlacementError(std::uint64_t seed, TargetSpec* target) {
   target->T_T_M_actual.clear();
-  sim::Rng rng(seed);
+  Rng rng(seed);
   for (const MapMarker& m : target->markers) {
     Pose T = m.T_T_M();
     if (target->placement_sigma_m > 0.0 || target->placement_sigma_rad > 0.0) {
@@ -198,15 +198,15 @@ void applyPlacementError(std::uint64_t seed, TargetSpec* target) {
   }
 }
 
-sim::TrajectorySample targetSample(const TargetSpec& target, int frame) {
+TrajectorySample targetSample(const TargetSpec& target, int frame) {
   if (target.trajectory.empty()) return {};
   if (frame < static_cast<int>(target.trajectory.size()))
     return target.trajectory[static_cast<std::size_t>(frame)];
-  sim::TrajectorySample s = target.trajectory.back();
+  TrajectorySample s = target.trajectory.back();
   s.v_B.setZero();
   s.w_B.setZero();
   s.rotation_centre_B = s.T_B_T.translation();
   return s;
 }
 
-}  // namespace fidpose::scenario
+}  // namespace fidpose

@@ -8,7 +8,7 @@
 
 #include "scenario/scene_spec.hpp"
 
-namespace fidpose::scenario {
+namespace fidpose {
 
 /// A rows x cols grid of markers of side `side_m` with `gap_m` between neighbouring black squares,
 /// centred on its plate, ids first_id + r * cols + c from the top-left (as grid_board.hpp): dictionary
@@ -18,7 +18,7 @@ struct GridLayout {
   int cols = 1;
   double side_m = 0.1;
   double gap_m = 0.02;
-  sim::MarkerStyle style = sim::MarkerStyle::kCoded;
+  MarkerStyle style = MarkerStyle::kCoded;
   DictionaryId dictionary = DictionaryId::DICT_6X6_250;
   int first_id = 0;
   /// White border of the plate beyond the grid's outer black squares, metres (at least one cell).
@@ -55,4 +55,4 @@ bool makeStewartTop(double plate_radius_m, double marker_radius_m, double side_m
 /// its centre; deterministic by `seed`. Without sigmas the actual poses are the nominal ones.
 void applyPlacementError(std::uint64_t seed, TargetSpec* target);
 
-}  // namespace fidpose::scenario
+}  // namespace fidpose

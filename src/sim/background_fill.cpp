@@ -6,7 +6,7 @@
 
 #include "sim/rng.hpp"
 
-namespace fidpose::sim {
+namespace fidpose {
 
 namespace {
 
@@ -140,4 +140,4 @@ void fillBackground(const Background& bg, int w, int h, int k, float* img, int s
   }
 }
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

@@ -3,7 +3,7 @@
 
 #include "sim/scene.hpp"
 
-namespace fidpose::sim {
+namespace fidpose {
 
 /// Fills the background of a w x h image (reflectance units) on its k-times grid: `img` is (w k) x (h k)
 /// with row stride `stride` elements, sub-pixel (i, j) at image coordinate ((i + 1/2)/k - 1/2,
@@ -11,4 +11,4 @@ namespace fidpose::sim {
 /// (value noise: the value at its centre). `scratch` holds at least 2 * (w k + 4) floats. No allocation.
 void fillBackground(const Background& bg, int w, int h, int k, float* img, int stride, float* scratch);
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

@@ -6,7 +6,7 @@
 #include "sim/rng.hpp"
 #include "sim/scene_builder.hpp"
 
-namespace fidpose::sim {
+namespace fidpose {
 
 namespace {
 
@@ -145,4 +145,4 @@ int buildClutterScene(const ClutterSceneParams& params, const PinholeRadtan& cam
   return static_cast<int>(scene->polygons.size());
 }
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace fidpose::sim {
+namespace fidpose {
 
 // Accumulation space: u = x + 1/2, v = y + 1/2, so pixel (i, j) is the unit square [i, i+1] x [j, j+1].
 // A directed piece of an edge inside one pixel row with height dv adds, to every pixel of that row, the
@@ -113,4 +113,4 @@ void CoverageRasterizer::addCellPiece(int row, double u0, double u1, double dv, 
   y_max_ = std::max(y_max_, row);
 }
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

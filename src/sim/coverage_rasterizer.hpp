@@ -6,7 +6,7 @@
 #include "core/fixed_vector.hpp"
 #include "core/geometry2d.hpp"
 
-namespace fidpose::sim {
+namespace fidpose {
 
 /// Exact area coverage of polygons on a pixel grid (signed-area accumulation, as in font rasterisers).
 ///
@@ -75,4 +75,4 @@ class CoverageRasterizer {
   int x_min_ = 0, x_max_ = -1, y_min_ = 0, y_max_ = -1;
 };
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

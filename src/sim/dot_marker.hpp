@@ -3,7 +3,7 @@
 
 #include "dots/dot_layout.hpp"
 
-namespace fidpose::sim {
+namespace fidpose {
 
 // The dot markers' geometry is the dots module's (dots/dot_layout.hpp): the renderer draws exactly what
 // the detector reads. In units of the side L: a black frame kDotFrameWidth wide, k = 1..kMaxDots dots of
@@ -16,4 +16,4 @@ using fidpose::kMaxDots;
 
 inline constexpr double kDotCell = 0.125;  ///< quiet-zone cell / L (as a coded 6x6 marker's cell)
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

@@ -5,7 +5,7 @@
 
 #include "sim/ziggurat.hpp"
 
-namespace fidpose::sim {
+namespace fidpose {
 
 namespace {
 
@@ -59,4 +59,4 @@ void GaussianStream::fill(float* out, int n) {
   gen_ = gen;
 }
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

@@ -5,7 +5,7 @@
 
 #include "core/random.hpp"
 
-namespace fidpose::sim {
+namespace fidpose {
 
 /// The standard normal sequence of `Rng(seed).gaussian()`, sample for sample and bit for bit, written in
 /// blocks as floats: the same xoshiro256** state seeded through SplitMix64 and the same 128-layer
@@ -35,4 +35,4 @@ class GaussianStream {
   Xoshiro256StarStar gen_;
 };
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

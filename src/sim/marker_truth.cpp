@@ -6,7 +6,7 @@
 
 #include "sim/dot_marker.hpp"
 
-namespace fidpose::sim {
+namespace fidpose {
 
 int markerGridCells(const MarkerItem& marker) {
   if (marker.style == MarkerStyle::kDots) return 8;
@@ -65,4 +65,4 @@ MarkerTruth markerTruth(const MarkerItem& marker, int index, const PinholeRadtan
   return t;
 }
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

@@ -5,7 +5,7 @@
 #include "core/geometry2d.hpp"
 #include "sim/scene.hpp"
 
-namespace fidpose::sim {
+namespace fidpose {
 
 /// Exact ground truth of one marker as rendered.
 struct MarkerTruth {
@@ -37,4 +37,4 @@ MarkerTruth markerTruth(const MarkerItem& marker, int index, const PinholeRadtan
 /// The cell grid size of a marker: n + 2 for a coded marker of an n x n dictionary, 8 for dot markers.
 int markerGridCells(const MarkerItem& marker);
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

@@ -10,7 +10,7 @@
 #include "sim/dot_marker.hpp"
 #include "sim/supersample.hpp"
 
-namespace fidpose::sim {
+namespace fidpose {
 
 namespace {
 
@@ -451,4 +451,4 @@ Status Renderer::render(const Scene& scene, const PinholeRadtan& camera, const S
   return applySensor(sensor, seed, out);
 }
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

@@ -12,7 +12,7 @@
 #include "sim/scene.hpp"
 #include "sim/sensor.hpp"
 
-namespace fidpose::sim {
+namespace fidpose {
 
 /// Sizes the renderer allocates for at init.
 struct RendererLimits {
@@ -168,4 +168,4 @@ class Renderer {
   bool initialized_ = false;
 };
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

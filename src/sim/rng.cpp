@@ -5,7 +5,7 @@
 
 #include "sim/ziggurat.hpp"
 
-namespace fidpose::sim {
+namespace fidpose {
 
 namespace detail {
 
@@ -46,4 +46,4 @@ double Rng::gaussian() {
       next(), [this] { return next(); }, [this] { return uniform(); });
 }
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

@@ -5,12 +5,7 @@
 
 #include "core/random.hpp"
 
-namespace fidpose::sim {
-
-// The core's SplitMix64 step and mix (core/random.hpp), named here too for the simulator's callers
-// (seeds of scenes, frames and placement errors; hashes of lattice coordinates).
-using fidpose::mix64;
-using fidpose::splitMix64;
+namespace fidpose {
 
 /// The simulator's deterministic PRNG: the core's xoshiro256** (core/random.hpp), seeded through
 /// SplitMix64, with the distributions the simulator draws. The same seed gives the same sequence on
@@ -38,4 +33,4 @@ class Rng {
   Xoshiro256StarStar gen_;
 };
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

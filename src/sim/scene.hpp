@@ -8,7 +8,7 @@
 
 #include "dict/dictionary.hpp"
 
-namespace fidpose::sim {
+namespace fidpose {
 
 /// What a marker item is.
 enum class MarkerStyle : std::uint8_t {
@@ -97,4 +97,4 @@ struct Scene {
   }
 };
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

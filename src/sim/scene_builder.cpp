@@ -9,7 +9,7 @@
 #include "sim/marker_truth.hpp"
 #include "sim/rng.hpp"
 
-namespace fidpose::sim {
+namespace fidpose {
 
 namespace {
 
@@ -152,4 +152,4 @@ int buildRandomMarkerScene(const RandomMarkerSceneParams& params, const PinholeR
   return placed;
 }
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

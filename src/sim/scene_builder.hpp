@@ -7,7 +7,7 @@
 #include "sim/rng.hpp"
 #include "sim/scene.hpp"
 
-namespace fidpose::sim {
+namespace fidpose {
 
 /// A plane pose facing the camera at pixel `centre` and camera depth `z` (metres): its +z toward the
 /// camera, +y up in the image, then tilted by `tilt_rad` about a random axis of the plane and turned by a
@@ -58,4 +58,4 @@ struct ClutterSceneParams {
 int buildClutterScene(const ClutterSceneParams& params, const PinholeRadtan& camera, std::uint64_t seed,
                       Scene* scene);
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

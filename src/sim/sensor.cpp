@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace fidpose::sim {
+namespace fidpose {
 
 double vignettingFactor(const SensorParams& s, double rho2) {
   const double poly = 1.0 + rho2 * (s.vignetting_v2 + rho2 * s.vignetting_v4);
@@ -99,4 +99,4 @@ void separableBlur(const float* src, int w, int h, int stride, const double* tap
   }
 }
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

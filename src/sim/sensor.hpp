@@ -5,7 +5,7 @@
 
 #include "core/status.hpp"
 
-namespace fidpose::sim {
+namespace fidpose {
 
 /// How the clean scene radiance (reflectance units) becomes an 8-bit image. Applied in this order:
 ///
@@ -69,9 +69,9 @@ inline constexpr int kMaxSupersample = 8;
 /// sigma_px <= 0.
 int gaussianKernel(double sigma_px, double* taps);
 
-}  // namespace fidpose::sim
+}  // namespace fidpose
 
-namespace fidpose::sim {
+namespace fidpose {
 
 /// Separable blur of a float image (w x h, row stride `stride` elements) with the symmetric kernel `taps`
 /// (2r + 1 taps), replicating edge pixels. `tmp` and `dst` are w x h images with the same stride; `dst` may
@@ -79,4 +79,4 @@ namespace fidpose::sim {
 void separableBlur(const float* src, int w, int h, int stride, const double* taps, int r, float* tmp,
                    float* dst);
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

@@ -10,7 +10,7 @@
 #include "sim/gaussian_stream.hpp"
 #include "sim/supersample.hpp"
 
-namespace fidpose::sim {
+namespace fidpose {
 
 namespace {
 
@@ -166,4 +166,4 @@ Status Renderer::applySensor(const SensorParams& sensor, std::uint64_t seed, Ima
   return Status::success();
 }
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

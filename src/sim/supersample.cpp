@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstddef>
 
-namespace fidpose::sim {
+namespace fidpose {
 
 PinholeRadtan supersampledCamera(const PinholeRadtan& camera, int k) {
   PinholeRadtan fine = camera;
@@ -120,4 +120,4 @@ void boxDownsample(const float* src, int w, int h, int k, int src_stride, float*
   }
 }
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

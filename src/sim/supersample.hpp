@@ -4,7 +4,7 @@
 #include "camera/pinhole_radtan.hpp"
 #include "sim/sensor.hpp"
 
-namespace fidpose::sim {
+namespace fidpose {
 
 /// Supersampled image formation: the clean image is drawn on a grid k times finer in each direction,
 /// blurred there by the continuous PSF and each k x k block averaged into one output pixel (the pixel's
@@ -58,4 +58,4 @@ void supersampledBlur(const float* src, int w, int h, int k, int src_stride, con
 /// average over the output pixel (exact for an area-sampled `src`). No allocation.
 void boxDownsample(const float* src, int w, int h, int k, int src_stride, float* dst, int dst_stride);
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

@@ -7,7 +7,7 @@
 #include "geometry/rotation_conversions.hpp"
 #include "geometry/so3.hpp"
 
-namespace fidpose::sim {
+namespace fidpose {
 namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
@@ -159,4 +159,4 @@ Status repeatRuns(const std::vector<TrajectorySample>& once, int runs, double ga
   return Status::success();
 }
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

@@ -13,7 +13,7 @@
 #include "core/status.hpp"
 #include "geometry/pose.hpp"
 
-namespace fidpose::sim {
+namespace fidpose {
 
 /// One frame of a trajectory.
 struct TrajectorySample {
@@ -86,4 +86,4 @@ Pose poseAtOffset(const TrajectorySample& sample, double dt_s);
 Status repeatRuns(const std::vector<TrajectorySample>& once, int runs, double gap_s, double frame_rate_hz,
                   std::vector<TrajectorySample>* out);
 
-}  // namespace fidpose::sim
+}  // namespace fidpose

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdint>
 
-namespace fidpose::sim::detail {
+namespace fidpose::detail {
 
 /// Tables of a 128-layer ziggurat for the half-normal density f(x) = exp(-x^2 / 2) (Marsaglia and Tsang
 /// 2000, J. Stat. Software 5(8)): layer i (1..127) is the box [0, x[i]] x [f(x[i]), f(x[i+1])], layer 0
@@ -59,4 +59,4 @@ double zigguratSample(std::uint64_t bits, NextBits&& next_bits, Uniform&& unifor
   }
 }
 
-}  // namespace fidpose::sim::detail
+}  // namespace fidpose::detail

@@ -6,8 +6,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace fidpose;
-  scenario::SceneSpec spec;
-  const ParseError error = scenario::parseSceneFile(fuzz::asText(data, size), &spec);
+  SceneSpec spec;
+  const ParseError error = parseSceneFile(fuzz::asText(data, size), &spec);
   if (!error.ok()) FUZZ_CHECK(!error.toString().empty());
   return 0;
 }

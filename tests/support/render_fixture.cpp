@@ -9,8 +9,8 @@
 
 namespace fidpose::test {
 
-sim::SensorParams standardSensor() {
-  sim::SensorParams sensor;
+SensorParams standardSensor() {
+  SensorParams sensor;
   sensor.blur_sigma_px = 0.6;
   sensor.noise_sigma = 2.0;
   return sensor;
@@ -40,9 +40,9 @@ Pose boardFacingPose(double distance_m, double tilt_rad) {
                   Eigen::Vector3d(0.02, 0.01, distance_m));
 }
 
-void addMapMarkers(const MarkerMap& map, const Pose& T_C_T, double quiet_zone_cells, sim::Scene* scene) {
+void addMapMarkers(const MarkerMap& map, const Pose& T_C_T, double quiet_zone_cells, Scene* scene) {
   for (std::size_t i = 0; i < map.size(); ++i) {
-    sim::MarkerItem m;
+    MarkerItem m;
     m.dictionary = map.marker(i).dictionary;
     m.id = map.marker(i).id;
     m.side_m = map.marker(i).side_m;
@@ -52,10 +52,10 @@ void addMapMarkers(const MarkerMap& map, const Pose& T_C_T, double quiet_zone_ce
   }
 }
 
-void addBoardPlate(const Pose& T_C_T, double side_m, double gap_m, sim::Scene* scene) {
+void addBoardPlate(const Pose& T_C_T, double side_m, double gap_m, Scene* scene) {
   const double hx = 2 * (side_m + gap_m) + side_m / 2 + 0.01;
   const double hy = 1.5 * (side_m + gap_m) + 0.01;
-  sim::PolygonItem plate;
+  PolygonItem plate;
   plate.T_C_P = T_C_T;
   plate.first_vertex = static_cast<int>(scene->polygon_vertices.size());
   plate.vertex_count = 4;
@@ -75,13 +75,13 @@ std::string shippedSceneText(const std::string& name) {
   return text.str();
 }
 
-Status RenderFixture::init(const PinholeRadtan& camera_in, const sim::RendererLimits& limits) {
+Status RenderFixture::init(const PinholeRadtan& camera_in, const RendererLimits& limits) {
   camera = camera_in;
   image.allocate(camera.width, camera.height);
   return renderer.init(limits);
 }
 
-Status RenderFixture::render(std::uint64_t seed, ImageViewMut out, const sim::RenderParams& params) {
+Status RenderFixture::render(std::uint64_t seed, ImageViewMut out, const RenderParams& params) {
   return renderer.render(scene, camera, sensor, seed, out, params);
 }
 

@@ -7,7 +7,7 @@
 //
 //     test::RenderFixture fx;
 //     REQUIRE(fx.init(test::renderCamera(640, 480, 600.0), {640, 480, 16}).ok());
-//     sim::buildRandomMarkerScene(params, fx.camera, 3, &fx.scene);
+//     buildRandomMarkerScene(params, fx.camera, 3, &fx.scene);
 //     REQUIRE(fx.render(1).ok());                   // fx.image, fx.truth()
 
 #include <cstdint>
@@ -28,7 +28,7 @@
 namespace fidpose::test {
 
 /// The sensor of the accuracy tests: Gaussian PSF sigma 0.6 px, noise sigma 2 grey levels.
-sim::SensorParams standardSensor();
+SensorParams standardSensor();
 
 /// A pinhole camera of `width` x `height` px with focal length `focal_px` and the principal point at the
 /// image centre (PinholeRadtan::ideal), with the distortion coefficients k1, k2, p1 given (zero = none).
@@ -50,11 +50,11 @@ Pose boardFacingPose(double distance_m, double tilt_rad);
 
 /// Appends the markers of `map`, placed by the target's pose T_C_T, to `scene`: dictionary, id and side
 /// from the map, each with a white margin of `quiet_zone_cells` cells.
-void addMapMarkers(const MarkerMap& map, const Pose& T_C_T, double quiet_zone_cells, sim::Scene* scene);
+void addMapMarkers(const MarkerMap& map, const Pose& T_C_T, double quiet_zone_cells, Scene* scene);
 
 /// Appends the white plate that carries a 3 x 4 grid board of markers of side `side_m` with gaps `gap_m`
 /// (map/grid_board.hpp), placed by T_C_T; it reaches past the markers, so they need no quiet zone.
-void addBoardPlate(const Pose& T_C_T, double side_m, double gap_m, sim::Scene* scene);
+void addBoardPlate(const Pose& T_C_T, double side_m, double gap_m, Scene* scene);
 
 /// The text of a scene file shipped in tools/sim/scenes (`name` as "mockup_rotation.yaml"); empty when it
 /// cannot be read.
@@ -63,31 +63,29 @@ std::string shippedSceneText(const std::string& name);
 /// A renderer for one camera, a scene to fill and an image of the camera's size to render into.
 struct RenderFixture {
   PinholeRadtan camera;
-  sim::Scene scene;
-  sim::SensorParams sensor = standardSensor();
+  Scene scene;
+  SensorParams sensor = standardSensor();
   ImageBuffer image;
-  sim::Renderer renderer;
+  Renderer renderer;
 
   /// Sets the camera, allocates the image and initialises the renderer with `limits` (which must hold the
   /// camera's size).
-  Status init(const PinholeRadtan& camera_in, const sim::RendererLimits& limits = {});
+  Status init(const PinholeRadtan& camera_in, const RendererLimits& limits = {});
   /// Renders `scene` through `camera` and `sensor` with noise seed `seed` into `out`.
-  Status render(std::uint64_t seed, ImageViewMut out, const sim::RenderParams& params = {});
+  Status render(std::uint64_t seed, ImageViewMut out, const RenderParams& params = {});
   /// The same into `image`.
-  Status render(std::uint64_t seed, const sim::RenderParams& params = {}) {
+  Status render(std::uint64_t seed, const RenderParams& params = {}) {
     return render(seed, image.mut(), params);
   }
   /// Renders `scene` through `camera` without the sensor: the clean image and the truth, for many noise
   /// realisations by applySensor.
-  Status renderClean(const sim::RenderParams& params = {}) {
-    return renderer.renderClean(scene, camera, params);
-  }
+  Status renderClean(const RenderParams& params = {}) { return renderer.renderClean(scene, camera, params); }
   /// One realisation of `sensor` (noise seed `seed`) over the last clean render, into `out`.
   Status applySensor(std::uint64_t seed, ImageViewMut out) { return renderer.applySensor(sensor, seed, out); }
   /// The same into `image`.
   Status applySensor(std::uint64_t seed) { return applySensor(seed, image.mut()); }
   /// The ground truth of the last render.
-  [[nodiscard]] const FixedVector<sim::MarkerTruth>& truth() const { return renderer.truth(); }
+  [[nodiscard]] const FixedVector<MarkerTruth>& truth() const { return renderer.truth(); }
 };
 
 }  // namespace fidpose::test

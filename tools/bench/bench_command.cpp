@@ -149,8 +149,7 @@ std::vector<BenchRow> runCase(const BenchCase& c, int frames, SyntheticRenderer&
   const SyntheticSpec spec = specFor(c);
   std::vector<SyntheticFrame> rendered;
   for (int f = 0; f < frames; ++f) {
-    rendered.push_back(
-        renderer.render(spec, sim::mix64(case_seed * 1000003ULL + static_cast<std::uint64_t>(f))));
+    rendered.push_back(renderer.render(spec, mix64(case_seed * 1000003ULL + static_cast<std::uint64_t>(f))));
   }
   std::vector<BenchRow> rows;
   for (auto& detector : detectors) {

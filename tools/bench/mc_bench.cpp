@@ -137,7 +137,7 @@ struct TempFolder {
   }
 };
 
-int targetIndex(const scenario::SceneSpec& spec, const std::string& name) {
+int targetIndex(const SceneSpec& spec, const std::string& name) {
   if (spec.targets.empty()) throw ToolError("the scene has no target");
   if (name.empty()) return 0;
   for (std::size_t i = 0; i < spec.targets.size(); ++i) {
@@ -153,9 +153,9 @@ void check(const Status& s, const std::string& what) {
 }  // namespace
 
 McBenchResult runMcBench(const McBenchOptions& options) {
-  const scenario::SceneSpec spec = loadScene(options.scene_path);
+  const SceneSpec spec = loadScene(options.scene_path);
   const int target = targetIndex(spec, options.target);
-  const scenario::TargetSpec& target_spec = spec.targets[static_cast<std::size_t>(target)];
+  const TargetSpec& target_spec = spec.targets[static_cast<std::size_t>(target)];
   const int frame = options.frame < 0 ? spec.frames / 2 : options.frame;
   if (frame >= spec.frames) {
     throw ToolError("--frame " + std::to_string(frame) + ": the scene has " + std::to_string(spec.frames) +
@@ -221,13 +221,13 @@ McBenchResult runMcBench(const McBenchOptions& options) {
     result.note = "no coded markers in the map: no OpenCV or AprilTag baseline";
   }
 
-  scenario::ScenarioRenderer renderer;
+  ScenarioRenderer renderer;
   check(renderer.init(spec), "scene " + spec.name);
   const std::int64_t r0 = platform::monotonicNs();
   check(renderer.renderFrame(frame), "frame " + std::to_string(frame));
   result.render_ms = elapsedMs(r0, platform::monotonicNs());
   const Pose T_C_T = renderer.truth().targets[static_cast<std::size_t>(target)].T_C_T;
-  for (const scenario::MarkerOwner& o : renderer.truth().owners) result.visible_markers += o.target == target;
+  for (const MarkerOwner& o : renderer.truth().owners) result.visible_markers += o.target == target;
 
   cv::Mat image(result.height, result.width, CV_8UC1);
   const ImageViewMut view{image.data, image.cols, image.rows, static_cast<std::ptrdiff_t>(image.step[0])};

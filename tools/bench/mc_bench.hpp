@@ -21,7 +21,7 @@ namespace fidpose::tools {
 struct McBenchOptions {
   std::string scene_path;  ///< the scene file (scene_format.md)
   int frame = -1;          ///< the frame to render; -1: the middle frame (frames / 2)
-  int realisations = 200;  ///< noise realisations 1..N (scenario::frameNoiseSeed)
+  int realisations = 200;  ///< noise realisations 1..N (frameNoiseSeed)
   std::string target;      ///< the target's name; empty: the first (or only) target
   int jobs = 1;            ///< threads of the wall-time target's run (monteCarloFrame)
 };

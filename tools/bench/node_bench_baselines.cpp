@@ -39,10 +39,10 @@ void check(const Status& s, const std::string& what) {
 }
 
 RenderedScene renderScene(const std::string& path, int frames) {
-  const scenario::SceneSpec spec = loadScene(path);
+  const SceneSpec spec = loadScene(path);
   if (spec.targets.empty() || spec.targets.front().markers.empty()) throw ToolError(path + ": no markers");
   RenderedScene out;
-  const scenario::TargetSpec& target = spec.targets.front();
+  const TargetSpec& target = spec.targets.front();
   out.dictionary = target.markers.front().dictionary;
   for (const MapMarker& m : target.markers) {
     // DESIGN.md's marker frame: corners TL, TR, BR, BL at (-L/2, L/2), (L/2, L/2), (L/2, -L/2), (-L/2, -L/2).
@@ -61,7 +61,7 @@ RenderedScene renderScene(const std::string& path, int frames) {
   out.dist = cv::Mat(1, 8, CV_64F);
   for (int i = 0; i < 8; ++i) out.dist.at<double>(i) = pc.dist[i];
 
-  scenario::ScenarioRenderer renderer;
+  ScenarioRenderer renderer;
   check(renderer.init(spec), path);
   const int n = std::min(frames, spec.frames);
   for (int k = 0; k < n; ++k) {

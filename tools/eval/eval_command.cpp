@@ -89,7 +89,7 @@ std::vector<int> spreadFrames(int count, int frames) {
 
 // The Monte Carlo of the chosen frames (when `realisations` > 0), the report and the summary on stdout.
 int finishReport(const ParsedArgs& parsed, EvalReportInput* in, const TruthHeader& header,
-                 const scenario::SceneSpec& spec, const std::string& scene_path, int target,
+                 const SceneSpec& spec, const std::string& scene_path, int target,
                  const std::string& camera_path, const std::string& map_path, int realisations, int jobs) {
   EvalReportInput& input = *in;
   if (realisations > 0) {
@@ -159,9 +159,8 @@ int runLcmLog(const ParsedArgs& parsed, int realisations, int jobs) {
                     ": the scene file next to the truth is missing (needed by the Monte Carlo; "
                     "or give --monte-carlo 0)");
   }
-  return finishReport(parsed, &input, truth.file().header,
-                      realisations > 0 ? *truth.scene() : scenario::SceneSpec{}, truth_path, target,
-                      camera_path, map_path, realisations, jobs);
+  return finishReport(parsed, &input, truth.file().header, realisations > 0 ? *truth.scene() : SceneSpec{},
+                      truth_path, target, camera_path, map_path, realisations, jobs);
 }
 
 int run(const std::vector<std::string>& args) {
@@ -243,9 +242,8 @@ int run(const std::vector<std::string>& args) {
   input.repeatability = repeatability(input.frames);
 
   const std::string scene_path = (folder / truth.header.scene).string();
-  return finishReport(parsed, &input, truth.header,
-                      realisations > 0 ? loadScene(scene_path) : scenario::SceneSpec{}, scene_path, target,
-                      camera_path, map_path, realisations, jobs);
+  return finishReport(parsed, &input, truth.header, realisations > 0 ? loadScene(scene_path) : SceneSpec{},
+                      scene_path, target, camera_path, map_path, realisations, jobs);
 }
 
 }  // namespace

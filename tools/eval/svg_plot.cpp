@@ -12,7 +12,7 @@
 
 namespace fidpose::tools {
 
-using namespace svg_detail;
+using namespace detail;
 
 namespace {
 

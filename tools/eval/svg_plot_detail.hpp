@@ -10,7 +10,7 @@
 
 #include "tools/eval/svg_plot.hpp"
 
-namespace fidpose::tools::svg_detail {
+namespace fidpose::tools::detail {
 
 constexpr double kMaxPixel = 1e6;     // coordinates of far-off points are clamped (the clip path hides them)
 constexpr double kCharWidthPx = 6.2;  // mean advance of an 11 px sans-serif character, for layout
@@ -76,4 +76,4 @@ void appendReference(std::string& out, const ReferenceLine& r, const Layout& l);
 /// its centre v, or ±1 around zero; leaves a proper range unchanged. Data units.
 void widenDegenerate(double& lo, double& hi);
 
-}  // namespace fidpose::tools::svg_detail
+}  // namespace fidpose::tools::detail

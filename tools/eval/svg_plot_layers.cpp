@@ -6,7 +6,7 @@
 
 // The drawing of svg_plot.hpp's layers and legend into a laid-out panel.
 
-namespace fidpose::tools::svg_detail {
+namespace fidpose::tools::detail {
 
 namespace {
 
@@ -234,4 +234,4 @@ void appendReference(std::string& out, const ReferenceLine& r, const Layout& l) 
          "/>\n";
 }
 
-}  // namespace fidpose::tools::svg_detail
+}  // namespace fidpose::tools::detail

@@ -13,7 +13,7 @@
 
 namespace fidpose::tools {
 
-namespace svg_detail {
+namespace detail {
 
 // A range of zero (or numerically negligible) width becomes v ± 10% of |v|, or ±1 around zero.
 void widenDegenerate(double& lo, double& hi) {
@@ -25,9 +25,9 @@ void widenDegenerate(double& lo, double& hi) {
   hi = centre + half;
 }
 
-}  // namespace svg_detail
+}  // namespace detail
 
-using svg_detail::widenDegenerate;
+using detail::widenDegenerate;
 
 std::vector<double> niceTicks(double lo, double hi) {
   if (!std::isfinite(lo) || !std::isfinite(hi)) return {};

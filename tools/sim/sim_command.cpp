@@ -85,7 +85,7 @@ int run(const std::vector<std::string>& args) {
   if (!parsed.value("out")) throw UsageError("--out DIR is required");
   const std::string scene_path = parsed.positional()[0];
   std::string scene_text;
-  const scenario::SceneSpec spec = loadScene(scene_path, &scene_text);
+  const SceneSpec spec = loadScene(scene_path, &scene_text);
   int frames = spec.frames;
   if (auto n = parsed.positiveInt("frames")) frames = std::min(frames, *n);
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -107,7 +107,7 @@ int run(const std::vector<std::string>& args) {
   header.camera = "camera.yaml";
   writeFile(out_dir / "scene.yaml", scene_text);
   writeFile(out_dir / "camera.yaml", cameraFileText(spec.camera.pipeline_camera));
-  for (const scenario::TargetSpec& t : spec.targets) {
+  for (const TargetSpec& t : spec.targets) {
     header.targets.push_back({t.name, t.name + ".map.yaml"});
     writeFile(out_dir / (t.name + ".map.yaml"), targetMapText(t));
   }
@@ -118,7 +118,7 @@ int run(const std::vector<std::string>& args) {
   std::mutex error_mutex;
   std::string first_error;
   auto worker = [&]() {
-    scenario::ScenarioRenderer renderer;
+    ScenarioRenderer renderer;
     Status s = renderer.init(spec);
     cv::Mat image(spec.camera.camera.height, spec.camera.camera.width, CV_8UC1);
     const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, 1};

@@ -39,7 +39,7 @@ void sleepUntilNs(std::int64_t t_ns) {
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {}
 }
 
-Status fillInfo(const scenario::SceneSpec& spec, SimSceneInfo* info) {
+Status fillInfo(const SceneSpec& spec, SimSceneInfo* info) {
   const PinholeRadtan& pc = spec.camera.pipeline_camera;
   info->camera =
       CameraModel::radTan(pc.width, pc.height, pc.fx, pc.fy, pc.cx, pc.cy, std::span<const double>(pc.dist));
@@ -47,7 +47,7 @@ Status fillInfo(const scenario::SceneSpec& spec, SimSceneInfo* info) {
   info->frames = spec.frames;
   if (info->map == nullptr || spec.targets.empty()) return Status::success();
   MarkerMap& map = *info->map;
-  const scenario::TargetSpec& target = spec.targets.front();
+  const TargetSpec& target = spec.targets.front();
   if (map.capacity() < target.markers.size())
     return openFailure(StatusCode::kCapacityExceeded, "sim scene: target '" + target.name + "' has " +
                                                           std::to_string(target.markers.size()) +
@@ -81,12 +81,12 @@ Status SimSource::open(const SimSourceConfig& config, std::string_view scene_tex
   if (config.prerender_frames < 0)
     return openFailure(StatusCode::kInvalidArgument, "sim source: prerender_frames must be >= 0 (got " +
                                                          std::to_string(config.prerender_frames) + ")");
-  scenario::SceneSpec spec;
-  const ParseError e = scenario::parseSceneFile(scene_text, &spec);
+  SceneSpec spec;
+  const ParseError e = parseSceneFile(scene_text, &spec);
   if (!e.ok()) return openFailure(StatusCode::kParseError, where + ": " + e.toString());
   if (spec.frames <= 0 || !(spec.camera.frame_rate_hz > 0.0))
     return openFailure(StatusCode::kInvalidArgument, where + ": the scene has no frames or no frame rate");
-  const Status sensor_ok = sim::validateSensorParams(spec.camera.sensor);
+  const Status sensor_ok = validateSensorParams(spec.camera.sensor);
   if (!sensor_ok.ok())
     return openFailure(
         StatusCode::kInvalidArgument,
@@ -94,13 +94,13 @@ Status SimSource::open(const SimSourceConfig& config, std::string_view scene_tex
   spec_ = std::move(spec);
   config_ = config;
 
-  sim::RendererLimits limits;
+  RendererLimits limits;
   limits.max_width = spec_.camera.camera.width;
   limits.max_height = spec_.camera.camera.height;
   limits.max_supersample = spec_.camera.supersample;
   limits.max_exposure_subframes = std::max(1, spec_.camera.motion_samples);
   std::size_t markers = 0;
-  for (const scenario::TargetSpec& t : spec_.targets) markers += t.markers.size();
+  for (const TargetSpec& t : spec_.targets) markers += t.markers.size();
   limits.max_markers = static_cast<int>(std::max<std::size_t>(markers, 1));
   Status s = renderer_.init(limits);
   if (!s.ok())
@@ -154,14 +154,14 @@ double SimSource::frameRate() const { return config_.paced ? spec_.camera.frame_
 Status SimSource::renderInto(int scene_frame, std::uint8_t* out) {
   Status s = builder_.build(scene_frame);
   if (!s.ok()) return s;
-  sim::RenderParams params;
+  RenderParams params;
   params.supersample = spec_.camera.supersample;
   s = renderer_.renderCleanExposure(builder_.scenes(), builder_.sceneCount(), spec_.camera.camera, params,
                                     builder_.sceneCount() / 2);
   if (!s.ok()) return s;
   const int w = spec_.camera.camera.width;
   const int h = spec_.camera.camera.height;
-  return renderer_.applySensor(spec_.camera.sensor, scenario::frameNoiseSeed(spec_.seed, scene_frame, 0),
+  return renderer_.applySensor(spec_.camera.sensor, frameNoiseSeed(spec_.seed, scene_frame, 0),
                                ImageViewMut{out, w, h, w});
 }
 

@@ -62,8 +62,8 @@ class SimSource final : public FrameSource {
   [[nodiscard]] double frameRate() const override;
   [[nodiscard]] const char* name() const override { return "sim"; }
 
-  /// The resolved scene (its truth: scenario::buildFrame of scene_frame gives every target's pose).
-  [[nodiscard]] const scenario::SceneSpec& scene() const { return spec_; }
+  /// The resolved scene (its truth: buildFrame of scene_frame gives every target's pose).
+  [[nodiscard]] const SceneSpec& scene() const { return spec_; }
   /// Frames of one pass: the scene's frames, or prerender_frames when replaying.
   [[nodiscard]] int passLength() const { return pass_length_; }
 
@@ -72,9 +72,9 @@ class SimSource final : public FrameSource {
   [[nodiscard]] std::size_t frameBytes() const;
 
   SimSourceConfig config_;
-  scenario::SceneSpec spec_;
-  sim::Renderer renderer_;
-  scenario::FrameBuilder builder_;
+  SceneSpec spec_;
+  Renderer renderer_;
+  FrameBuilder builder_;
   std::vector<std::uint8_t> buffers_;    ///< config_.buffers frames, back to back (live rendering)
   std::vector<std::uint8_t> prerender_;  ///< prerender_frames frames, back to back
   std::vector<std::uint8_t> held_;       ///< per slot: 1 while handed out

@@ -90,27 +90,27 @@ BoardScene renderBoard(const std::filesystem::path& dir, double k1 = 0.0, double
   fidpose::PinholeRadtan camera = fidpose::PinholeRadtan::ideal(1280, 960, 1000.0);
   camera.dist[0] = k1;
   camera.dist[1] = k2;
-  fidpose::sim::Scene scene;
-  scene.background.kind = fidpose::sim::BackgroundKind::kUniform;
+  fidpose::Scene scene;
+  scene.background.kind = fidpose::BackgroundKind::kUniform;
   scene.background.a = 0.55;
   for (std::size_t i = 0; i < s.board.size(); ++i) {
-    fidpose::sim::MarkerItem item;
+    fidpose::MarkerItem item;
     item.dictionary = fidpose::DictionaryId::DICT_6X6_250;
     item.id = s.board.marker(i).id;
     item.side_m = s.board.marker(i).side_m;
     item.T_C_M = s.T_C_T * s.board.poseT(i);
     scene.markers.push_back(item);
   }
-  fidpose::sim::MarkerItem stranger;  // id 100: detected, but not part of the map
+  fidpose::MarkerItem stranger;  // id 100: detected, but not part of the map
   stranger.dictionary = fidpose::DictionaryId::DICT_6X6_250;
   stranger.id = 100;
   stranger.side_m = 0.05;
   stranger.T_C_M = fidpose::makePose(R, Eigen::Vector3d(0.22, -0.12, 0.7));
   scene.markers.push_back(stranger);
 
-  fidpose::sim::Renderer renderer;
+  fidpose::Renderer renderer;
   REQUIRE(renderer.init({}).ok());
-  fidpose::sim::SensorParams sensor;
+  fidpose::SensorParams sensor;
   sensor.noise_sigma = 2.0;
   sensor.blur_sigma_px = 0.6;
   cv::Mat grey(camera.height, camera.width, CV_8UC1);

@@ -98,7 +98,7 @@ std::string lcmBenchConfig(const fs::path& dir, const fs::path& scene, int max_w
                            const std::string& image_channel) {
   writeKey(dir / "map.key");
   const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
-  const scenario::SceneSpec& spec = *truth.scene();
+  const SceneSpec& spec = *truth.scene();
   std::ofstream(dir / "camera.yaml") << tools::cameraFileText(spec.camera.pipeline_camera);
   std::ofstream(dir / "mockup.map.yaml") << tools::targetMapText(spec.targets[0]);
   std::ostringstream health;
@@ -345,8 +345,8 @@ BenchStream::BenchStream(const fs::path& dir, int frames, const std::string& map
   scene_ = writeFastScene(dir);
   config_ = lcmBenchConfig(dir, scene_, 1280, 960, 0.5, map_extra);
   const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene_.string());
-  const scenario::SceneSpec& spec = *truth.scene();
-  scenario::ScenarioRenderer renderer;
+  const SceneSpec& spec = *truth.scene();
+  ScenarioRenderer renderer;
   if (!renderer.init(spec).ok()) throw std::runtime_error("bench stream: cannot render the scene");
   width_ = spec.camera.camera.width;
   height_ = spec.camera.camera.height;

@@ -163,13 +163,13 @@ TEST_CASE("frames published on the image channel are tracked", "[node]") {
   const fs::path scene = writeFastScene(dir);
   const std::string config = lcmBenchConfig(dir, scene, 2208, 1242, 1.0);
   const tools::LoopTruth truth = tools::LoopTruth::fromScene(scene.string());
-  const scenario::SceneSpec& spec = *truth.scene();
+  const SceneSpec& spec = *truth.scene();
   NodeListener listener;
   NodeProcess node(dir, config);
   // Let the node subscribe (its first health message says it runs).
   REQUIRE(listener.waitFor([&] { return !listener.health.empty(); }, 30s));
 
-  scenario::ScenarioRenderer renderer;
+  ScenarioRenderer renderer;
   REQUIRE(renderer.init(spec).ok());
   const int w = spec.camera.camera.width;
   const int h = spec.camera.camera.height;

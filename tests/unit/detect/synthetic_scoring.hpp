@@ -36,16 +36,16 @@ struct Eligibility {
 
 /// Adds one frame: matches each detection to the rendered marker of the same kind, dictionary and id whose
 /// corner 0 is within 3 px, in the printed corner order (any cyclic order for dot markers).
-inline void scoreFrame(const FixedVector<MarkerDetection>& detections,
-                       const FixedVector<sim::MarkerTruth>& truth, const Eligibility& el, Score* score) {
+inline void scoreFrame(const FixedVector<MarkerDetection>& detections, const FixedVector<MarkerTruth>& truth,
+                       const Eligibility& el, Score* score) {
   std::vector<bool> matched(detections.size(), false);
-  for (const sim::MarkerTruth& t : truth) {
+  for (const MarkerTruth& t : truth) {
     if (!t.visible) continue;
     const bool eligible = t.side_px >= el.min_side_px && t.view_angle_rad <= el.max_tilt_rad + 1e-12;
     score->eligible += eligible;
     for (std::size_t i = 0; i < detections.size(); ++i) {
       const MarkerDetection& d = detections[i];
-      const bool same_kind = (d.kind == MarkerKind::kDots) == (t.style == sim::MarkerStyle::kDots);
+      const bool same_kind = (d.kind == MarkerKind::kDots) == (t.style == MarkerStyle::kDots);
       if (matched[i] || !same_kind || d.id != t.id) continue;
       if (d.kind == MarkerKind::kDictionary && d.dictionary != t.dictionary) continue;
       // A dot marker's corners come in an arbitrary cyclic order (its vertex order is the pose stage's to

@@ -50,7 +50,7 @@ test::RenderFixture& fixture(const PinholeRadtan& cam) {
   static test::RenderFixture fx;
   static bool ready = false;
   if (!ready) {
-    sim::RendererLimits limits;
+    RendererLimits limits;
     limits.max_width = kWidth;
     limits.max_height = kHeight;
     limits.max_markers = 32;
@@ -59,7 +59,7 @@ test::RenderFixture& fixture(const PinholeRadtan& cam) {
     ready = true;
   }
   fx.camera = cam;
-  fx.scene = sim::Scene{};
+  fx.scene = Scene{};
   fx.sensor = test::standardSensor();
   return fx;
 }
@@ -205,19 +205,19 @@ TEST_CASE("with the camera, corners near the image corners of a distorted lens a
   const Point2 centres[9] = {{120, 115}, {904, 115}, {904, 653}, {120, 653}, {512, 100},
                              {512, 668}, {110, 384}, {914, 384}, {512, 384}};
   test::RenderFixture& fx = fixture(cam);
-  sim::Scene& scene = fx.scene;
+  Scene& scene = fx.scene;
   scene.background.a = 0.45;
   for (int i = 0; i < 9; ++i) {
-    sim::MarkerItem m;
+    MarkerItem m;
     m.id = 3 + i;
     m.side_m = 0.11;
     m.T_C_M = facingPose(cam, centres[i], 1.0, 0.3 * i, 0.25);
     scene.markers.push_back(m);
   }
-  sim::RenderParams render;
+  RenderParams render;
   render.supersample = 4;
   REQUIRE(fx.renderClean(render).ok());
-  for (const sim::MarkerTruth& t : fx.truth()) REQUIRE(t.visible);
+  for (const MarkerTruth& t : fx.truth()) REQUIRE(t.visible);
 
   Detector plain, undistorting;
   REQUIRE(plain.init(limits(), DetectorParams{}).ok());
@@ -277,10 +277,10 @@ TEST_CASE("with the camera, a board's pose under barrel distortion has an honest
   fx.scene.background.a = 0.45;
   test::addBoardPlate(truth, kSide, kGap, &fx.scene);
   test::addMapMarkers(map, truth, 0.0, &fx.scene);
-  sim::RenderParams render;
+  RenderParams render;
   render.supersample = 4;
   REQUIRE(fx.renderClean(render).ok());
-  for (const sim::MarkerTruth& t : fx.truth()) REQUIRE(t.visible);
+  for (const MarkerTruth& t : fx.truth()) REQUIRE(t.visible);
 
   Detector plain, undistorting;
   REQUIRE(plain.init(limits(), DetectorParams{}).ok());

@@ -19,39 +19,39 @@ namespace {
 std::vector<ImageBuffer> variedFrames(const PinholeRadtan& cam) {
   test::RenderFixture fx;
   REQUIRE(fx.init(cam, {cam.width, cam.height, 64}).ok());
-  sim::Scene& scene = fx.scene;
+  Scene& scene = fx.scene;
   std::vector<ImageBuffer> frames;
   for (int f = 0; f < 100; ++f) {
     frames.emplace_back(cam.width, cam.height);
-    fx.sensor = sim::SensorParams{};
+    fx.sensor = SensorParams{};
     fx.sensor.blur_sigma_px = 0.3 + 0.1 * (f % 8);
     fx.sensor.noise_sigma = 1.0 + (f % 4);
     switch (f % 5) {
       case 0:
       case 1: {
-        sim::RandomMarkerSceneParams sp;
+        RandomMarkerSceneParams sp;
         sp.count = 4 + f % 30;
         sp.dictionary = (f % 2) ? DictionaryId::DICT_APRILTAG_36h11 : DictionaryId::DICT_6X6_250;
         sp.side_px_min = 16.0;
         sp.side_px_max = 200.0;
-        sim::buildRandomMarkerScene(sp, cam, 100 + static_cast<std::uint64_t>(f), &scene);
+        buildRandomMarkerScene(sp, cam, 100 + static_cast<std::uint64_t>(f), &scene);
         break;
       }
       case 2: {
-        sim::RandomMarkerSceneParams sp;
+        RandomMarkerSceneParams sp;
         sp.count = 10;
-        sp.style = sim::MarkerStyle::kDots;
-        sim::buildRandomMarkerScene(sp, cam, 100 + static_cast<std::uint64_t>(f), &scene);
+        sp.style = MarkerStyle::kDots;
+        buildRandomMarkerScene(sp, cam, 100 + static_cast<std::uint64_t>(f), &scene);
         break;
       }
       case 3: {
-        sim::ClutterSceneParams cp;
-        sim::buildClutterScene(cp, cam, 100 + static_cast<std::uint64_t>(f), &scene);
+        ClutterSceneParams cp;
+        buildClutterScene(cp, cam, 100 + static_cast<std::uint64_t>(f), &scene);
         break;
       }
       default:
         scene.clear();
-        scene.background = sim::Background{};
+        scene.background = Background{};
         scene.background.a = 0.1 * (f % 10);
         break;
     }
@@ -108,17 +108,17 @@ TEST_CASE("detect() with a distorted camera performs no heap allocation after se
 TEST_CASE("more candidates or markers than the limits are dropped and counted", "[detect]") {
   test::RenderFixture fx;
   REQUIRE(fx.init(test::renderCamera(800, 600, 700.0), {800, 600, 64}).ok());
-  sim::RandomMarkerSceneParams sp;
+  RandomMarkerSceneParams sp;
   sp.count = 30;
   sp.side_px_min = 30.0;
   sp.side_px_max = 60.0;
-  sim::buildRandomMarkerScene(sp, fx.camera, 5, &fx.scene);
-  fx.sensor = sim::SensorParams{};
+  buildRandomMarkerScene(sp, fx.camera, 5, &fx.scene);
+  fx.sensor = SensorParams{};
   fx.sensor.noise_sigma = 1.0;
   REQUIRE(fx.render(1).ok());
   const ImageBuffer& image = fx.image;
   int rendered = 0;
-  for (const sim::MarkerTruth& t : fx.truth()) rendered += t.visible;
+  for (const MarkerTruth& t : fx.truth()) rendered += t.visible;
   REQUIRE(rendered >= 20);
 
   SECTION("markers") {

@@ -31,14 +31,14 @@ ImageBuffer renderFrame(const PinholeRadtan& cam, int count, std::uint64_t seed)
   test::RenderFixture fx;
   REQUIRE(fx.init(cam, {cam.width, cam.height, 4}).ok());
   if (count > 0) {
-    sim::RandomMarkerSceneParams sp;
+    RandomMarkerSceneParams sp;
     sp.count = count;
     sp.side_px_min = 30.0;
     sp.side_px_max = 160.0;
-    sim::buildRandomMarkerScene(sp, cam, seed, &fx.scene);
+    buildRandomMarkerScene(sp, cam, seed, &fx.scene);
   } else {
-    sim::ClutterSceneParams cp;
-    sim::buildClutterScene(cp, cam, seed, &fx.scene);
+    ClutterSceneParams cp;
+    buildClutterScene(cp, cam, seed, &fx.scene);
   }
   REQUIRE(fx.render(seed).ok());
   return std::move(fx.image);

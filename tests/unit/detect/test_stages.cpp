@@ -163,17 +163,17 @@ TEST_CASE("edge fit: an exactly rendered edge is found to a hundredth of a pixel
   // A half-plane edge rendered with exact coverage and blur through the core renderer.
   test::RenderFixture fx;
   REQUIRE(fx.init(test::renderCamera(200, 160, 300.0), {200, 160, 4}).ok());
-  sim::Scene& scene = fx.scene;
+  Scene& scene = fx.scene;
   scene.background.a = 1.0;
   const Eigen::Vector2d quad[4] = {{40.3, 30.0}, {170.0, 41.7}, {160.0, 150.0}, {30.0, 140.0}};
-  sim::PolygonItem poly;
+  PolygonItem poly;
   poly.image_space = true;
   poly.first_vertex = 0;
   poly.vertex_count = 4;
   poly.reflectance = 0.0;
   for (const auto& v : quad) scene.polygon_vertices.push_back(v);
   scene.polygons.push_back(poly);
-  fx.sensor = sim::SensorParams{};
+  fx.sensor = SensorParams{};
   fx.sensor.blur_sigma_px = 0.8;
   REQUIRE(fx.render(1).ok());
   const ImageBuffer& img = fx.image;
@@ -205,7 +205,7 @@ TEST_CASE("edge fit: a shallow border's inner edge, modelled with the cells beyo
   // pulled towards them by several hundredths of a pixel; with the inner edge in the model the line is
   // where it is drawn to a few thousandths (the model's Gaussian stands in for blur and pixel box).
   test::RenderFixture fx;
-  sim::RendererLimits limits{200, 160, 4};
+  RendererLimits limits{200, 160, 4};
   limits.max_supersample = 4;
   REQUIRE(fx.init(test::renderCamera(200, 160, 300.0), limits).ok());
   const Eigen::Vector2d a{30.3, 60.0};
@@ -215,10 +215,10 @@ TEST_CASE("edge fit: a shallow border's inner edge, modelled with the cells beyo
   constexpr double kDepth = 1.8;
   constexpr int kCells = 8;
   const std::uint8_t cells[kCells] = {0, 1, 1, 0, 1, 0, 1, 0};  // the border's corner cells are dark
-  sim::Scene& scene = fx.scene;
+  Scene& scene = fx.scene;
   scene.background.a = 1.0;
   const auto addQuad = [&](const Eigen::Vector2d(&v)[4]) {
-    sim::PolygonItem poly;
+    PolygonItem poly;
     poly.image_space = true;
     poly.first_vertex = static_cast<int>(scene.polygon_vertices.size());
     poly.vertex_count = 4;
@@ -235,9 +235,9 @@ TEST_CASE("edge fit: a shallow border's inner edge, modelled with the cells beyo
     const Eigen::Vector2d c1 = a + (k + 1) * cell * d + kDepth * inward;
     addQuad({c0, c1, c1 + kDepth * inward, c0 + kDepth * inward});
   }
-  fx.sensor = sim::SensorParams{};
+  fx.sensor = SensorParams{};
   fx.sensor.blur_sigma_px = 0.6;
-  sim::RenderParams supersampled;  // so that the profile does not depend on the edge's sub-pixel phase
+  RenderParams supersampled;  // so that the profile does not depend on the edge's sub-pixel phase
   supersampled.supersample = 4;
   REQUIRE(fx.render(1, supersampled).ok());
   const ImageBuffer& img = fx.image;
@@ -301,18 +301,18 @@ TEST_CASE("dot markers: 1 to 9 dots identified in both polarities, other shapes 
   limits.max_width = 640;
   limits.max_height = 480;
   REQUIRE(det.init(limits, params).ok());
-  sim::Scene& scene = fx.scene;
-  for (auto polarity : {sim::DotPolarity::kBlackDotsOnWhite, sim::DotPolarity::kWhiteDotsOnBlack}) {
+  Scene& scene = fx.scene;
+  for (auto polarity : {DotPolarity::kBlackDotsOnWhite, DotPolarity::kWhiteDotsOnBlack}) {
     for (int k = 1; k <= kMaxDots; ++k) {
-      sim::RandomMarkerSceneParams sp;
+      RandomMarkerSceneParams sp;
       sp.count = 3;
-      sp.style = sim::MarkerStyle::kDots;
+      sp.style = MarkerStyle::kDots;
       sp.dot_polarity = polarity;
       sp.side_px_min = 50.0;
       sp.side_px_max = 150.0;
       sp.max_tilt_rad = 0.8;
-      sim::buildRandomMarkerScene(sp, fx.camera, static_cast<std::uint64_t>(10 * k), &scene);
-      for (sim::MarkerItem& m : scene.markers) m.id = k;
+      buildRandomMarkerScene(sp, fx.camera, static_cast<std::uint64_t>(10 * k), &scene);
+      for (MarkerItem& m : scene.markers) m.id = k;
       REQUIRE(fx.render(static_cast<std::uint64_t>(k)).ok());
       REQUIRE(det.detect(fx.image.view()).ok());
       CAPTURE(k, static_cast<int>(polarity));
@@ -323,7 +323,7 @@ TEST_CASE("dot markers: 1 to 9 dots identified in both polarities, other shapes 
         // The corners are the frame's, in some cyclic order: each is near one rendered corner.
         for (const Point2& c : d.corners) {
           double best = 1e9;
-          for (const sim::MarkerTruth& t : fx.truth()) {
+          for (const MarkerTruth& t : fx.truth()) {
             for (const Point2& tc : t.corners) best = std::min(best, std::sqrt(dot(c - tc, c - tc)));
           }
           CHECK(best < 0.1);
@@ -371,10 +371,10 @@ TEST_CASE("every stage is timed by name when a clock is given", "[detect]") {
   auto fake_clock = []() -> std::int64_t { return ticks += 1000; };
   test::RenderFixture fx;
   REQUIRE(fx.init(test::renderCamera(640, 480, 600.0), {640, 480, 16}).ok());
-  sim::RandomMarkerSceneParams sp;
+  RandomMarkerSceneParams sp;
   sp.count = 4;
-  sim::buildRandomMarkerScene(sp, fx.camera, 3, &fx.scene);
-  fx.sensor = sim::SensorParams{};
+  buildRandomMarkerScene(sp, fx.camera, 3, &fx.scene);
+  fx.sensor = SensorParams{};
   REQUIRE(fx.render(1).ok());
   const ImageBuffer& img = fx.image;
   Detector det;
@@ -397,9 +397,9 @@ TEST_CASE("the joint corner covariance is symmetric, positive and agrees with th
           "[detect]") {
   test::RenderFixture fx;
   REQUIRE(fx.init(test::renderCamera(640, 480, 600.0), {640, 480, 16}).ok());
-  sim::RandomMarkerSceneParams sp;
+  RandomMarkerSceneParams sp;
   sp.count = 6;
-  sim::buildRandomMarkerScene(sp, fx.camera, 21, &fx.scene);
+  buildRandomMarkerScene(sp, fx.camera, 21, &fx.scene);
   REQUIRE(fx.render(5).ok());
   const ImageBuffer& img = fx.image;
   Detector det;

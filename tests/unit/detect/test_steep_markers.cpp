@@ -48,19 +48,19 @@ CornerStats measure(double side_m, double tilt_deg, int realisations) {
       "      - {size_m: [1.0, 1.0], reflectance: 0.85}\n"
       "    trajectory: {kind: static, pose: {t_m: [0, 0, 1.0], rpy_deg: [180, %g, 0]}, frames: 1}\n",
       side_m, tilt_deg);
-  scenario::SceneSpec spec;
-  const ParseError e = scenario::parseSceneFile(text, &spec);
+  SceneSpec spec;
+  const ParseError e = parseSceneFile(text, &spec);
   INFO(e.toString());
   REQUIRE(e.ok());
   const CameraModel camera = spec.camera.pipeline_camera.toCameraModel();
   Detector detector;
   REQUIRE(detector.init(DetectorLimits{}, DetectorParams{}).ok());
   REQUIRE(detector.setCamera(camera).ok());
-  scenario::ScenarioRenderer renderer;
+  ScenarioRenderer renderer;
   REQUIRE(renderer.init(spec).ok());
   REQUIRE(renderer.renderFrame(0).ok());
   REQUIRE(renderer.markerTruth().size() == 1);
-  const sim::MarkerTruth& truth = renderer.markerTruth()[0];
+  const MarkerTruth& truth = renderer.markerTruth()[0];
   ImageBuffer image(camera.width(), camera.height());
   double sum[4][2] = {};
   double sigma2 = 0.0;

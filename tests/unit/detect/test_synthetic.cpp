@@ -24,13 +24,13 @@ test::Score runMarkerScenes(DictionaryId dict, std::uint64_t seed) {
   REQUIRE(det.init(DetectorLimits{}, params).ok());
   test::Score score;
   for (int f = 0; f < kFrames; ++f) {
-    sim::RandomMarkerSceneParams sp;
+    RandomMarkerSceneParams sp;
     sp.count = 12;
     sp.dictionary = dict;
     sp.side_px_min = 20.0;
     sp.side_px_max = 400.0;
     sp.max_tilt_rad = 60.0 * M_PI / 180.0;
-    sim::buildRandomMarkerScene(sp, fx.camera, seed + static_cast<std::uint64_t>(f), &fx.scene);
+    buildRandomMarkerScene(sp, fx.camera, seed + static_cast<std::uint64_t>(f), &fx.scene);
     REQUIRE(fx.render(seed * 31 + static_cast<std::uint64_t>(f)).ok());
     REQUIRE(det.detect(fx.image.view()).ok());
     test::scoreFrame(det.markers(), fx.truth(), {}, &score);
@@ -69,20 +69,20 @@ TEST_CASE("several dictionaries and dot markers in one pass", "[detect]") {
   const DictionaryId kinds[3] = {DictionaryId::DICT_6X6_250, DictionaryId::DICT_APRILTAG_36h11,
                                  DictionaryId::DICT_4X4_50};
   for (int f = 0; f < 60; ++f) {
-    sim::RandomMarkerSceneParams sp;
+    RandomMarkerSceneParams sp;
     sp.count = 12;
     sp.side_px_min = 30.0;
     sp.side_px_max = 300.0;
     sp.max_tilt_rad = 50.0 * M_PI / 180.0;
-    sim::buildRandomMarkerScene(sp, fx.camera, 700 + static_cast<std::uint64_t>(f), &fx.scene);
+    buildRandomMarkerScene(sp, fx.camera, 700 + static_cast<std::uint64_t>(f), &fx.scene);
     // Mix the kinds: every fourth marker a dot marker, the others from the three dictionaries (ids below
     // 50 are valid in all of them).
     for (std::size_t i = 0; i < fx.scene.markers.size(); ++i) {
-      sim::MarkerItem& m = fx.scene.markers[i];
+      MarkerItem& m = fx.scene.markers[i];
       if (i % 4 == 3) {
-        m.style = sim::MarkerStyle::kDots;
+        m.style = MarkerStyle::kDots;
         m.id = 1 + static_cast<int>((i + static_cast<std::size_t>(f)) % 9);
-        m.dot_polarity = (f % 2) ? sim::DotPolarity::kBlackDotsOnWhite : sim::DotPolarity::kWhiteDotsOnBlack;
+        m.dot_polarity = (f % 2) ? DotPolarity::kBlackDotsOnWhite : DotPolarity::kWhiteDotsOnBlack;
       } else {
         m.dictionary = kinds[i % 3];
         m.id = m.id % 50;
@@ -115,8 +115,8 @@ TEST_CASE("no detections on 1000 frames of clutter without markers", "[detect]")
   int detections = 0;
   int quads = 0;
   for (int f = 0; f < 1000; ++f) {
-    sim::ClutterSceneParams cp;
-    sim::buildClutterScene(cp, fx.camera, 40000 + static_cast<std::uint64_t>(f), &fx.scene);
+    ClutterSceneParams cp;
+    buildClutterScene(cp, fx.camera, 40000 + static_cast<std::uint64_t>(f), &fx.scene);
     REQUIRE(fx.render(80000 + static_cast<std::uint64_t>(f)).ok());
     REQUIRE(det.detect(fx.image.view()).ok());
     detections += static_cast<int>(det.markers().size());

@@ -110,7 +110,7 @@ inline HonestyStats runHonestyCase(const HonestyCase& c, int trials, std::uint64
   }
 
   RenderFixture fx;
-  sim::RendererLimits limits;
+  RendererLimits limits;
   limits.max_width = kHonestyWidth;
   limits.max_height = kHonestyHeight;
   limits.max_markers = 16;
@@ -120,14 +120,14 @@ inline HonestyStats runHonestyCase(const HonestyCase& c, int trials, std::uint64
   // The board's white plate reaches past its markers; they need no quiet zone of their own.
   if (c.board) addBoardPlate(truth, kBoardSide, kBoardGap, &fx.scene);
   addMapMarkers(map, truth, c.board ? 0.0 : 1.0, &fx.scene);
-  sim::RenderParams render;
+  RenderParams render;
   render.supersample = 4;
   (void)fx.renderClean(render);
 
   HonestyStats s;
   s.trials = trials;
   const int n_markers = static_cast<int>(map.size());
-  for (const sim::MarkerTruth& t : fx.truth()) s.markers_rendered += t.visible ? 1 : 0;
+  for (const MarkerTruth& t : fx.truth()) s.markers_rendered += t.visible ? 1 : 0;
 
   // Per marker: exact corners, running sums of the detected corners for their mean and covariance.
   std::vector<Eigen::Matrix<double, 8, 1>> exact(static_cast<std::size_t>(n_markers));

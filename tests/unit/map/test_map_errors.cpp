@@ -53,7 +53,7 @@ std::vector<ErrorCase> errorCases() {
       {"name too long", "fidpose_map: 1\nname: " + std::string(64, 'n') + "\n", 2, "name", "longer than 63"},
       {"name empty", "fidpose_map: 1\nname:\n", 2, "name", "missing value"},
       {"unterminated string", "fidpose_map: 1\nname: \"abc\n", 3, "",
-       "while scanning a quoted scalar (line 2)"},
+       "while scanning a quoted scalar that starts at line 2"},
       {"bad escape", "fidpose_map: 1\nname: \"a\\nb\"\n", 2, "name", "control characters"},
       {"text after a value", "fidpose_map: 1\nname: \"a\" b\n", 2, "", "did not find expected key"},
       {"unquoted colon", "fidpose_map: 1\nname: a: b\n", 2, "", "mapping values are not allowed"},

@@ -13,7 +13,7 @@
 #include "support/test_paths.hpp"
 
 using namespace fidpose;
-using namespace fidpose::scenario;
+using namespace fidpose;
 
 namespace {
 
@@ -216,7 +216,7 @@ TEST_CASE("placement errors are drawn from the seed with the scene's sigmas", "[
 TEST_CASE("a key with nothing after it is an absent optional section, a refused required one", "[scenario]") {
   SECTION("an empty optional section keeps its defaults") {
     const SceneSpec s = parseOk(edited("  fx: 500", "  fx: 500\n  sensor:\n  pose:"));
-    CHECK(s.camera.sensor.white_level == sim::SensorParams{}.white_level);
+    CHECK(s.camera.sensor.white_level == SensorParams{}.white_level);
     CHECK(s.camera.T_B_C.matrix() == Pose::Identity().matrix());
   }
   struct Case {

@@ -15,7 +15,7 @@
 #include "support/alloc_counter.hpp"
 
 using namespace fidpose;
-using namespace fidpose::scenario;
+using namespace fidpose;
 
 namespace {
 
@@ -102,18 +102,18 @@ targets:
       frames: 12
 )";
 
-bool sameScene(const sim::Scene& a, const sim::Scene& b) {
+bool sameScene(const Scene& a, const Scene& b) {
   if (a.markers.size() != b.markers.size() || a.polygons.size() != b.polygons.size() ||
       a.polygon_vertices != b.polygon_vertices)
     return false;
   for (std::size_t i = 0; i < a.markers.size(); ++i) {
-    const sim::MarkerItem &x = a.markers[i], &y = b.markers[i];
+    const MarkerItem &x = a.markers[i], &y = b.markers[i];
     if (x.id != y.id || x.dictionary != y.dictionary || x.style != y.style || x.side_m != y.side_m ||
         x.T_C_M.matrix() != y.T_C_M.matrix())
       return false;
   }
   for (std::size_t i = 0; i < a.polygons.size(); ++i) {
-    const sim::PolygonItem &x = a.polygons[i], &y = b.polygons[i];
+    const PolygonItem &x = a.polygons[i], &y = b.polygons[i];
     if (x.first_vertex != y.first_vertex || x.vertex_count != y.vertex_count ||
         x.reflectance != y.reflectance || x.T_C_P.matrix() != y.T_C_P.matrix())
       return false;
@@ -130,7 +130,7 @@ TEST_CASE("the frame builder draws buildFrame's scenes without allocating", "[sc
   REQUIRE(builder.init(spec).ok());
   CHECK(builder.build(-1).code == StatusCode::kInvalidArgument);
   CHECK(builder.build(spec.frames).code == StatusCode::kInvalidArgument);
-  std::vector<sim::Scene> scenes;
+  std::vector<Scene> scenes;
   FrameTruth truth;
   bool box_first = false, board_first = false;
   for (int frame = 0; frame < spec.frames; ++frame) {
@@ -155,7 +155,7 @@ TEST_CASE("the frame builder draws buildFrame's scenes without allocating", "[sc
 
 TEST_CASE("a frame draws the faces toward the camera and its truth is in the camera frame", "[scenario]") {
   const SceneSpec spec = parseOk(kBox);
-  std::vector<sim::Scene> scenes;
+  std::vector<Scene> scenes;
   FrameTruth truth;
   for (int frame : {0, 3, 9}) {
     buildFrame(spec, frame, &scenes, &truth);
@@ -174,9 +174,9 @@ TEST_CASE("a frame draws the faces toward the camera and its truth is in the cam
     CHECK(static_cast<int>(truth.owners.size()) == facing);
     CHECK(facing >= 1);
     CHECK(facing <= 3);
-    for (const sim::Scene& s : scenes) CHECK(static_cast<int>(s.markers.size()) == facing);
+    for (const Scene& s : scenes) CHECK(static_cast<int>(s.markers.size()) == facing);
     // The middle sub-exposure is the frame time; the others are spread over the exposure.
-    const sim::Scene& mid = scenes[1];
+    const Scene& mid = scenes[1];
     for (std::size_t k = 0; k < mid.markers.size(); ++k) {
       const MarkerOwner& o = truth.owners[k];
       const Pose expected = T_C_T * t.T_T_M_actual[static_cast<std::size_t>(o.marker)];

@@ -8,8 +8,8 @@
 #include <random>
 #include <vector>
 
+using fidpose::CoverageRasterizer;
 using fidpose::Point2;
-using fidpose::sim::CoverageRasterizer;
 
 namespace {
 

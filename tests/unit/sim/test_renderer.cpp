@@ -10,7 +10,7 @@
 #include "sim/dot_marker.hpp"
 
 using namespace fidpose;
-using namespace fidpose::sim;
+using namespace fidpose;
 
 namespace {
 

@@ -11,7 +11,7 @@
 #include "sim/renderer.hpp"
 
 using namespace fidpose;
-using namespace fidpose::sim;
+using namespace fidpose;
 
 TEST_CASE("random marker scenes are valid and deterministic", "[sim][scene]") {
   const PinholeRadtan cam = PinholeRadtan::ideal(1280, 960, 1100.0);

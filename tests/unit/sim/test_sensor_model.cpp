@@ -16,7 +16,7 @@
 #include "sim/scene_builder.hpp"
 
 using namespace fidpose;
-using namespace fidpose::sim;
+using namespace fidpose;
 
 namespace {
 

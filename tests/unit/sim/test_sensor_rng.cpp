@@ -12,7 +12,7 @@
 #include "sim/renderer.hpp"
 
 using namespace fidpose;
-using namespace fidpose::sim;
+using namespace fidpose;
 
 TEST_CASE("the generator is deterministic by seed and its samples have the right moments", "[sim][rng]") {
   Rng a(123), b(123), c(124);

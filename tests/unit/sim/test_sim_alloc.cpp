@@ -8,7 +8,7 @@
 #include "support/alloc_counter.hpp"
 
 using namespace fidpose;
-using namespace fidpose::sim;
+using namespace fidpose;
 
 TEST_CASE("the renderer allocates nothing per frame after init", "[sim][alloc]") {
   if (!test::allocationCountingActive()) {

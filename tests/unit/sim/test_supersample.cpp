@@ -13,7 +13,7 @@
 #include "sim/scene_builder.hpp"
 
 using namespace fidpose;
-using namespace fidpose::sim;
+using namespace fidpose;
 
 namespace {
 

@@ -11,7 +11,7 @@
 #include "sim/trajectory.hpp"
 
 using namespace fidpose;
-using namespace fidpose::sim;
+using namespace fidpose;
 
 namespace {
 

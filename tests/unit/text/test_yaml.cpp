@@ -119,10 +119,13 @@ TEST_CASE("the YAML reader takes OpenCV's header, a directive, a BOM, CRLF and a
 TEST_CASE("the YAML reader refuses with line and column what the files may not hold", "[text][yaml]") {
   SECTION("duplicate keys, at any depth") {
     const ParseError e = refused("a: 1\nb: 2\na: 3\n");
-    CHECK(message(e) == "duplicate key 'a' (line 3, column 1)");
+    CHECK(message(e) == "a: duplicate key 'a' (line 3, column 1)");
+    CHECK(std::string(e.path) == "a");
     CHECK(e.line == 3);
     CHECK(e.column == 1);
-    CHECK(refused("m:\n  x: 1\n  x: 2\n").line == 3);
+    const ParseError nested = refused("m:\n  x: 1\n  x: 2\n");
+    CHECK(nested.line == 3);
+    CHECK(std::string(nested.path) == "m.x");
     CHECK(refused("m: {x: 1, x: 2}\n").line == 1);
   }
   SECTION("anchors, aliases and tags on scalars or sequences") {

@@ -19,8 +19,8 @@ TEST_CASE("on rendered frames of the mock-up the window is at least as accurate 
           "[track][rendered]") {
   const std::string text = shippedSceneText("mockup_rotation.yaml");
   REQUIRE(!text.empty());
-  scenario::SceneSpec spec;
-  const ParseError e = scenario::parseSceneFile(text, &spec);
+  SceneSpec spec;
+  const ParseError e = parseSceneFile(text, &spec);
   INFO(e.toString());
   REQUIRE(e.ok());
   REQUIRE(spec.targets.size() == 1);
@@ -35,7 +35,7 @@ TEST_CASE("on rendered frames of the mock-up the window is at least as accurate 
   params.dictionaries[0] = DictionaryId::DICT_6X6_250;
   REQUIRE(detector.init(DetectorLimits{}, params).ok());
   REQUIRE(detector.setCamera(camera).ok());
-  scenario::ScenarioRenderer renderer;
+  ScenarioRenderer renderer;
   REQUIRE(renderer.init(spec).ok());
   ImageBuffer image(camera.width(), camera.height());
 

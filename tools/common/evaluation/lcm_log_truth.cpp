@@ -25,7 +25,7 @@ LoopTruth LoopTruth::fromScene(const std::string& scene_path) {
   t.path_ = scene_path;
   t.from_scene_ = true;
   t.spec_ = loadScene(scene_path);
-  const scenario::SceneSpec& spec = *t.spec_;
+  const SceneSpec& spec = *t.spec_;
   if (spec.frames <= 0) throw ToolError(scene_path + ": the scene has no frames");
   TruthHeader& h = t.file_.header;
   h.scene = std::filesystem::path(scene_path).filename().string();
@@ -35,13 +35,12 @@ LoopTruth LoopTruth::fromScene(const std::string& scene_path) {
   h.width = spec.camera.camera.width;
   h.height = spec.camera.camera.height;
   h.camera = "camera.yaml";
-  for (const scenario::TargetSpec& target : spec.targets)
-    h.targets.push_back({target.name, target.name + ".map.yaml"});
+  for (const TargetSpec& target : spec.targets) h.targets.push_back({target.name, target.name + ".map.yaml"});
   t.file_.folder = std::filesystem::path(scene_path).parent_path().string();
-  std::vector<sim::Scene> scenes;
-  scenario::FrameTruth truth;
+  std::vector<Scene> scenes;
+  FrameTruth truth;
   for (int k = 0; k < spec.frames; ++k) {
-    scenario::buildFrame(spec, k, &scenes, &truth);
+    buildFrame(spec, k, &scenes, &truth);
     t.file_.frames.push_back(truthFrame(spec, truth, nullptr, 0, frameFileName(k)));
   }
   t.period_ = spec.frames;

@@ -51,7 +51,7 @@ class LoopTruth {
   [[nodiscard]] int chooseTarget(const std::string& name) const;
   /// The scene (read from the scene file, or from the scene file next to the truth file); empty when the
   /// truth file's scene is missing.
-  [[nodiscard]] const std::optional<scenario::SceneSpec>& scene() const { return spec_; }
+  [[nodiscard]] const std::optional<SceneSpec>& scene() const { return spec_; }
   /// Where the pipeline's calibration and target `target`'s map are: next to the truth file, or, for a
   /// scene, written into `folder` (camera.yaml, <target>.map.yaml) by this call. Returns {camera, map}.
   std::pair<std::string, std::string> inputFiles(int target, const std::string& folder) const;
@@ -63,7 +63,7 @@ class LoopTruth {
   bool from_scene_ = false;
   int period_ = 1;
   TruthFile file_;
-  std::optional<scenario::SceneSpec> spec_;
+  std::optional<SceneSpec> spec_;
 };
 
 }  // namespace fidpose::tools

@@ -38,7 +38,7 @@ DetectorParams detectorParamsForMap(const MarkerMap& map) {
   return params;
 }
 
-MonteCarloFrame monteCarloFrame(const scenario::SceneSpec& spec, int target, const std::string& camera_path,
+MonteCarloFrame monteCarloFrame(const SceneSpec& spec, int target, const std::string& camera_path,
                                 const std::string& map_path, int frame, int realisations, int jobs) {
   MonteCarloFrame out;
   out.frame = frame;
@@ -60,7 +60,7 @@ MonteCarloFrame monteCarloFrame(const scenario::SceneSpec& spec, int target, con
     try {
       PoseStage stage(settings);
       HostDetector detector(detectorParamsForMap(stage.map()));
-      scenario::ScenarioRenderer renderer;
+      ScenarioRenderer renderer;
       Status s = renderer.init(spec);
       if (s.ok()) s = renderer.renderFrame(frame);
       if (!s.ok())

@@ -31,11 +31,11 @@ struct MonteCarloFrame {
 /// The detector settings that find a map's markers: its dictionaries (at most four) and dot markers.
 DetectorParams detectorParamsForMap(const MarkerMap& map);
 
-/// Runs N = `realisations` renders (realisations 1..N, scenario::frameNoiseSeed) of frame `frame` of
+/// Runs N = `realisations` renders (realisations 1..N, frameNoiseSeed) of frame `frame` of
 /// `spec` through the pipeline with the calibration file `camera_path` and the map file `map_path` of
 /// target `target`, on `jobs` threads. Deterministic: the result does not depend on `jobs`. Throws
 /// ToolError when the frame cannot be rendered or the files read.
-MonteCarloFrame monteCarloFrame(const scenario::SceneSpec& spec, int target, const std::string& camera_path,
+MonteCarloFrame monteCarloFrame(const SceneSpec& spec, int target, const std::string& camera_path,
                                 const std::string& map_path, int frame, int realisations, int jobs);
 
 }  // namespace fidpose::tools

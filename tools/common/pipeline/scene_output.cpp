@@ -11,12 +11,12 @@
 
 namespace fidpose::tools {
 
-scenario::SceneSpec loadScene(const std::string& path, std::string* text_out) {
+SceneSpec loadScene(const std::string& path, std::string* text_out) {
   std::string text, why;
   constexpr std::size_t kMaxSceneBytes = 16u << 20;
   if (!platform::readTextFile(path, &text, &why, kMaxSceneBytes)) throw ToolError(why);
-  scenario::SceneSpec spec;
-  const ParseError e = scenario::parseSceneFile(text, &spec);
+  SceneSpec spec;
+  const ParseError e = parseSceneFile(text, &spec);
   if (!e.ok()) throw ToolError(path + ": " + e.toString());
   if (text_out != nullptr) *text_out = std::move(text);
   return spec;
@@ -36,7 +36,7 @@ std::string cameraFileText(const PinholeRadtan& c) {
   return buf;
 }
 
-std::string targetMapText(const scenario::TargetSpec& target) {
+std::string targetMapText(const TargetSpec& target) {
   MarkerMap map;
   if (!map.init(std::max<std::size_t>(1, target.markers.size())).ok())
     throw ToolError("map: cannot allocate");
@@ -51,13 +51,13 @@ std::string targetMapText(const scenario::TargetSpec& target) {
   return formatMarkerMap(map);
 }
 
-TruthFrame truthFrame(const scenario::SceneSpec& spec, const scenario::FrameTruth& truth,
-                      const sim::MarkerTruth* markers, int marker_count, const std::string& image) {
+TruthFrame truthFrame(const SceneSpec& spec, const FrameTruth& truth, const MarkerTruth* markers,
+                      int marker_count, const std::string& image) {
   TruthFrame f;
   f.frame = truth.frame;
   f.image = image;
   f.utime = truth.utime;
-  for (const scenario::TargetTruth& t : truth.targets) {
+  for (const TargetTruth& t : truth.targets) {
     TruthTarget out;
     out.name = spec.targets[static_cast<std::size_t>(t.target)].name;
     out.T_C_T = t.T_C_T;
@@ -69,10 +69,10 @@ TruthFrame truthFrame(const scenario::SceneSpec& spec, const scenario::FrameTrut
     f.targets.push_back(std::move(out));
   }
   for (int i = 0; i < marker_count && i < static_cast<int>(truth.owners.size()); ++i) {
-    const sim::MarkerTruth& m = markers[i];
+    const MarkerTruth& m = markers[i];
     TruthMarker tm;
     tm.id = m.id;
-    tm.dictionary = m.style == sim::MarkerStyle::kDots ? "DOTS" : dictionary(m.dictionary).name;
+    tm.dictionary = m.style == MarkerStyle::kDots ? "DOTS" : dictionary(m.dictionary).name;
     tm.visible = m.visible;
     tm.side_px = m.side_px;
     for (int k = 0; k < 4; ++k) tm.corners[static_cast<std::size_t>(k)] = m.corners[k];

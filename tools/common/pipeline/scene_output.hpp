@@ -14,19 +14,19 @@
 namespace fidpose::tools {
 
 /// Reads and resolves a scene file; throws ToolError "<path>: line L, column C: key.path: problem".
-scenario::SceneSpec loadScene(const std::string& path, std::string* text = nullptr);
+SceneSpec loadScene(const std::string& path, std::string* text = nullptr);
 
 /// OpenCV FileStorage YAML of a radial-tangential camera (image size, camera_matrix, 8 coefficients),
 /// numbers in full precision; `fidpose detect --camera` reads it.
 std::string cameraFileText(const PinholeRadtan& camera);
 
 /// The marker map file of a target (its nominal markers), version 0, named after the target.
-std::string targetMapText(const scenario::TargetSpec& target);
+std::string targetMapText(const TargetSpec& target);
 
 /// The truth of frame `frame` from the builder's truth and the renderer's marker truth (Scene::markers
 /// order, as `owners`).
-TruthFrame truthFrame(const scenario::SceneSpec& spec, const scenario::FrameTruth& truth,
-                      const sim::MarkerTruth* markers, int marker_count, const std::string& image);
+TruthFrame truthFrame(const SceneSpec& spec, const FrameTruth& truth, const MarkerTruth* markers,
+                      int marker_count, const std::string& image);
 
 /// The file name of frame k: frame_000000.png.
 std::string frameFileName(int frame);

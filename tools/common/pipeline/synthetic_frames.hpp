@@ -12,7 +12,7 @@
 
 namespace fidpose::tools {
 
-/// A rendered frame of random markers (sim::buildRandomMarkerScene) through an undistorted camera.
+/// A rendered frame of random markers (buildRandomMarkerScene) through an undistorted camera.
 struct SyntheticSpec {
   int width = 1280;
   int height = 960;
@@ -41,8 +41,8 @@ class SyntheticRenderer {
   SyntheticFrame render(const SyntheticSpec& spec, std::uint64_t seed);
 
  private:
-  sim::Renderer renderer_;
-  sim::Scene scene_;
+  Renderer renderer_;
+  Scene scene_;
   int max_width_ = 0;
   int max_height_ = 0;
 };

@@ -59,9 +59,9 @@ std::string writeTemp(const std::string& name, const std::string& text) {
 
 // The frames `fidpose sim` writes for the scene, through the core's scenario renderer.
 std::vector<std::vector<std::uint8_t>> referenceFrames(const std::string& text) {
-  scenario::SceneSpec spec;
-  REQUIRE(scenario::parseSceneFile(text, &spec).ok());
-  scenario::ScenarioRenderer renderer;
+  SceneSpec spec;
+  REQUIRE(parseSceneFile(text, &spec).ok());
+  ScenarioRenderer renderer;
   REQUIRE(renderer.init(spec).ok());
   const int w = spec.camera.camera.width;
   const int h = spec.camera.camera.height;
