@@ -13,6 +13,7 @@
 #include "scenario/scene_file.hpp"
 #include "scenario/scene_frames.hpp"
 #include "sim/sensor.hpp"
+#include "text/utf8.hpp"
 
 namespace fidpose::platform {
 namespace {
@@ -54,11 +55,11 @@ Status fillInfo(const SceneSpec& spec, SimSceneInfo* info) {
                                                           " markers, more than the map's capacity of " +
                                                           std::to_string(map.capacity()));
   map.clear();
-  const std::string name = target.name.substr(0, MarkerMap::kMaxNameLength);
+  const std::string name(utf8Prefix(target.name, MarkerMap::kMaxNameLength));
   if (!map.setName(name).ok())
     return openFailure(StatusCode::kInvalidArgument,
                        "sim scene: target name '" + target.name + "' is not usable as a map name");
-  map.setFrame("T of target '" + name.substr(0, 40) + "' in the scene file");
+  map.setFrame("T of target '" + std::string(utf8Prefix(name, 40)) + "' in the scene file");
   for (const MapMarker& m : target.markers) {
     const Status s = map.add(m);
     if (!s.ok())

@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "text/utf8.hpp"
 #include "text/yaml.hpp"
 
 using fidpose::parseDecimal;
@@ -81,4 +82,17 @@ TEST_CASE("scalars convert only when plain", "[text][numbers]") {
   CHECK_FALSE(fidpose::scalarToBool(*root.find("e"), &flag));
   std::int64_t i = 0;
   CHECK_FALSE(fidpose::scalarToInt(*root.find("f"), &i));
+}
+
+TEST_CASE("a UTF-8 prefix never cuts a character", "[text][utf8]") {
+  using fidpose::utf8Prefix;
+  CHECK(utf8Prefix("abc", 5) == "abc");
+  CHECK(utf8Prefix("abcdef", 3) == "abc");
+  const std::string e_acute = "caf\xC3\xA9";  // "café": the é is two bytes
+  CHECK(utf8Prefix(e_acute, 4) == "caf");
+  CHECK(utf8Prefix(e_acute, 5) == e_acute);
+  const std::string euro = "\xE2\x82\xAC\xE2\x82\xAC";  // two three-byte characters
+  CHECK(utf8Prefix(euro, 5) == "\xE2\x82\xAC");
+  CHECK(utf8Prefix(euro, 2).empty());
+  CHECK(utf8Prefix("", 0).empty());
 }

@@ -7,6 +7,7 @@
 #include "map/map_yaml.hpp"
 #include "platform/files/text_file.hpp"
 #include "scenario/scene_file.hpp"
+#include "text/utf8.hpp"
 #include "tools/common/cli/tool_error.hpp"
 
 namespace fidpose::tools {
@@ -40,9 +41,9 @@ std::string targetMapText(const TargetSpec& target) {
   MarkerMap map;
   if (!map.init(std::max<std::size_t>(1, target.markers.size())).ok())
     throw ToolError("map: cannot allocate");
-  const std::string name = target.name.substr(0, MarkerMap::kMaxNameLength);
+  const std::string name(utf8Prefix(target.name, MarkerMap::kMaxNameLength));
   if (!map.setName(name).ok()) throw ToolError("target '" + target.name + "': name not usable as a map name");
-  map.setFrame("T of target '" + name.substr(0, 40) + "' in the scene file");
+  map.setFrame("T of target '" + std::string(utf8Prefix(name, 40)) + "' in the scene file");
   for (const MapMarker& m : target.markers) {
     const Status s = map.add(m);
     if (!s.ok())
