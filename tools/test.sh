@@ -77,6 +77,8 @@ run_phase() {
   if [ $rc -ne 0 ]; then
     sed -n '/The following tests FAILED/,$p' "$log"
     grep -E -B 2 -A 40 '\*\*\*Failed|\*\*\*Exception|Subprocess aborted|\*\*\*Timeout' "$log" | head -n 200
+    # Catch's failed assertions, which a long test's output can push out of the lines above.
+    grep -E -A 8 ': FAILED:$' "$log" | head -n 120
   fi
   local summary
   summary=$(grep -E '^[0-9]+% tests passed, [0-9]+ tests? failed out of [0-9]+' "$log" | tail -n 1)

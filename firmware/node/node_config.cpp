@@ -221,19 +221,14 @@ int NodeConfig::captureBuffers() const {
   return 0;
 }
 
-bool parseNodeConfig(std::string_view text, const std::string& base_dir, NodeConfig* config,
-                     std::string* error) {
-  // The first error, of the YAML or of a field, as one ParseError; its message is the error returned.
+ParseError parseNodeConfig(std::string_view text, const std::string& base_dir, NodeConfig* config) {
+  // The first error, of the YAML or of a field.
   YamlNode root;
   ParseError first_error = parseYaml(text, &root);
-  if (!first_error.ok()) {
-    *error = first_error.message;
-    return false;
-  }
-  if (root.isNull()) {
-    *error = "the config is empty (camera.backend is required)";
-    return false;
-  }
+  if (!first_error.ok()) return first_error;
+  if (root.isNull())
+    return ParseError::failure(StatusCode::kParseError, 0, 0, "",
+                               "the config is empty (camera.backend is required)");
   NodeConfig c;
   Fields top(&root, "", &first_error);
   top.allowKeys({"camera", "calibration", "detector", "map", "lcm", "tracking", "pipeline"});
@@ -268,12 +263,9 @@ bool parseNodeConfig(std::string_view text, const std::string& base_dir, NodeCon
   }
   if (top.ok() && c.detector.max_markers < c.tracking.max_markers)
     c.tracking.max_markers = c.detector.max_markers;
-  if (!top.ok()) {
-    *error = first_error.message;
-    return false;
-  }
+  if (!top.ok()) return first_error;
   *config = std::move(c);
-  return true;
+  return ParseError::success();
 }
 
 bool loadNodeConfig(const std::string& path, NodeConfig* config, std::string* error) {
@@ -285,9 +277,9 @@ bool loadNodeConfig(const std::string& path, NodeConfig* config, std::string* er
   }
   const std::size_t slash = path.find_last_of('/');
   const std::string base_dir = slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
-  std::string parse_error;
-  if (!parseNodeConfig(text, base_dir, config, &parse_error)) {
-    *error = "'" + path + "': " + parse_error;
+  const ParseError parsed = parseNodeConfig(text, base_dir, config);
+  if (!parsed.ok()) {
+    *error = "'" + path + "': " + parsed.message;
     return false;
   }
   return true;

@@ -5,6 +5,7 @@
 #include <string>
 #include <string_view>
 
+#include "core/parse_error.hpp"
 #include "detect/detector.hpp"
 #include "firmware/map/map_manager.hpp"
 #include "platform/capture/capture_config.hpp"
@@ -75,15 +76,14 @@ struct NodeConfig {
 
 /// Parses the node's YAML config (schema in firmware/README.md) with the text module (text/yaml.hpp,
 /// text/fields.hpp). `base_dir` is the folder relative paths are resolved against ("" leaves them as they
-/// are). Every key is known and every value range-checked: on failure returns false, leaves `config`
-/// unchanged and sets `error` to the message of the first ParseError, one line naming the key path, line
-/// and column, e.g. "camera.v4l2.width: must be an integer in [16, 8192], not '9000' (line 4, column 10)".
-/// Init-time (allocates).
-bool parseNodeConfig(std::string_view text, const std::string& base_dir, NodeConfig* config,
-                     std::string* error);
+/// are). Every key is known and every value range-checked: on failure returns the first ParseError (its
+/// key path, line and column, its message one line such as "camera.v4l2.width: must be an integer in
+/// [16, 8192], not '9000' (line 4, column 10)") and leaves `config` unchanged. Init-time (allocates).
+ParseError parseNodeConfig(std::string_view text, const std::string& base_dir, NodeConfig* config);
 
-/// Reads and parses the config file `path` (relative paths against its folder). As parseNodeConfig; the
-/// error names the file.
+/// Reads and parses the config file `path` (relative paths against its folder). As the other file loaders
+/// (platform::loadCameraCalibration): false with `error` one line naming the file, and the ParseError's
+/// message when the text does not parse.
 bool loadNodeConfig(const std::string& path, NodeConfig* config, std::string* error);
 
 }  // namespace fidpose::node

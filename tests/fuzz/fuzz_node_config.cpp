@@ -10,10 +10,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace fidpose;
   node::NodeConfig config;
   config.map.store_path = "untouched";
-  std::string error;
-  const bool ok = node::parseNodeConfig(fuzz::asText(data, size), "/base", &config, &error);
-  if (!ok) {
-    FUZZ_CHECK(!error.empty());
+  const ParseError parsed = node::parseNodeConfig(fuzz::asText(data, size), "/base", &config);
+  if (!parsed.ok()) {
+    FUZZ_CHECK(parsed.message[0] != '\0');
     FUZZ_CHECK(config.map.store_path == "untouched");
   }
   return 0;

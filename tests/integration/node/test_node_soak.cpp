@@ -483,7 +483,10 @@ TEST_CASE("a hostile soak: floods, time jumps, forged acks, replays and a key ro
   CHECK(refusal_acks() + h.map_uploads_dropped == h.map_uploads_rejected);
   CHECK(h.map_uploads_rejected <= attack_counts.uploadsToA());
   CHECK(h.images_refused <= attack_counts.image_junk);
-  CHECK(h.tracker_resets <= hostile_counts.repeated);
+  // A reset comes from a frame not after the newest tracked: a repeated stamp, or the frame after a
+  // restamped one (restamped to its receive time, which a node that falls behind takes late enough to be
+  // after the next frame's own stamp).
+  CHECK(h.tracker_resets <= hostile_counts.repeated + hostile_counts.restamps);
   if (nodeTimed()) {
     // A node that keeps up sees most of what LCM carries, and gets every frame within the stamp window. (A
     // sanitizer build's node falls behind: LCM drops junk from its full queues before the node reads it,

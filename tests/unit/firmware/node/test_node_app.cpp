@@ -30,8 +30,9 @@ NodeConfig simConfig(const char* prefix, int prerender) {
       "lcm: {url: \"udpm://239.255.76.67:7667?ttl=0\", prefix: " +
       prefix + "}\npipeline: {health_period_s: 0.1}\n";
   NodeConfig config;
-  std::string error;
-  REQUIRE(parseNodeConfig(text, "", &config, &error));
+  const fidpose::ParseError parsed = parseNodeConfig(text, "", &config);
+  INFO(parsed.message);
+  REQUIRE(parsed.ok());
   return config;
 }
 

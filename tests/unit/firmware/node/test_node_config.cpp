@@ -15,9 +15,7 @@ namespace {
 
 std::string parseError(const std::string& text) {
   NodeConfig config;
-  std::string error;
-  if (parseNodeConfig(text, "/etc/fidpose/", &config, &error)) return "";
-  return error;
+  return parseNodeConfig(text, "/etc/fidpose/", &config).message;
 }
 
 const char* kMinimalSim = "camera: {backend: sim}\n";
@@ -57,8 +55,7 @@ TEST_CASE("every example config parses", "[firmware_node][config]") {
 
 TEST_CASE("a minimal sim config takes the defaults", "[firmware_node][config]") {
   NodeConfig config;
-  std::string error;
-  REQUIRE(parseNodeConfig(kMinimalSim, "", &config, &error));
+  REQUIRE(parseNodeConfig(kMinimalSim, "", &config).ok());
   CHECK(config.camera.backend == CameraBackend::kSim);
   CHECK(config.pipeline.ring_frames == 2);
   CHECK(config.tracking.window_frames == 8);
@@ -72,7 +69,6 @@ TEST_CASE("a minimal sim config takes the defaults", "[firmware_node][config]") 
 
 TEST_CASE("values are read into the config", "[firmware_node][config]") {
   NodeConfig config;
-  std::string error;
   const char* text =
       "camera:\n  backend: v4l2\n  v4l2: {device: /dev/video2, width: 640, height: 480, fps: 60, buffers: "
       "6}\n"
@@ -81,7 +77,7 @@ TEST_CASE("values are read into the config", "[firmware_node][config]") {
       "tracking: {window_frames: 4, accel_psd: 2e-2}\n"
       "pipeline: {ring_frames: 4, health_period_s: 0.5, publish_detections: false,\n"
       "  timestamp_window_past_ms: 250, timestamp_window_future_ms: 0}\n";
-  REQUIRE(parseNodeConfig(text, "/cfg", &config, &error));
+  REQUIRE(parseNodeConfig(text, "/cfg", &config).ok());
   CHECK(config.camera.v4l2.device == "/dev/video2");
   CHECK(config.camera.v4l2.width == 640);
   CHECK(config.camera.v4l2.fps == 60.0);
@@ -103,11 +99,10 @@ TEST_CASE("values are read into the config", "[firmware_node][config]") {
 TEST_CASE("the map upload keys are read: node id, two keys, credentials, the ack rate",
           "[firmware_node][config]") {
   NodeConfig config;
-  std::string error;
-  REQUIRE(
-      parseNodeConfig("camera: {backend: sim}\nmap: {node_id: 12, key: credential:map-key, key_id: 4, "
-                      "next_key: next.hex, next_key_id: 5, max_acks_per_s: 3}\n",
-                      "/cfg", &config, &error));
+  REQUIRE(parseNodeConfig("camera: {backend: sim}\nmap: {node_id: 12, key: credential:map-key, key_id: 4, "
+                          "next_key: next.hex, next_key_id: 5, max_acks_per_s: 3}\n",
+                          "/cfg", &config)
+              .ok());
   CHECK(config.map.node_id == 12);
   CHECK(config.map.key_path == "credential:map-key");  // resolved when the key is read, not here
   CHECK(config.map.key_id == 4);
@@ -115,7 +110,7 @@ TEST_CASE("the map upload keys are read: node id, two keys, credentials, the ack
   CHECK(config.map.next_key_id == 5);
   CHECK(config.map.max_acks_per_s == 3);
   NodeConfig defaults;
-  REQUIRE(parseNodeConfig(kMinimalSim, "", &defaults, &error));
+  REQUIRE(parseNodeConfig(kMinimalSim, "", &defaults).ok());
   CHECK(defaults.map.node_id == kDefaultNodeId);
   CHECK(defaults.map.key_path.empty());
   CHECK(defaults.map.next_key_path.empty());
@@ -203,11 +198,14 @@ TEST_CASE("missing required keys are errors naming the key", "[firmware_node][co
 
 TEST_CASE("a refused config leaves the held config unchanged", "[firmware_node][config]") {
   NodeConfig config;
-  std::string error;
-  REQUIRE(parseNodeConfig("camera: {backend: sim}\npipeline: {ring_frames: 1}\n", "", &config, &error));
-  CHECK_FALSE(
-      parseNodeConfig("camera: {backend: sim}\npipeline: {ring_frames: 1, cpu: -5}\n", "", &config, &error));
-  CHECK(error.rfind("pipeline.cpu:", 0) == 0);
+  REQUIRE(parseNodeConfig("camera: {backend: sim}\npipeline: {ring_frames: 1}\n", "", &config).ok());
+  const fidpose::ParseError refused =
+      parseNodeConfig("camera: {backend: sim}\npipeline: {ring_frames: 1, cpu: -5}\n", "", &config);
+  CHECK(refused.code == fidpose::StatusCode::kParseError);
+  CHECK(std::string(refused.path) == "pipeline.cpu");
+  CHECK(refused.line == 2);
+  CHECK(refused.column == 33);
+  CHECK(std::string(refused.message).rfind("pipeline.cpu:", 0) == 0);
   CHECK(config.pipeline.ring_frames == 1);
   CHECK(config.pipeline.cpu == -1);
 }

@@ -71,8 +71,9 @@ TEST_CASE("a signed upload over LCM is accepted and swapped in", "[firmware_node
       ", max_markers: 64}\n"
       "lcm: {url: \"udpm://239.255.76.67:7667?ttl=0\", prefix: UPTEST}\n";
   NodeConfig config;
-  std::string error;
-  REQUIRE(parseNodeConfig(text, "", &config, &error));
+  const fidpose::ParseError parsed = parseNodeConfig(text, "", &config);
+  INFO(parsed.message);
+  REQUIRE(parsed.ok());
 
   lcm_t* lcm = lcm_create(config.lcm.url.c_str());
   REQUIRE(lcm != nullptr);
@@ -85,6 +86,7 @@ TEST_CASE("a signed upload over LCM is accepted and swapped in", "[firmware_node
   });
 
   NodeApp app;
+  std::string error;
   REQUIRE(app.init(config, 0, &error));
   std::string warnings;
   REQUIRE(app.start(&warnings, &error));
