@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "dots/dot_layout.hpp"
+#include "text/utf8.hpp"
 
 namespace fidpose {
 namespace {
@@ -16,33 +17,6 @@ namespace {
 // A quaternion whose norm is this close to 1 is kept as it is, so that normalising, writing and reading
 // back a quaternion does not change its bits again (a normalised quaternion's norm is within ~2 eps of 1).
 constexpr double kUnitNormSlack = 8.0 * std::numeric_limits<double>::epsilon();
-
-// Text a map file holds and reads back unchanged (marker_map_format.md): valid UTF-8 without control
-// characters (C0, DEL, C1), line or paragraph separators (U+2028, U+2029) and the non-characters U+FFFE
-// and U+FFFF, which a YAML reader refuses or folds.
-bool printableText(std::string_view s) {
-  for (std::size_t i = 0; i < s.size();) {
-    const auto lead = static_cast<unsigned char>(s[i]);
-    if (lead < 0x80) {
-      if (lead < 0x20 || lead == 0x7f) return false;
-      ++i;
-      continue;
-    }
-    const std::size_t length = lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC0 ? 2 : 0;
-    if (length == 0 || lead > 0xF4 || i + length > s.size()) return false;
-    std::uint32_t code = lead & (0x7Fu >> length);
-    for (std::size_t k = 1; k < length; ++k) {
-      const auto next = static_cast<unsigned char>(s[i + k]);
-      if ((next & 0xC0) != 0x80) return false;
-      code = (code << 6) | (next & 0x3Fu);
-    }
-    constexpr std::uint32_t kSmallest[5] = {0, 0, 0x80, 0x800, 0x10000};  // shorter forms are overlong
-    if (code < kSmallest[length] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return false;
-    if (code <= 0x9F || code == 0x2028 || code == 0x2029 || code == 0xFFFE || code == 0xFFFF) return false;
-    i += length;
-  }
-  return true;
-}
 
 }  // namespace
 
@@ -193,7 +167,7 @@ Status MarkerMap::add(const MapMarker& marker) {
 
 Status MarkerMap::setName(std::string_view name) {
   if (name.size() > kMaxNameLength) return Status::failure(StatusCode::kInvalidArgument, "name is too long");
-  if (!printableText(name)) {
+  if (!printableUtf8(name)) {
     return Status::failure(StatusCode::kInvalidArgument, "name holds control characters or invalid UTF-8");
   }
   std::memcpy(name_.data(), name.data(), name.size());
@@ -206,7 +180,7 @@ Status MarkerMap::setFrame(std::string_view frame) {
   if (frame.size() > kMaxFrameLength) {
     return Status::failure(StatusCode::kInvalidArgument, "frame description is too long");
   }
-  if (!printableText(frame)) {
+  if (!printableUtf8(frame)) {
     return Status::failure(StatusCode::kInvalidArgument,
                            "frame description holds control characters or invalid UTF-8");
   }

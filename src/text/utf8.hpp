@@ -16,4 +16,13 @@ inline std::string_view utf8Prefix(std::string_view text, std::size_t max_bytes)
   return text.substr(0, n);
 }
 
+/// True when `text` is well-formed UTF-8: no stray continuation byte, no overlong form, no surrogate
+/// (U+D800..U+DFFF), nothing above U+10FFFF. Allocation-free.
+bool validUtf8(std::string_view text);
+
+/// True when `text` is well-formed UTF-8 without control characters (C0, DEL, C1), line or paragraph
+/// separators (U+2028, U+2029) or the non-characters U+FFFE and U+FFFF: text a YAML file holds and reads
+/// back unchanged (a map's name, a file name a tool writes). Allocation-free.
+bool printableUtf8(std::string_view text);
+
 }  // namespace fidpose
