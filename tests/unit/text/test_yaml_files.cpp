@@ -26,6 +26,8 @@ std::vector<fs::path> yamlFiles() {
   for (const char* top : {"firmware", "platform", "src", "tools", "tests", "docs"}) {
     if (!fs::exists(root / top)) continue;
     for (const auto& entry : fs::recursive_directory_iterator(root / top)) {
+      // The hostile corpus is built not to read (test_cli_hostile_corpus.cpp runs the readers over it).
+      if (entry.path().parent_path() == root / "tests" / "data" / "hostile") continue;
       const std::string ext = entry.path().extension().string();
       if (entry.is_regular_file() && (ext == ".yaml" || ext == ".yml")) files.push_back(entry.path());
     }

@@ -1,0 +1,217 @@
+// SPDX-License-Identifier: Apache-2.0
+// Every reader of the host tools and the node, run over every file of the hostile corpus
+// (tests/data/hostile/, written by tools/gen/gen_hostile.py; its README says what each file attacks). Each
+// run must end on its own (no hang, no signal) and either refuse the file with an error line that names
+// it, or read it with a warning that names it. Nothing is written outside the run's output folder.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_runner.hpp"
+#include "support/test_paths.hpp"
+
+namespace fs = std::filesystem;
+using fidpose::test::CliResult;
+using fidpose::test::runFidpose;
+using fidpose::test::scratchDir;
+
+namespace {
+
+constexpr int kTimeoutS = 60;
+
+std::string shellQuote(const std::string& arg) {
+  std::string quoted = "'";
+  for (const char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// Runs `program` with `args` under timeout(1); exit code 124 is a hang, 128 + N a signal.
+CliResult runBounded(const std::string& program, const std::vector<std::string>& args, const fs::path& io) {
+  std::string command = "timeout -k 5 " + std::to_string(kTimeoutS) + " " + shellQuote(program);
+  for (const std::string& arg : args) command += " " + shellQuote(arg);
+  command +=
+      " </dev/null >" + shellQuote((io / "stdout").string()) + " 2>" + shellQuote((io / "stderr").string());
+  const int status = std::system(command.c_str());
+  CliResult result;
+  result.exit_code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
+  result.out = slurp(io / "stdout");
+  result.err = slurp(io / "stderr");
+  return result;
+}
+
+std::vector<fs::path> corpus() {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(fidpose::test::testDataDir() / "hostile")) {
+    if (entry.is_regular_file() && entry.path().filename() != "README.md") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+/// What the good inputs a reader needs beside the hostile one: a rendered scene, its poses, a key.
+struct Fixture {
+  fs::path dir, scene_dir, truth, poses, camera, map, key, image;
+};
+
+const Fixture& fixture() {
+  static const Fixture f = [] {
+    Fixture x;
+    x.dir = scratchDir("hostile_fixture");
+    x.scene_dir = x.dir / "scene";
+    const fs::path scene = fidpose::test::sourceDir() / "tools/sim/scenes/single_markers.yaml";
+    const CliResult sim =
+        runFidpose({"sim", scene.string(), "--out", x.scene_dir.string(), "--frames", "1", "--quiet"});
+    INFO(sim.err);
+    REQUIRE(sim.exit_code == 0);
+    x.truth = x.scene_dir / "truth.jsonl";
+    x.camera = x.scene_dir / "camera.yaml";
+    x.map = x.scene_dir / "plate.map.yaml";
+    x.image = x.scene_dir / "frame_000000.png";
+    const CliResult detect =
+        runFidpose({"detect", x.image.string(), "--dictionary", "DICT_6X6_250,DICT_APRILTAG_36h11",
+                    "--camera", x.camera.string(), "--map", x.map.string(), "--json"});
+    INFO(detect.err);
+    REQUIRE(detect.exit_code == 0);
+    x.poses = x.dir / "poses.jsonl";
+    std::ofstream(x.poses) << detect.out;
+    x.key = x.dir / "good.key";
+    std::ofstream(x.key) << std::string(64, 'a') << "\n";
+    return x;
+  }();
+  return f;
+}
+
+/// One reader: the program and its arguments for a hostile file `file`, writing into `out`.
+using ReaderArgs = std::vector<std::string> (*)(const Fixture&, const fs::path& file, const fs::path& out);
+
+void runOverCorpus(const std::string& reader, const std::string& program, ReaderArgs make_args) {
+  const Fixture& f = fixture();
+  const fs::path work = scratchDir("hostile_" + reader);
+  int run = 0;
+  for (const fs::path& file : corpus()) {
+    const fs::path io = work / ("run" + std::to_string(run++));
+    fs::create_directories(io);
+    const fs::path out = io / "out";
+    const std::vector<std::string> args = make_args(f, file, out);
+    const CliResult r = runBounded(program, args, io);
+    const std::string name = file.filename().string();
+    INFO(reader << " on " << name << ": exit " << r.exit_code << "\nstderr: " << r.err);
+    CHECK(r.exit_code != 124);  // a hang
+    CHECK(r.exit_code >= 0);
+    CHECK(r.exit_code < 124);  // a signal (a crash, an abort)
+    const bool named = r.err.find(name) != std::string::npos;
+    if (r.exit_code == 0) {
+      // Read, then only with a warning naming the file.
+      CHECK(named);
+      CHECK(r.err.find("warning") != std::string::npos);
+    } else {
+      CHECK(named);
+    }
+    // Nothing written beside the run's folder: the corpus is unchanged and holds no new file.
+    CHECK(fs::exists(file));
+  }
+  std::size_t count = 0;
+  for (const auto& entry : fs::directory_iterator(fidpose::test::testDataDir() / "hostile"))
+    count += entry.is_regular_file();
+  CHECK(count == corpus().size() + 1);  // + README.md
+}
+
+}  // namespace
+
+TEST_CASE("hostile corpus: the image reader (fidpose detect FILE)", "[cli][hostile]") {
+  runOverCorpus("image", FIDPOSE_CLI_BINARY, [](const Fixture&, const fs::path& file, const fs::path&) {
+    return std::vector<std::string>{"detect", "--json", file.string()};
+  });
+}
+
+TEST_CASE("hostile corpus: the calibration reader (fidpose detect --camera FILE)", "[cli][hostile]") {
+  runOverCorpus("camera", FIDPOSE_CLI_BINARY, [](const Fixture& f, const fs::path& file, const fs::path&) {
+    return std::vector<std::string>{"detect",      f.image.string(),  "--camera",
+                                    file.string(), "--marker-length", "0.1"};
+  });
+}
+
+TEST_CASE("hostile corpus: the marker map reader (fidpose detect --map FILE)", "[cli][hostile]") {
+  runOverCorpus("map", FIDPOSE_CLI_BINARY, [](const Fixture& f, const fs::path& file, const fs::path&) {
+    return std::vector<std::string>{"detect",          f.image.string(), "--camera",
+                                    f.camera.string(), "--map",          file.string()};
+  });
+}
+
+TEST_CASE("hostile corpus: the scene reader (fidpose sim FILE)", "[cli][hostile]") {
+  runOverCorpus("scene", FIDPOSE_CLI_BINARY, [](const Fixture&, const fs::path& file, const fs::path& out) {
+    return std::vector<std::string>{"sim", file.string(), "--out", out.string(), "--frames", "1", "--quiet"};
+  });
+}
+
+TEST_CASE("hostile corpus: the truth reader (fidpose eval --truth FILE)", "[cli][hostile]") {
+  runOverCorpus("truth", FIDPOSE_CLI_BINARY, [](const Fixture& f, const fs::path& file, const fs::path& out) {
+    return std::vector<std::string>{"eval",  "--truth",    file.string(),   "--poses", f.poses.string(),
+                                    "--out", out.string(), "--monte-carlo", "0"};
+  });
+}
+
+TEST_CASE("hostile corpus: the pose log reader (fidpose eval --poses FILE)", "[cli][hostile]") {
+  runOverCorpus("poses", FIDPOSE_CLI_BINARY, [](const Fixture& f, const fs::path& file, const fs::path& out) {
+    return std::vector<std::string>{"eval",  "--truth",    f.truth.string(), "--poses", file.string(),
+                                    "--out", out.string(), "--monte-carlo",  "0"};
+  });
+}
+
+TEST_CASE("hostile corpus: the LCM log reader (fidpose eval --lcm-log FILE)", "[cli][hostile]") {
+  runOverCorpus(
+      "lcm_log", FIDPOSE_CLI_BINARY, [](const Fixture& f, const fs::path& file, const fs::path& out) {
+        return std::vector<std::string>{"eval",  "--lcm-log",  file.string(),   "--truth", f.truth.string(),
+                                        "--out", out.string(), "--monte-carlo", "0"};
+      });
+}
+
+TEST_CASE("hostile corpus: the key reader and the upload's map reader (fidpose map upload)",
+          "[cli][hostile]") {
+  // ttl=0: should a file be taken, the upload stays on this host; a 1 s wait for the ack.
+  runOverCorpus("key", FIDPOSE_CLI_BINARY, [](const Fixture& f, const fs::path& file, const fs::path&) {
+    return std::vector<std::string>{"map",
+                                    "upload",
+                                    f.map.string(),
+                                    "--key",
+                                    file.string(),
+                                    "--url",
+                                    "udpm://239.255.76.67:7667?ttl=0",
+                                    "--timeout",
+                                    "1"};
+  });
+  runOverCorpus("upload_map", FIDPOSE_CLI_BINARY,
+                [](const Fixture& f, const fs::path& file, const fs::path&) {
+                  return std::vector<std::string>{"map",
+                                                  "upload",
+                                                  file.string(),
+                                                  "--key",
+                                                  f.key.string(),
+                                                  "--url",
+                                                  "udpm://239.255.76.67:7667?ttl=0",
+                                                  "--timeout",
+                                                  "1"};
+                });
+}
+
+TEST_CASE("hostile corpus: the node config reader (fidpose-node --config FILE --check-config)",
+          "[cli][hostile]") {
+  runOverCorpus("node_config", FIDPOSE_NODE_BINARY,
+                [](const Fixture&, const fs::path& file, const fs::path&) {
+                  return std::vector<std::string>{"--config", file.string(), "--check-config"};
+                });
+}
