@@ -9,44 +9,16 @@
 #include <cerrno>
 #include <cstring>
 
+#include "platform/files/regular_file.hpp"
+
 namespace fidpose::platform {
 
-namespace {
-
-std::string describe(const char* what, const std::string& path, int err) {
-  const char* cause = std::strerror(err);
-  if (err == ELOOP) cause = "too many levels of symbolic links (a loop?)";
-  return std::string(what) + " '" + path + "': " + cause;
-}
-
-/// What a file that is not a regular file is, for the error.
-const char* kindOf(mode_t mode) {
-  if (S_ISDIR(mode)) return "a folder";
-  if (S_ISFIFO(mode)) return "a FIFO";
-  if (S_ISCHR(mode)) return "a character device";
-  if (S_ISBLK(mode)) return "a block device";
-  if (S_ISSOCK(mode)) return "a socket";
-  return "not a file";
-}
-
-}  // namespace
-
 bool readTextFile(const std::string& path, std::string* text, std::string* error, std::size_t max_bytes) {
-  // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer, for ever. It changes
-  // nothing for a regular file, the only kind read.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-  if (fd < 0) {
-    *error = describe("cannot open", path, errno);
-    return false;
-  }
+  const int fd = openRegularFile(path, error);
+  if (fd < 0) return false;
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
-    *error = describe("cannot stat", path, errno);
-    ::close(fd);
-    return false;
-  }
-  if (!S_ISREG(st.st_mode)) {
-    *error = "'" + path + "' is not a regular file (it is " + kindOf(st.st_mode) + ")";
+    *error = "cannot stat '" + path + "': " + std::strerror(errno);
     ::close(fd);
     return false;
   }
@@ -74,7 +46,7 @@ bool readTextFile(const std::string& path, std::string* text, std::string* error
     const ssize_t n = ::read(fd, buffer.data() + used, buffer.size() - used);
     if (n < 0) {
       if (errno == EINTR) continue;
-      *error = describe("cannot read", path, errno);
+      *error = "cannot read '" + path + "': " + std::strerror(errno);
       ::close(fd);
       return false;
     }

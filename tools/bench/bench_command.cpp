@@ -20,6 +20,7 @@
 #include "tools/bench/pose_bench.hpp"
 #include "tools/common/cli/args.hpp"
 #include "tools/common/cli/tool_error.hpp"
+#include "tools/common/io/output_dir.hpp"
 #include "tools/common/pipeline/synthetic_frames.hpp"
 
 namespace fidpose::tools {
@@ -323,10 +324,7 @@ int runNodeSection(const ParsedArgs& args) {
   const std::string text = nodeBenchText(result);
   std::fputs(text.c_str(), stdout);
   const std::string md = options.out_dir + "/node_bench.md";
-  std::FILE* f = std::fopen(md.c_str(), "w");
-  if (f == nullptr) throw ToolError(md + ": cannot write");
-  const bool written = std::fputs(text.c_str(), f) >= 0;
-  if (std::fclose(f) != 0 || !written) throw ToolError(md + ": cannot write");
+  writeFileAtomically(md, text);
   std::fprintf(stderr, "bench --node: table written to %s\n", md.c_str());
   return 0;
 }

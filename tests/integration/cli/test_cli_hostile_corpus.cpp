@@ -2,9 +2,12 @@
 // Every reader of the host tools and the node, run over every file of the hostile corpus
 // (tests/data/hostile/, written by tools/gen/gen_hostile.py; its README says what each file attacks). Each
 // run must end on its own (no hang, no signal) and either refuse the file with an error line that names
-// it, or read it with a warning that names it. Nothing is written outside the run's output folder.
+// it, or read it with a warning that names it. Each reader is also given a FIFO, a symlink loop, a missing
+// file and a folder, and must refuse each at once, naming the real cause. Nothing is written into the
+// corpus.
 #include <catch2/catch.hpp>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -90,6 +93,7 @@ const Fixture& fixture() {
     std::ofstream(x.poses) << detect.out;
     x.key = x.dir / "good.key";
     std::ofstream(x.key) << std::string(64, 'a') << "\n";
+    fs::permissions(x.key, fs::perms::owner_read | fs::perms::owner_write);  // a key file is closed to others
     return x;
   }();
   return f;
@@ -98,44 +102,70 @@ const Fixture& fixture() {
 /// One reader: the program and its arguments for a hostile file `file`, writing into `out`.
 using ReaderArgs = std::vector<std::string> (*)(const Fixture&, const fs::path& file, const fs::path& out);
 
-void runOverCorpus(const std::string& reader, const std::string& program, ReaderArgs make_args) {
+/// A file that is not a regular file, or no file: made at run time (a FIFO cannot be committed).
+struct Special {
+  fs::path path;
+  std::string cause;  ///< what the error must say
+};
+
+std::vector<Special> specials(const fs::path& dir, bool folder_is_input) {
+  std::vector<Special> out;
+  const fs::path fifo = dir / "input.fifo";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);  // nobody writes: a reader that opens it blocking hangs
+  out.push_back({fifo, "FIFO"});
+  fs::create_symlink(dir / "loop_b", dir / "loop_a");
+  fs::create_symlink(dir / "loop_a", dir / "loop_b");
+  out.push_back({dir / "loop_a", "symbolic links"});
+  out.push_back({dir / "missing.yaml", "No such file"});
+  if (!folder_is_input) {
+    fs::create_directories(dir / "a_folder");
+    out.push_back({dir / "a_folder", "folder"});
+  }
+  return out;
+}
+
+void checkRun(const std::string& reader, const fs::path& file, const std::string& cause, const CliResult& r) {
+  const std::string name = file.filename().string();
+  INFO(reader << " on " << name << ": exit " << r.exit_code << "\nstderr: " << r.err);
+  CHECK(r.exit_code != 124);  // a hang
+  CHECK(r.exit_code >= 0);
+  CHECK(r.exit_code < 124);  // a signal (a crash, an abort)
+  CHECK(r.err.find(name) != std::string::npos);
+  if (r.exit_code == 0) CHECK(r.err.find("warning") != std::string::npos);  // read, then with a warning
+  if (!cause.empty()) {
+    CHECK(r.exit_code != 0);
+    CHECK(r.err.find(cause) != std::string::npos);
+  }
+}
+
+void runOverCorpus(const std::string& reader, const std::string& program, ReaderArgs make_args,
+                   bool folder_is_input = false) {
   const Fixture& f = fixture();
   const fs::path work = scratchDir("hostile_" + reader);
   int run = 0;
-  for (const fs::path& file : corpus()) {
+  const auto runOne = [&](const fs::path& file, const std::string& cause) {
     const fs::path io = work / ("run" + std::to_string(run++));
     fs::create_directories(io);
-    const fs::path out = io / "out";
-    const std::vector<std::string> args = make_args(f, file, out);
-    const CliResult r = runBounded(program, args, io);
-    const std::string name = file.filename().string();
-    INFO(reader << " on " << name << ": exit " << r.exit_code << "\nstderr: " << r.err);
-    CHECK(r.exit_code != 124);  // a hang
-    CHECK(r.exit_code >= 0);
-    CHECK(r.exit_code < 124);  // a signal (a crash, an abort)
-    const bool named = r.err.find(name) != std::string::npos;
-    if (r.exit_code == 0) {
-      // Read, then only with a warning naming the file.
-      CHECK(named);
-      CHECK(r.err.find("warning") != std::string::npos);
-    } else {
-      CHECK(named);
-    }
-    // Nothing written beside the run's folder: the corpus is unchanged and holds no new file.
-    CHECK(fs::exists(file));
-  }
-  std::size_t count = 0;
-  for (const auto& entry : fs::directory_iterator(fidpose::test::testDataDir() / "hostile"))
-    count += entry.is_regular_file();
-  CHECK(count == corpus().size() + 1);  // + README.md
+    checkRun(reader, file, cause, runBounded(program, make_args(f, file, io / "out"), io));
+  };
+  for (const fs::path& file : corpus()) runOne(file, "");
+  for (const Special& special : specials(work, folder_is_input)) runOne(special.path, special.cause);
+  // Nothing written into the corpus.
+  const auto listed = fs::directory_iterator(fidpose::test::testDataDir() / "hostile");
+  CHECK(static_cast<std::size_t>(std::distance(fs::begin(listed), fs::end(listed))) ==
+        corpus().size() + 1);  // + README.md
 }
 
 }  // namespace
 
 TEST_CASE("hostile corpus: the image reader (fidpose detect FILE)", "[cli][hostile]") {
-  runOverCorpus("image", FIDPOSE_CLI_BINARY, [](const Fixture&, const fs::path& file, const fs::path&) {
-    return std::vector<std::string>{"detect", "--json", file.string()};
-  });
+  // (A folder is an input of detect: its images.)
+  runOverCorpus(
+      "image", FIDPOSE_CLI_BINARY,
+      [](const Fixture&, const fs::path& file, const fs::path&) {
+        return std::vector<std::string>{"detect", "--json", file.string()};
+      },
+      true);
 }
 
 TEST_CASE("hostile corpus: the calibration reader (fidpose detect --camera FILE)", "[cli][hostile]") {

@@ -6,9 +6,12 @@
 #include <unistd.h>
 
 #include <array>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 
+#include "platform/files/regular_file.hpp"
 #include "tools/common/cli/tool_error.hpp"
 
 namespace fidpose::tools {
@@ -94,8 +97,16 @@ void checkLengths(const HeaderPeek& next, const std::string& where) {
 std::int64_t readLcmLog(const std::string& path, const std::string& channel,
                         const std::function<void(const LcmLogEvent&)>& on_event, std::string* warning) {
   warning->clear();
-  const std::unique_ptr<lcm_eventlog_t, LogCloser> log(lcm_eventlog_create(path.c_str(), "r"));
-  if (!log) throw ToolError(path + ": cannot open the LCM log");
+  // Only a regular file: LCM's reader would wait for ever on a FIFO. LCM opens the very file checked,
+  // through the descriptor's /proc name (no second lookup of `path`).
+  std::string open_error;
+  const int checked = platform::openRegularFile(path, &open_error);
+  if (checked < 0) throw ToolError("LCM log: " + open_error);
+  const std::string by_descriptor = "/proc/self/fd/" + std::to_string(checked);
+  const std::unique_ptr<lcm_eventlog_t, LogCloser> log(lcm_eventlog_create(by_descriptor.c_str(), "r"));
+  const int open_errno = errno;
+  ::close(checked);
+  if (!log) throw ToolError(path + ": cannot open the LCM log: " + std::strerror(open_errno));
   const int fd = fileno(log->f);
   std::int64_t end = 0;  // where the last whole event ends: where the next one must start
   std::int64_t events = 0;
