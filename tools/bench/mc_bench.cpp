@@ -153,6 +153,10 @@ void check(const Status& s, const std::string& what) {
 }  // namespace
 
 McBenchResult runMcBench(const McBenchOptions& options) {
+  if (options.realisations > kMaxMonteCarloRealisations) {
+    throw UsageError("--realisations: " + std::to_string(options.realisations) +
+                     " is more than the limit of " + std::to_string(kMaxMonteCarloRealisations));
+  }
   const SceneSpec spec = loadScene(options.scene_path);
   const int target = targetIndex(spec, options.target);
   const TargetSpec& target_spec = spec.targets[static_cast<std::size_t>(target)];

@@ -45,10 +45,15 @@ of each frame and their correlation table, and a Monte Carlo of chosen frames.
   --loop-frames N   with --lcm-log: the period of frame_seq when the node replays N prerendered frames
   --target NAME     the target the poses are of (default: the scene's only target)
   --monte-carlo N   noise realisations per Monte Carlo frame, each rendered and run through the
-                    detector and the pose (default 200; 0: no Monte Carlo)
+                    detector and the pose (default 200; 0: no Monte Carlo; at most 100000)
   --mc-frames K     how many frames, spread evenly over the sequence (default 3)
   --mc-frame LIST   exactly these frames (comma-separated frame numbers)
-  --jobs N          threads of the Monte Carlo (default: the number of cores)
+  --jobs N          threads of the Monte Carlo (default: the number of cores; at most 256). Each job
+                    holds its own renderer, image and detector: per pixel of the scene's resolution
+                    about 28 bytes at supersample 1, 20 K^2 + 4 K + 8 at supersample K (4 K^2 more with
+                    motion blur), plus 9 for the image and the detector; 1280x960 at supersample 4
+                    with motion blur is ~0.5 GB per job. The estimate for the scene is printed, and
+                    N jobs needing more than the machine's physical memory are refused
 )";
 
 std::vector<int> parseFrameList(const std::string& text, int frames) {
@@ -92,6 +97,8 @@ int finishReport(const ParsedArgs& parsed, EvalReportInput* in, const TruthHeade
                  const SceneSpec& spec, const std::string& scene_path, int target,
                  const std::string& camera_path, const std::string& map_path, int realisations, int jobs) {
   EvalReportInput& input = *in;
+  if (const std::string flagged = flaggedCovarianceLine(input.frames); !flagged.empty())
+    std::fprintf(stderr, "fidpose eval: warning: %s\n", flagged.c_str());
   if (realisations > 0) {
     if (spec.name != header.scene_name || spec.camera.camera.width != header.width ||
         spec.camera.camera.height != header.height || spec.frames < header.frames ||
@@ -99,6 +106,11 @@ int finishReport(const ParsedArgs& parsed, EvalReportInput* in, const TruthHeade
       throw ToolError(scene_path +
                       ": the scene does not match the truth file (name, size, seed or frames differ)");
     }
+    checkMonteCarloMemory(spec, jobs, realisations, "--jobs");
+    const int threads = std::max(1, std::min(jobs, realisations));
+    std::fprintf(stderr, "fidpose eval: Monte Carlo: %d job(s) of ~%zu MB each (%dx%d, supersample %d)\n",
+                 threads, (monteCarloJobBytes(spec) + (1u << 20) - 1) >> 20, spec.camera.camera.width,
+                 spec.camera.camera.height, spec.camera.supersample);
     std::vector<int> mc_frames;
     if (auto list = parsed.value("mc-frame")) {
       mc_frames = parseFrameList(*list, header.frames);
@@ -203,11 +215,23 @@ int run(const std::vector<std::string>& args) {
       realisations = std::stoi(*v, &used);
       if (used != v->size() || realisations < 0) throw std::invalid_argument("n");
     } catch (const std::exception&) {
-      throw UsageError("--monte-carlo: '" + *v + "' is not a count >= 0");
+      throw UsageError("--monte-carlo: '" + *v + "' is not a count >= 0 (at most " +
+                       std::to_string(kMaxMonteCarloRealisations) + ")");
+    }
+    if (realisations > kMaxMonteCarloRealisations) {
+      throw UsageError("--monte-carlo: " + *v + " realisations is more than the limit of " +
+                       std::to_string(kMaxMonteCarloRealisations));
     }
   }
-  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  if (auto n = parsed.positiveInt("jobs")) jobs = *n;
+  int jobs =
+      std::min(kMaxMonteCarloJobs, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  if (auto n = parsed.positiveInt("jobs")) {
+    if (*n > kMaxMonteCarloJobs) {
+      throw UsageError("--jobs: " + std::to_string(*n) + " is more than the limit of " +
+                       std::to_string(kMaxMonteCarloJobs) + " Monte Carlo threads");
+    }
+    jobs = *n;
+  }
 
   if (lcm_log) return runLcmLog(parsed, realisations, jobs);
   const std::string truth_path = *parsed.value("truth");
@@ -232,6 +256,8 @@ int run(const std::vector<std::string>& args) {
   loadMarkerMapFile(map_path, &map);
 
   const std::vector<LoggedFrame> log = readDetectLog(poses_path);
+  for (const std::string& note : checkSameSequence(truth, truth_path, log, poses_path))
+    std::fprintf(stderr, "fidpose eval: %s\n", note.c_str());
   EvalReportInput input;
   input.scene_name = truth.header.scene_name;
   input.target_name = target_name;

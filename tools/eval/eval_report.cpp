@@ -66,6 +66,8 @@ std::string evalSummaryText(const EvalReportInput& in, const std::string& report
   std::ostringstream out;
   out << "fidpose eval: scene '" << in.scene_name << "', target '" << in.target_name << "'\n";
   out << "frames " << s.frames << ", with a pose " << s.estimated << "\n";
+  if (const std::string flagged = flaggedCovarianceLine(in.frames, 5); !flagged.empty())
+    out << flagged << "\n";
   const auto rms = [](const std::optional<AxisStats>& a) {
     return a ? formatSignificant(a->rms, 3) : std::string("n/a");
   };

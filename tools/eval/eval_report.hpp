@@ -70,7 +70,8 @@ std::string correlationMarkdown(const std::vector<CorrelationRow>& rows);
 std::string correlationsCsv(const std::vector<CorrelationRow>& rows);
 
 /// frames.csv: one row per frame (ids, counts, errors in mm/deg, propagated sigmas in mm/deg, NEES,
-/// inside_95, the influencing parameters in deg/m). Empty fields where a value is not available.
+/// inside_95, cov_problem: why the covariance is not usable, empty when it is; the influencing parameters in
+/// deg/m). Empty fields where a value is not available.
 std::string framesCsv(const std::vector<FrameResult>& frames);
 
 /// monte_carlo.csv: per Monte Carlo frame and axis (x, y, z in mm; rx, ry, rz the rotation vector in

@@ -30,7 +30,7 @@ std::string framesCsv(const std::vector<FrameResult>& frames) {
       "err_x_mm",      "err_y_mm",       "err_z_mm",        "err_norm_mm",     "err_roll_deg",
       "err_pitch_deg", "err_yaw_deg",    "err_angle_deg",   "sigma_x_mm",      "sigma_y_mm",
       "sigma_z_mm",    "sigma_roll_deg", "sigma_pitch_deg", "sigma_yaw_deg",   "PU_mm",
-      "RU_deg",        "nees",           "inside_95"};
+      "RU_deg",        "nees",           "inside_95",       "cov_problem"};
   const std::vector<NamedSeries> parameters = influenceParameterSeries(frames);
   for (const NamedSeries& p : parameters) {
     const std::string unit = influenceParameterUnit(p.name);
@@ -57,6 +57,7 @@ std::string framesCsv(const std::vector<FrameResult>& frames) {
     } else {
       csv.empty();
     }
+    csv.text(f.covariance_problem);
     for (const NamedSeries& p : parameters) csv.number(p.values[i]);
     csv.endRow();
   }

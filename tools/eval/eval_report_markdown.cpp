@@ -42,7 +42,7 @@ std::optional<double> meanOverEstimates(const std::vector<FrameResult>& frames, 
   double sum = 0.0;
   int n = 0;
   for (const FrameResult& f : frames) {
-    if (!f.has_estimate) continue;
+    if (!f.has_estimate || !std::isfinite(value(f))) continue;  // NaN: a flagged covariance's sigma
     sum += value(f);
     ++n;
   }
@@ -68,6 +68,10 @@ void summarySection(std::ostream& out, const EvalReportInput& in) {
     out << ".";
   }
   out << "\n\n";
+  if (const std::string flagged = flaggedCovarianceLine(in.frames, 20); !flagged.empty()) {
+    out << "**Unusable covariances**: " << flagged
+        << ". Their errors are in the statistics; frames.csv names each in its cov_problem column.\n\n";
+  }
   if (s.estimated == 0) {
     out << "No frame has a pose estimate: no error statistics.\n\n";
     return;

@@ -260,7 +260,8 @@ TEST_CASE("the report folder holds the CSV files plots and Markdown with the exp
     const auto rows = parseCsv(readAll(dir / "frames.csv"));
     REQUIRE(rows.size() == kFrames + 1);
     const auto& header = rows[0];
-    CHECK(header.size() == 37);
+    CHECK(header.size() == 38);  // cov_problem among them
+    CHECK(columnOf(header, "cov_problem") == columnOf(header, "inside_95") + 1);
     for (const auto& r : rows) CHECK(r.size() == header.size());
     const auto& f7 = rowOf(rows, "7");
     const double x7_mm = in.frames[7].errors.position_error_m.x() * 1e3;
@@ -270,6 +271,7 @@ TEST_CASE("the report folder holds the CSV files plots and Markdown with the exp
           Approx(alphaOf(7) * kDegPerRad).epsilon(1e-12));
     CHECK(f7[columnOf(header, "alpha2_deg")].empty());  // odd frame: no rotation
     CHECK(f7[columnOf(header, "has_estimate")] == "1");
+    CHECK(f7[columnOf(header, "cov_problem")].empty());
     const auto& f3 = rowOf(rows, "3");
     CHECK(f3[columnOf(header, "has_estimate")] == "0");
     CHECK(f3[columnOf(header, "failure")] == "too few markers");

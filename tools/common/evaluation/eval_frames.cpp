@@ -3,8 +3,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
+#include <set>
+#include <system_error>
+
+#include <Eigen/Eigenvalues>
 
 #include "tools/common/cli/tool_error.hpp"
 
@@ -73,7 +79,141 @@ std::optional<InfluencingParams> influence(const TruthTarget& truth, const Marke
   return influencingParameters(points);
 }
 
+std::string sizeText(int width, int height) { return std::to_string(width) + "x" + std::to_string(height); }
+
+// What differs between the headers of two truth files ("" when they are of the same render).
+std::string headerDifferences(const TruthHeader& a, const TruthHeader& b) {
+  std::string out;
+  auto add = [&out](const std::string& what) { out += (out.empty() ? "" : ", ") + what; };
+  if (a.scene_name != b.scene_name) add("scene '" + a.scene_name + "' vs '" + b.scene_name + "'");
+  if (a.seed != b.seed) add("seed " + std::to_string(a.seed) + " vs " + std::to_string(b.seed));
+  if (a.frames != b.frames) add("frames " + std::to_string(a.frames) + " vs " + std::to_string(b.frames));
+  if (a.width != b.width || a.height != b.height)
+    add("image size " + sizeText(a.width, a.height) + " vs " + sizeText(b.width, b.height));
+  return out;
+}
+
+// The folder holding the image of `f`: its path as given (relative to the current folder), else relative
+// to the log's folder; empty when neither holds the image.
+std::filesystem::path findImageFolder(const LoggedFrame& f, const std::filesystem::path& log_dir) {
+  const std::filesystem::path image(f.image);
+  std::vector<std::filesystem::path> candidates{image};
+  if (image.is_relative()) candidates.push_back(log_dir / image);
+  for (const std::filesystem::path& c : candidates) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(c, ec)) {
+      const std::filesystem::path dir = c.parent_path();
+      return dir.empty() ? std::filesystem::path(".") : dir;
+    }
+  }
+  return {};
+}
+
+std::string shortNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
 }  // namespace
+
+std::string covarianceProblem(const Matrix6d& cov) {
+  if (!cov.allFinite()) return "not finite";
+  const double scale = cov.cwiseAbs().maxCoeff();
+  if ((cov - cov.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale) return "not symmetric";
+  const double largest_variance = cov.diagonal().maxCoeff();
+  if (largest_variance > kMaxUsableVariance)
+    return "absurdly large (variance " + shortNumber(largest_variance) + ")";
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(0.5 * (cov + cov.transpose()), Eigen::EigenvaluesOnly);
+  if (eig.info() != Eigen::Success) return "not positive definite (no eigen decomposition)";
+  const Vector6d lambda = eig.eigenvalues();  // ascending
+  if (!(lambda[0] > 0.0)) return "not positive definite (smallest eigenvalue " + shortNumber(lambda[0]) + ")";
+  if (lambda[0] <= 1e-12 * lambda[5]) {
+    return "nearly singular (eigenvalues " + shortNumber(lambda[0]) + " to " + shortNumber(lambda[5]) + ")";
+  }
+  return {};
+}
+
+std::vector<const FrameResult*> flaggedCovariances(const std::vector<FrameResult>& frames) {
+  std::vector<const FrameResult*> out;
+  for (const FrameResult& f : frames) {
+    if (f.has_estimate && !f.covariance_problem.empty()) out.push_back(&f);
+  }
+  return out;
+}
+
+std::string flaggedCovarianceLine(const std::vector<FrameResult>& frames, std::size_t listed) {
+  const std::vector<const FrameResult*> flagged = flaggedCovariances(frames);
+  if (flagged.empty()) return {};
+  std::string out = std::to_string(flagged.size()) +
+                    " pose(s) with an unusable covariance, left out of the sigmas, NEES and coverage: ";
+  for (std::size_t i = 0; i < flagged.size() && i < listed; ++i) {
+    out += (i == 0 ? "" : ", ") + std::string("frame ") + std::to_string(flagged[i]->frame) + " (" +
+           flagged[i]->covariance_problem + ")";
+  }
+  if (flagged.size() > listed) out += " and " + std::to_string(flagged.size() - listed) + " more";
+  return out;
+}
+
+std::vector<std::string> checkSameSequence(const TruthFile& truth, const std::string& truth_path,
+                                           const std::vector<LoggedFrame>& log, const std::string& log_path) {
+  const std::string both = "'" + log_path + "' and '" + truth_path + "' are not of the same scene: ";
+  const TruthHeader& h = truth.header;
+  std::vector<std::string> notes;
+  int unsized = 0;
+  for (const LoggedFrame& f : log) {
+    if (f.width == 0) {
+      ++unsized;
+      continue;
+    }
+    if (f.width != h.width || f.height != h.height) {
+      throw ToolError(both + "line " + std::to_string(f.line) + "'s image '" + f.image + "' is " +
+                      sizeText(f.width, f.height) + ", the frames of scene '" + h.scene_name + "' are " +
+                      sizeText(h.width, h.height));
+    }
+  }
+  if (unsized > 0) {
+    notes.push_back(log_path + ": " + std::to_string(unsized) +
+                    " line(s) without \"width\" and \"height\": their image size is not checked");
+  }
+  const std::filesystem::path truth_dir = truth.folder.empty() ? "." : truth.folder;
+  const std::filesystem::path log_dir = std::filesystem::path(log_path).parent_path();
+  std::set<std::string> checked;
+  for (const LoggedFrame& f : log) {
+    const std::string given = std::filesystem::path(f.image).parent_path().string();
+    if (!checked.insert(given).second) continue;
+    const std::string shown = given.empty() ? "." : given;
+    const std::filesystem::path dir = findImageFolder(f, log_dir.empty() ? "." : log_dir);
+    if (dir.empty()) {
+      notes.push_back(log_path + ": line " + std::to_string(f.line) + "'s image '" + f.image +
+                      "' is not found: its folder's scene is not checked (the image size is)");
+      continue;
+    }
+    std::error_code ec;
+    if (std::filesystem::equivalent(dir, truth_dir, ec)) continue;
+    const std::filesystem::path other = dir / "truth.jsonl";
+    if (!std::filesystem::exists(other, ec)) {
+      notes.push_back(log_path + ": the images of line " + std::to_string(f.line) + " are in '" + shown +
+                      "', not in the truth file's folder, and it holds no truth.jsonl: their scene is " +
+                      "checked by the image size only");
+      continue;
+    }
+    TruthFile theirs;
+    try {
+      theirs = TruthFile::load(other.string());
+    } catch (const ToolError& e) {
+      throw ToolError(both + "the images of line " + std::to_string(f.line) + " are in '" + shown +
+                      "', another render, whose truth cannot be read: " + e.what());
+    }
+    const std::string differences = headerDifferences(theirs.header, h);
+    if (!differences.empty()) {
+      throw ToolError(
+          both + "the images of line " + std::to_string(f.line) + " are in '" + shown +
+          "', rendered from another scene (its truth.jsonl against the truth file: " + differences + ")");
+    }
+  }
+  return notes;
+}
 
 std::vector<FrameResult> evaluateFrames(const TruthFile& truth, int target, const MarkerMap& map,
                                         const std::vector<LoggedFrame>& log, const std::string& log_path) {
@@ -110,11 +250,16 @@ std::vector<FrameResult> evaluateFrames(const TruthFile& truth, int target, cons
       r.cov = f.target->cov;
       r.inliers = f.target->inliers;
       r.errors = comparePoses(r.T_true, r.T_est);
-      r.sigmas = propagateToReportedErrors(r.T_est, r.cov);
-      r.check = checkCovariance(r.errors.error, r.cov);
       r.influence = influence(tt, map, inlierMarkers(f, tt, map, r.inliers));
-      r.position_sigma_m = std::sqrt(std::max(0.0, r.cov.topLeftCorner<3, 3>().trace()));
-      r.rotation_sigma_rad = std::sqrt(std::max(0.0, r.cov.bottomRightCorner<3, 3>().trace()));
+      r.covariance_problem = covarianceProblem(r.cov);
+      if (r.covariance_problem.empty()) {
+        r.sigmas = propagateToReportedErrors(r.T_est, r.cov);
+        r.check = checkCovariance(r.errors.error, r.cov);
+        r.position_sigma_m = std::sqrt(r.cov.topLeftCorner<3, 3>().trace());
+        r.rotation_sigma_rad = std::sqrt(r.cov.bottomRightCorner<3, 3>().trace());
+      } else {
+        r.position_sigma_m = r.rotation_sigma_rad = std::numeric_limits<double>::quiet_NaN();
+      }
     } else {
       r.failure = f.target_error.empty() ? "no pose" : f.target_error;
     }
@@ -141,6 +286,12 @@ SequenceSummary summarise(const std::vector<FrameResult>& frames) {
     if (f.sigmas) {
       sig_pos.push_back(f.sigmas->position_m * 1e3);
       sig_rot.push_back(f.sigmas->euler_rad * kRadToDeg);
+    }
+    if (!f.covariance_problem.empty()) {
+      // Its error counts; its covariance gives no NEES, coverage or sigma (a NaN one is left out).
+      ++s.unusable_covariances;
+      samples.push_back({f.errors.error, Matrix6d::Constant(std::numeric_limits<double>::quiet_NaN())});
+      continue;
     }
     samples.push_back({f.errors.error, f.cov});
   }

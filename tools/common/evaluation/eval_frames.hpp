@@ -34,6 +34,9 @@ struct FrameResult {
   Pose T_true = Pose::Identity();
   Pose T_est = Pose::Identity();
   Matrix6d cov = Matrix6d::Zero();  ///< the pipeline's covariance (DESIGN.md convention)
+  /// Why `cov` is not usable (covarianceProblem); empty when it is. A flagged frame keeps its errors but
+  /// has no sigmas, NEES or coverage, and the report counts and names it.
+  std::string covariance_problem;
   PoseErrors errors;
   std::optional<ReportedSigmas> sigmas;  ///< per-axis sigmas of the reported errors
   CovarianceCheck check;
@@ -41,6 +44,35 @@ struct FrameResult {
   double rotation_sigma_rad = 0.0;  ///< RU: sqrt(trace) of the rotation block
   double position_sigma_m = 0.0;    ///< PU: sqrt(trace) of the position block
 };
+
+/// Largest variance taken as an uncertainty (m^2 or rad^2): a sigma above 1000 m or 1000 rad says nothing
+/// about a pose seen by a camera, and its NEES would be ~0.
+inline constexpr double kMaxUsableVariance = 1e6;
+
+/// Why a reported pose covariance cannot be used for sigmas, NEES and coverage: "not finite", "not
+/// symmetric", "not positive definite (smallest eigenvalue ...)", "nearly singular (...)" (smallest
+/// eigenvalue at most 1e-12 of the largest, as checkCovariance), "absurdly large (... variance ...)"
+/// (above kMaxUsableVariance). Empty when it is usable.
+std::string covarianceProblem(const Matrix6d& cov);
+
+/// The frames of `frames` with an estimate whose covariance is flagged (covarianceProblem).
+std::vector<const FrameResult*> flaggedCovariances(const std::vector<FrameResult>& frames);
+
+/// One line naming the flagged frames and why ("2 pose(s) with an unusable covariance, left out of the
+/// sigmas, NEES and coverage: frame 0 (not positive definite ...), frame 3 (...)"); at most `listed`
+/// frames named, then "and N more". Empty when none is flagged.
+std::string flaggedCovarianceLine(const std::vector<FrameResult>& frames, std::size_t listed = 10);
+
+/// Checks that the pipeline's output `log` (read from `log_path`) is of the sequence of `truth` (read from
+/// `truth_path`) before its lines are paired by image file name. `fidpose detect` writes no scene id, so
+/// the scene is identified by what its lines do carry: every line's "width" x "height" must be the truth
+/// header's image size, and the folder of the lines' images, when it is found (the image path as given,
+/// then relative to the log's folder) and is not the truth's folder, must hold no truth.jsonl of another
+/// render (scene name, seed, frames or image size differ). Throws ToolError naming both files and what
+/// differs. Returns notes for stderr: what could not be checked (a line without a size, an images' folder
+/// not found or without a truth.jsonl).
+std::vector<std::string> checkSameSequence(const TruthFile& truth, const std::string& truth_path,
+                                           const std::vector<LoggedFrame>& log, const std::string& log_path);
 
 /// Pairs every line of the pipeline's output with its truth frame (by image file name) for target
 /// `target` (an index of the truth header), and computes errors, sigmas and influencing parameters (over
@@ -51,8 +83,9 @@ std::vector<FrameResult> evaluateFrames(const TruthFile& truth, int target, cons
 
 /// Summaries over the frames with an estimate.
 struct SequenceSummary {
-  int frames = 0;                                              ///< frames evaluated
-  int estimated = 0;                                           ///< frames with a pose
+  int frames = 0;                ///< frames evaluated
+  int estimated = 0;             ///< frames with a pose
+  int unusable_covariances = 0;  ///< of them, with a flagged covariance (FrameResult::covariance_problem)
   std::array<std::optional<AxisStats>, 3> position_mm;         ///< error per axis, mm
   std::array<std::optional<AxisStats>, 3> rotation_deg;        ///< Z-Y-X angle error per axis, deg
   std::optional<AxisStats> position_norm_mm;                   ///< |position error|, mm

@@ -2,11 +2,10 @@
 #include "tools/common/io/json_value.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "platform/files/text_file.hpp"
 #include "tools/common/cli/tool_error.hpp"
 
 namespace fidpose::tools {
@@ -183,13 +182,17 @@ std::size_t JsonValue::size() const {
   return 0;
 }
 
+std::string readJsonInputText(const std::string& path, const std::string& what) {
+  std::string text;
+  std::string error;
+  if (!platform::readTextFile(path, &text, &error, kMaxJsonInputBytes)) throw ToolError(what + ": " + error);
+  return text;
+}
+
 JsonValue readJsonFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ToolError(path + ": cannot open");
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::string text = readJsonInputText(path, "JSON file");
   try {
-    return JsonValue::parse(text.str());
+    return JsonValue::parse(text);
   } catch (const ToolError& e) {
     throw ToolError(path + ": " + e.what());
   }

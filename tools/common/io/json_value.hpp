@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <cstddef>
 #include <map>
 #include <memory>
 #include <string>
@@ -56,7 +57,16 @@ class JsonValue {
   std::map<std::string, JsonValue> object_;
 };
 
-/// Reads and parses a JSON file; throws ToolError naming the file on failure.
+/// Largest JSON or JSON-lines input the tools read (a JSON file, a truth file, a pose log), bytes.
+inline constexpr std::size_t kMaxJsonInputBytes = std::size_t{256} << 20;
+
+/// The whole text of the JSON or JSON-lines input `path`, `what` naming it in errors ("the truth file").
+/// Only a regular file is opened (platform::readTextFile): a folder, a FIFO (refused at once, never
+/// waited on), a device, a symbolic link loop, a file without read permission or larger than
+/// kMaxJsonInputBytes throws ToolError naming `what`, the path and the real cause.
+std::string readJsonInputText(const std::string& path, const std::string& what);
+
+/// Reads and parses a JSON file (readJsonInputText); throws ToolError naming the file on failure.
 JsonValue readJsonFile(const std::string& path);
 
 }  // namespace fidpose::tools

@@ -2,7 +2,7 @@
 #include "tools/common/io/pose_log.hpp"
 
 #include <cmath>
-#include <fstream>
+#include <sstream>
 
 #include "geometry/rotation_conversions.hpp"
 #include "tools/common/cli/tool_error.hpp"
@@ -38,8 +38,7 @@ LoggedPose readPose(const JsonValue& t) {
 }  // namespace
 
 std::vector<LoggedFrame> readDetectLog(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ToolError(path + ": cannot open the pipeline's output");
+  std::istringstream in(readJsonInputText(path, "the pipeline's output"));
   std::vector<LoggedFrame> frames;
   std::string line;
   int line_no = 0;
@@ -57,6 +56,11 @@ std::vector<LoggedFrame> readDetectLog(const std::string& path) {
       LoggedFrame f;
       f.image = v["image"].asString();
       f.line = line_no;
+      if (v.has("width") || v.has("height")) {
+        f.width = v["width"].asInt();
+        f.height = v["height"].asInt();
+        if (f.width <= 0 || f.height <= 0) throw ToolError("\"width\" and \"height\" must be positive");
+      }
       for (const JsonValue& m : v["markers"].asArray()) {
         LoggedMarker lm;
         lm.id = m["id"].asInt();

@@ -35,6 +35,8 @@ struct LoggedPose {
 struct LoggedFrame {
   std::string image;  ///< the image's path as the pipeline gave it
   int line = 0;       ///< line in the log, 1-based
+  int width = 0;      ///< the image's size, pixels ("width", "height"); 0 when the line has none
+  int height = 0;
   std::vector<LoggedMarker> markers;
   std::optional<LoggedPose> target;  ///< empty when the pipeline had no pose (target null)
   std::string target_error;          ///< the pipeline's reason when there is none

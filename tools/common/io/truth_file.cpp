@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "geometry/rotation_conversions.hpp"
@@ -107,8 +106,7 @@ std::string truthFrameLine(const TruthFrame& f) {
 }
 
 TruthFile TruthFile::load(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ToolError(path + ": cannot open the truth file");
+  std::istringstream in(readJsonInputText(path, "the truth file"));
   TruthFile file;
   file.folder = std::filesystem::path(path).parent_path().string();
   std::string line;

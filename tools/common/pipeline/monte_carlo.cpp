@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tools/common/pipeline/monte_carlo.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <string>
 #include <thread>
 
 #include <opencv2/core.hpp>
@@ -36,6 +39,37 @@ DetectorParams detectorParamsForMap(const MarkerMap& map) {
     params.dictionaries[params.dictionary_count++] = m.dictionary;
   }
   return params;
+}
+
+std::size_t monteCarloJobBytes(const SceneSpec& spec) {
+  const auto pixels = static_cast<std::size_t>(std::max(0, spec.camera.camera.width)) *
+                      static_cast<std::size_t>(std::max(0, spec.camera.camera.height));
+  const auto k = static_cast<std::size_t>(std::max(1, spec.camera.supersample));
+  std::size_t per_pixel = k == 1 ? 28 : 20 * k * k + 4 * k + 8;  // renderer.hpp, RendererLimits
+  if (spec.camera.motion_samples > 1) per_pixel += 4 * k * k;    // the sub-exposures' sum
+  per_pixel += 1 + kDetectorBytesPerPixel;                       // the 8-bit image, the detector
+  return pixels * per_pixel;
+}
+
+std::size_t physicalMemoryBytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES);
+  const long page = ::sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) return 0;
+  return static_cast<std::size_t>(pages) * static_cast<std::size_t>(page);
+}
+
+void checkMonteCarloMemory(const SceneSpec& spec, int jobs, int realisations, const std::string& option) {
+  const std::size_t threads = static_cast<std::size_t>(std::max(1, std::min(jobs, realisations)));
+  const std::size_t per_job = monteCarloJobBytes(spec);
+  const std::size_t machine = physicalMemoryBytes();
+  if (machine == 0 || threads * per_job <= machine) return;
+  const auto mb = [](std::size_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MB"; };
+  throw UsageError(
+      option + " " + std::to_string(jobs) + ": " + std::to_string(threads) + " Monte Carlo jobs of " +
+      mb(per_job) + " each (scene '" + spec.name + "' at " + std::to_string(spec.camera.camera.width) + "x" +
+      std::to_string(spec.camera.camera.height) + ", supersample " + std::to_string(spec.camera.supersample) +
+      ") need " + mb(threads * per_job) + ", more than the machine's " + mb(machine) + "; at most " +
+      std::to_string(machine / std::max<std::size_t>(1, per_job)) + " jobs fit");
 }
 
 MonteCarloFrame monteCarloFrame(const SceneSpec& spec, int target, const std::string& camera_path,
