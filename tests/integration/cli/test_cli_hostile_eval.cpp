@@ -35,14 +35,16 @@ std::string readText(const fs::path& path) {
   return ss.str();
 }
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 // A static plate of four markers, small enough to render and detect in a blink.
 std::string tinyScene(const std::string& name, int width, int height, int seed, double distance_m) {
   const double fx = width * 0.9;
   std::ostringstream s;
-  s << "fidpose_scene: 1\nname: " << name << "\nseed: " << seed << "\ncamera:\n  resolution: [" << width << ", "
-    << height << "]\n  fx: " << fx << "\n  sensor: {blur_sigma_px: 0.6, read_noise_dn: 1}\n"
+  s << "fidpose_scene: 1\nname: " << name << "\nseed: " << seed << "\ncamera:\n  resolution: [" << width
+    << ", " << height << "]\n  fx: " << fx << "\n  sensor: {blur_sigma_px: 0.6, read_noise_dn: 1}\n"
     << "targets:\n  - name: plate\n    kind: markers\n    list:\n"
     << "      - {id: 1, dictionary: DICT_6X6_250, side_m: 0.05, t_m: [-0.04, -0.04, 0]}\n"
     << "      - {id: 2, dictionary: DICT_6X6_250, side_m: 0.05, t_m: [0.04, -0.04, 0]}\n"
@@ -63,7 +65,8 @@ struct Rendered {
 Rendered render(const fs::path& root, const std::string& name, const std::string& scene) {
   const fs::path dir = root / name;
   writeText(root / (name + ".yaml"), scene);
-  const auto sim = runFidpose({"sim", (root / (name + ".yaml")).string(), "--out", dir.string(), "--frames", "2"});
+  const auto sim =
+      runFidpose({"sim", (root / (name + ".yaml")).string(), "--out", dir.string(), "--frames", "2"});
   INFO(sim.err);
   REQUIRE(sim.exit_code == 0);
   const auto detect = runFidpose({"detect", dir.string(), "--camera", (dir / "camera.yaml").string(), "--map",
@@ -77,7 +80,8 @@ Rendered render(const fs::path& root, const std::string& name, const std::string
 
 fidpose::test::CliResult eval(const fs::path& truth, const fs::path& poses, const fs::path& out,
                               std::vector<std::string> more = {"--monte-carlo", "0"}) {
-  std::vector<std::string> args{"eval", "--truth", truth.string(), "--poses", poses.string(), "--out", out.string()};
+  std::vector<std::string> args{"eval",         "--truth", truth.string(), "--poses",
+                                poses.string(), "--out",   out.string()};
   args.insert(args.end(), more.begin(), more.end());
   return runFidpose(args);
 }
@@ -142,7 +146,8 @@ TEST_CASE("fidpose eval refuses truth and poses of different scenes", "[cli][eva
   }
 }
 
-TEST_CASE("fidpose eval flags covariances that are not positive definite, finite or sane", "[cli][eval][hostile]") {
+TEST_CASE("fidpose eval flags covariances that are not positive definite, finite or sane",
+          "[cli][eval][hostile]") {
   const fs::path root = fidpose::test::scratchDir("hostile_eval_covariance");
   const Rendered a = render(root, "a", tinyScene("tiny-a", 640, 480, 3, 0.4));
   std::vector<std::string> log = lines(readText(a.poses));
@@ -150,7 +155,8 @@ TEST_CASE("fidpose eval flags covariances that are not positive definite, finite
   for (const std::string& line : log) REQUIRE(!JsonValue::parse(line)["target"].isNull());
 
   // Frame 0: a negative variance; frame 1: 1e300 on the diagonal.
-  log[0] = forgeCovariance(log[0], [](int i) { return std::string(i % 7 == 0 ? (i == 0 ? "-1e-6" : "1e-6") : "0"); });
+  log[0] = forgeCovariance(log[0],
+                           [](int i) { return std::string(i % 7 == 0 ? (i == 0 ? "-1e-6" : "1e-6") : "0"); });
   log[1] = forgeCovariance(log[1], [](int i) { return std::string(i % 7 == 0 ? "1e300" : "0"); });
   writeText(root / "forged.jsonl", log[0] + "\n" + log[1] + "\n");
 
@@ -200,7 +206,8 @@ TEST_CASE("fidpose eval flags covariances that are not positive definite, finite
   }
 }
 
-TEST_CASE("fidpose eval checks Monte Carlo counts and jobs against their limits when parsed", "[cli][eval][hostile]") {
+TEST_CASE("fidpose eval checks Monte Carlo counts and jobs against their limits when parsed",
+          "[cli][eval][hostile]") {
   const fs::path root = fidpose::test::scratchDir("hostile_eval_limits");
   const Rendered a = render(root, "a", tinyScene("tiny-a", 640, 480, 3, 0.4));
 
@@ -228,7 +235,8 @@ TEST_CASE("fidpose eval checks Monte Carlo counts and jobs against their limits 
     CHECK(contains(r.out, "per job"));
   }
   SECTION("a small Monte Carlo prints its memory per job") {
-    const auto r = eval(a.truth, a.poses, root / "rep", {"--monte-carlo", "2", "--mc-frames", "1", "--jobs", "2"});
+    const auto r =
+        eval(a.truth, a.poses, root / "rep", {"--monte-carlo", "2", "--mc-frames", "1", "--jobs", "2"});
     INFO(r.err);
     CHECK(r.exit_code == 0);
     // 640 x 480 at supersample 1: (28 + 9) bytes per pixel, 10.8 MB (rounded up).
@@ -261,8 +269,8 @@ TEST_CASE("fidpose eval checks Monte Carlo counts and jobs against their limits 
     CHECK_FALSE(contains(r.err, "realisations..."));
   }
   SECTION("fidpose bench --monte-carlo checks its count too") {
-    const auto r = runFidpose({"bench", "--monte-carlo", "--scene", (root / "a.yaml").string(), "--realisations",
-                               "1000000000"});
+    const auto r = runFidpose(
+        {"bench", "--monte-carlo", "--scene", (root / "a.yaml").string(), "--realisations", "1000000000"});
     CHECK(r.exit_code == 2);
     CHECK(contains(r.err, "--realisations: 1000000000 is more than the limit of 100000"));
   }
@@ -279,7 +287,8 @@ TEST_CASE("fidpose eval opens only regular files and names the real cause", "[cl
   SECTION("a folder as --truth") {
     const auto r = eval(root / "a", a.poses, root / "rep");
     CHECK(r.exit_code == 1);
-    CHECK(contains(r.err, "the truth file: '" + (root / "a").string() + "' is not a regular file (it is a folder)"));
+    CHECK(contains(r.err,
+                   "the truth file: '" + (root / "a").string() + "' is not a regular file (it is a folder)"));
     CHECK_FALSE(contains(r.err, "empty"));
   }
   SECTION("a FIFO as --truth is refused at once, not waited on") {
@@ -290,12 +299,14 @@ TEST_CASE("fidpose eval opens only regular files and names the real cause", "[cl
   SECTION("a FIFO as --poses") {
     const auto r = eval(a.truth, fifo, root / "rep");
     CHECK(r.exit_code == 1);
-    CHECK(contains(r.err, "the pipeline's output: '" + fifo.string() + "' is not a regular file (it is a FIFO)"));
+    CHECK(contains(r.err,
+                   "the pipeline's output: '" + fifo.string() + "' is not a regular file (it is a FIFO)"));
   }
   SECTION("a symbolic link loop") {
     const auto r = eval(root / "loop_a", a.poses, root / "rep");
     CHECK(r.exit_code == 1);
-    CHECK(contains(r.err, "cannot open '" + (root / "loop_a").string() + "': too many levels of symbolic links"));
+    CHECK(contains(r.err,
+                   "cannot open '" + (root / "loop_a").string() + "': too many levels of symbolic links"));
   }
   SECTION("a missing poses file") {
     const auto r = eval(a.truth, root / "none.jsonl", root / "rep");
