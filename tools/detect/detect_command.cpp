@@ -36,15 +36,15 @@ Detects fiducial markers in images, folders of images (their image files, sorted
                       dictionary "DOTS" and id k); with --dots and no --dictionary only dot markers
   --draw OUTDIR       write an overlay per image to OUTDIR/<input stem>.png (video frames:
                       <stem>_f<frame>.png): outline, corner 0 marked in red, id
-  --json              one JSON line per image: {"image", ["frame",] "width", "height", "time_ms",
-                      "markers": [{"id", "dictionary", "corners", "corner_sigma_px", "margin"}]}
+  --json              one JSON line per image: {"image", ["image_percent",] ["frame",] "width", "height",
+                      "time_ms", "markers": [{"id", "dictionary", "corners", "corner_sigma_px", "margin"}]}
   --camera FILE       camera calibration (OpenCV FileStorage or ROS camera_info YAML); needed for poses.
                       Each image must have the calibration's size; a file without a size takes the
                       image's. The corner refinement then takes the lens distortion out (sides fitted
                       as straight lines of the undistorted image; corners still in pixels)
   --marker-length M   side of the markers' black square, metres: a pose per marker, T_C_M. In --json
                       each marker gains "pose": {"q_wxyz", "t", "cov", "ambiguous", "rms_px", "side_m"}
-                      (null when the estimate failed)
+                      (null, with "pose_error": the reason, when the estimate failed)
   --map FILE          marker map of the target (map/marker_map_format.md): the target's pose T_C_T,
                       "target": {"q_wxyz", "t", "cov", "inliers", "matched", "rms_px"} per image (null,
                       with "target_error", when there is none), "in_map" per marker; markers of the
@@ -64,6 +64,10 @@ position error t_true - t_hat in the camera frame (m^2), then the rotation vecto
 the camera frame (rad^2). "ambiguous": the two planar solutions of a single marker cannot be told apart.
 "pose_time_ms" is the wall time of all pose estimates of the image. Without --json, poses are printed in
 millimetres and Z-Y-X angles in degrees.
+
+JSON strings are valid UTF-8: bytes of a file name that are not UTF-8 become U+FFFD in "image", and
+"image_percent" then holds the exact name percent-encoded (every byte outside printable ASCII, and '%',
+as %HH).
 
 A calibration or map file that cannot be read or parsed is one error line and exit status 1 before any
 image is processed. Each unreadable or unsupported input, and each image whose size does not match the

@@ -3,6 +3,7 @@
 
 #include <cstdio>
 
+#include "text/utf8.hpp"
 #include "tools/common/cli/dictionary_list.hpp"
 #include "tools/common/io/json_writer.hpp"
 #include "tools/detect/pose_report.hpp"
@@ -13,6 +14,7 @@ std::string detectionJsonLine(const InputFrame& frame, const std::vector<MarkerD
                               double time_ms, const FramePoses* poses, double pose_time_ms) {
   JsonWriter w;
   w.beginObject().key("image").string(frame.path);
+  if (!validUtf8(frame.path)) w.key("image_percent").string(percentEncoded(frame.path));
   if (frame.frame) w.key("frame").number(*frame.frame);
   w.key("width").number(frame.image.cols).key("height").number(frame.image.rows);
   w.key("time_ms").number(time_ms, kTimeDecimals);

@@ -17,12 +17,15 @@ inline constexpr int kMarginDecimals = 4;
 inline constexpr int kTimeDecimals = 3;
 
 /// The JSON line of one frame (no trailing newline):
-/// {"image": PATH, ["frame": k,] "width": W, "height": H, "time_ms": T, "markers": [{"id": N,
+/// {"image": PATH, ["image_percent": ESCAPED,] ["frame": k,] "width": W, "height": H, "time_ms": T,
+/// "markers": [{"id": N,
 ///  "dictionary": NAME, "corners": [[x,y] x4], "corner_sigma_px": [s x4], "margin": M}, ...]}
 /// Corners in OpenCV's order and pixel convention; dot markers have "dictionary": "DOTS" and id = dot count.
 /// With `poses` (one report per marker, from --camera): each marker with a known side gains "pose" (T_C_M,
 /// pose_report.hpp), with a map each marker gains "in_map" and the line "target" (T_C_T) after
-/// "markers"; "pose_time_ms" is the wall time of all pose estimates of the image.
+/// "markers"; "pose_time_ms" is the wall time of all pose estimates of the image. A PATH that is not
+/// valid UTF-8 is written with U+FFFD for its stray bytes and, in "image_percent", percent-encoded
+/// (percentEncoded: the exact bytes).
 std::string detectionJsonLine(const InputFrame& frame, const std::vector<MarkerDetection>& markers,
                               double time_ms, const FramePoses* poses = nullptr, double pose_time_ms = 0.0);
 

@@ -48,7 +48,7 @@ void writeMarkerPose(JsonWriter& w, const MarkerPoseReport& report) {
   if (report.side_m <= 0.0) return;
   w.key("pose");
   if (!report.has_pose) {
-    w.null();
+    w.null().key("pose_error").string(report.failure.empty() ? "the pose estimate failed" : report.failure);
     return;
   }
   const RefineResult& best = report.pose.best;
@@ -64,7 +64,9 @@ void writeTargetPose(JsonWriter& w, const FramePoses& poses) {
   if (!poses.has_map) return;
   w.key("target");
   if (!poses.has_target) {
-    w.null().key("target_error").string(poses.target_failure);
+    w.null()
+        .key("target_error")
+        .string(poses.target_failure.empty() ? "the target pose estimate failed" : poses.target_failure);
     return;
   }
   const RefineResult& r = poses.target.refined;

@@ -23,7 +23,8 @@ inline constexpr int kRmsDecimals = 4;
 void writePoseMembers(JsonWriter& w, const Pose& T_a_b, const PoseCovariance& cov);
 
 /// The "pose" member of a marker: {"q_wxyz", "t", "cov", "ambiguous", "rms_px", "side_m"} of T_C_M, or
-/// null when a side was known but the estimate failed; nothing when no side is known for the marker.
+/// null, followed by "pose_error": the reason, when a side was known but the estimate failed; nothing
+/// when no side is known for the marker.
 void writeMarkerPose(JsonWriter& w, const MarkerPoseReport& report);
 
 /// The "target" member of an image: {"q_wxyz", "t", "cov", "inliers", "matched", "rms_px"} of T_C_T

@@ -42,7 +42,14 @@ class JsonWriter {
   bool after_key_ = false;
 };
 
-/// `text` as a JSON string literal, quotes included (control characters escaped as \uXXXX).
+/// `text` as a JSON string literal, quotes included: '"' and '\\' escaped, control characters (C0 and
+/// DEL) escaped as \n, \t, \r or \uXXXX, well-formed UTF-8 kept, and every byte that is not part of a
+/// well-formed UTF-8 character (a file name's raw bytes) replaced by U+FFFD, so that the output is always
+/// valid JSON in UTF-8. percentEncoded() keeps such bytes recoverable.
 std::string jsonQuote(std::string_view text);
+
+/// `text` with every byte outside printable ASCII (0x21..0x7E), and '%' itself, written as %HH (upper
+/// case hex): the exact bytes of a file name that is not valid UTF-8, in plain ASCII.
+std::string percentEncoded(std::string_view text);
 
 }  // namespace fidpose::tools
