@@ -116,7 +116,8 @@ bool inksConsistent(const ImageView& image, const Point2 q[4], int grid, const d
 }
 
 Status checkParams(const DetectorLimits& l, const DetectorParams& p) {
-  if (l.max_width < 1 || l.max_height < 1 || l.max_width > 16384 || l.max_height > 16384) {
+  if (l.max_width < 1 || l.max_height < 1 || l.max_width > DetectorLimits::kMaxImageSide ||
+      l.max_height > DetectorLimits::kMaxImageSide) {
     return Status::failure(StatusCode::kInvalidArgument,
                            "detector limits: max_width/max_height not in 1..16384");
   }

@@ -17,6 +17,8 @@ namespace fidpose {
 
 /// Sizes the detector allocates for at init. Inputs beyond them are dropped and counted, never UB.
 struct DetectorLimits {
+  /// Largest max_width and max_height init() accepts, pixels: the largest image side the detector takes.
+  static constexpr int kMaxImageSide = 16384;
   int max_width = 2208;
   int max_height = 1242;
   int max_candidates = 1024;         ///< quadrilateral candidates per frame
