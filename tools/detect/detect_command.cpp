@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tools/detect/detect_command.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -24,7 +25,7 @@ namespace fidpose::tools {
 namespace {
 
 constexpr const char* kUsage =
-    R"(usage: fidpose detect [--dictionary NAME[,NAME...]] [--dots] [--draw OUTDIR] [--json]
+    R"(usage: fidpose detect [--dictionary NAME[,NAME...]] [--dots] [--draw OUTDIR] [--json] [--bits N]
                      [--camera FILE [--marker-length M] [--map FILE]] INPUT...
 
 Detects fiducial markers in images, folders of images (their image files, sorted by name) and videos
@@ -37,7 +38,12 @@ Detects fiducial markers in images, folders of images (their image files, sorted
   --draw OUTDIR       write an overlay per image to OUTDIR/<input stem>.png (video frames:
                       <stem>_f<frame>.png): outline, corner 0 marked in red, id
   --json              one JSON line per image: {"image", ["image_percent",] ["frame",] "width", "height",
-                      "time_ms", "markers": [{"id", "dictionary", "corners", "corner_sigma_px", "margin"}]}
+                      ["significant_bits", "significant_bits_source",] "time_ms", "markers": [{"id",
+                      "dictionary", "corners", "corner_sigma_px", "margin"}], ["warnings"]}
+  --bits N            significant bits (1..16) of 16-bit images: values 0..2^N-1 are scaled to 0..255.
+                      Without it, a PNG's sBIT chunk gives the count, else the image's largest value
+                      (the fewest bits, 8..16, that hold it: 12-bit data in a 16-bit file gives 12, with a
+                      warning). 8-bit images are used as they are
   --camera FILE       camera calibration (OpenCV FileStorage or ROS camera_info YAML); needed for poses.
                       Each image must have the calibration's size; a file without a size takes the
                       image's. The corner refinement then takes the lens distortion out (sides fitted
@@ -65,14 +71,20 @@ the camera frame (rad^2). "ambiguous": the two planar solutions of a single mark
 "pose_time_ms" is the wall time of all pose estimates of the image. Without --json, poses are printed in
 millimetres and Z-Y-X angles in degrees.
 
-JSON strings are valid UTF-8: bytes of a file name that are not UTF-8 become U+FFFD in "image", and
+Inputs: only regular files are opened (a folder, FIFO, device or symlink loop given or found where an
+image is expected is an error naming it). The header of a PNG, JPEG, BMP, PNM or TIFF file is read
+before decoding: an image larger than the detector's largest (16384 x 16384) is refused undecoded
+("image too large"); other formats are checked once decoded. A truncated or damaged file (PNG: no IEND
+chunk or a chunk's CRC wrong; JPEG: no end-of-image marker; BMP, PNM: fewer bytes than the header says)
+that still decodes is detected in as far as the decoder got, with a warning: on stderr, and in --json in
+the line's "warnings"; one that does not decode is an error. JSON strings are valid UTF-8: bytes of a file name that are not UTF-8 become U+FFFD in "image", and
 "image_percent" then holds the exact name percent-encoded (every byte outside printable ASCII, and '%',
 as %HH).
 
 A calibration or map file that cannot be read or parsed is one error line and exit status 1 before any
 image is processed. Each unreadable or unsupported input, and each image whose size does not match the
-calibration, gives one error line on stderr; the other inputs are still
-processed and the exit status is 1. Usage errors exit with 2.
+calibration, gives one error line on stderr; the other inputs are still processed and the exit status is
+1. Warnings do not change the exit status. Usage errors exit with 2.
 )";
 
 DetectorParams paramsFromArgs(const ParsedArgs& args) {
@@ -87,6 +99,24 @@ DetectorParams paramsFromArgs(const ParsedArgs& args) {
   params.dictionary_count = static_cast<int>(ids.size());
   for (std::size_t i = 0; i < ids.size(); ++i) params.dictionaries[i] = ids[i];
   return params;
+}
+
+void warn(const std::string& message) {
+  std::cout.flush();
+  std::cerr << "fidpose detect: warning: " << message << '\n';
+}
+
+/// The --bits value: an integer in 1..16.
+std::optional<int> bitsFromArgs(const ParsedArgs& args) {
+  const std::optional<std::string> text = args.value("bits");
+  if (!text) return std::nullopt;
+  int value = 0;
+  const char* end = text->data() + text->size();
+  const auto [ptr, err] = std::from_chars(text->data(), end, value);
+  if (text->empty() || err != std::errc() || ptr != end || value < 1 || value > 16) {
+    throw UsageError("--bits: '" + *text + "' is not a bit count in 1..16");
+  }
+  return value;
 }
 
 /// The pose options, checked: --marker-length and --map need --camera; the length is a positive number.
@@ -123,6 +153,7 @@ int runDetect(const std::vector<std::string>& argv) {
                                {"dots", false},
                                {"draw", true},
                                {"json", false},
+                               {"bits", true},
                                {"camera", true},
                                {"marker-length", true},
                                {"map", true}});
@@ -132,6 +163,7 @@ int runDetect(const std::vector<std::string>& argv) {
   }
   if (args.positional().empty()) throw UsageError("no INPUT given");
   const DetectorParams params = paramsFromArgs(args);
+  const std::optional<int> bits = bitsFromArgs(args);
   const bool json = args.has("json");
   std::optional<std::filesystem::path> draw_dir;
   if (const auto dir = args.value("draw")) {
@@ -154,13 +186,35 @@ int runDetect(const std::vector<std::string>& argv) {
   };
   const auto on_frame = [&](const InputFrame& frame) {
     try {
+      FrameNotes notes;
+      notes.warnings = frame.warnings;
+      if (frame.image.depth() == CV_16U) {
+        if (bits) {
+          notes.significant_bits = *bits;
+          notes.bits_source = "--bits";
+        } else if (frame.significant_bits > 0 && frame.significant_bits <= 16) {
+          notes.significant_bits = frame.significant_bits;
+          notes.bits_source = "png sBIT";
+        } else {
+          notes.significant_bits = significantBitsFromMaximum(frame.image);
+          notes.bits_source = "image maximum";
+          notes.warnings.push_back(
+              frame.path + ": 16-bit image scaled from " + std::to_string(notes.significant_bits) +
+              " significant bits (its largest value; the file does not say; --bits N sets it)");
+        }
+      }
+      if (!json) {
+        for (const std::string& warning : notes.warnings) warn(warning);
+      }
       // The camera first: an image the calibration does not fit is not detected in at all.
       std::optional<CameraModel> camera;
       if (pose_stage) {
         camera = pose_stage->cameraFor(frame.image.cols, frame.image.rows);
         detector.setCamera(*camera);  // corners refined with the lens distortion taken out
       }
-      const DetectionRun run = detector.detect(toGrey(frame.image));
+      const cv::Mat grey =
+          notes.significant_bits > 0 ? toGrey(frame.image, notes.significant_bits) : toGrey(frame.image);
+      const DetectionRun run = detector.detect(grey);
       std::optional<FramePoses> poses;
       double pose_time_ms = 0.0;
       if (pose_stage) {
@@ -172,12 +226,13 @@ int runDetect(const std::vector<std::string>& argv) {
       ++frames;
       markers_total += run.markers.size();
       if (json) {
-        std::cout << detectionJsonLine(frame, run.markers, run.time_ms, poses_ptr, pose_time_ms) << '\n';
+        std::cout << detectionJsonLine(frame, run.markers, run.time_ms, poses_ptr, pose_time_ms, &notes)
+                  << '\n';
       } else {
         std::cout << detectionSummary(frame, run.markers, run.time_ms, poses_ptr);
       }
       if (draw_dir) {
-        cv::Mat overlay = toBgr(frame.image);
+        cv::Mat overlay = notes.significant_bits > 0 ? toBgr(grey) : toBgr(frame.image);
         drawMarkers(overlay, run.markers);
         writeImage(*draw_dir / overlayFileName(frame), overlay);
       }
@@ -189,7 +244,8 @@ int runDetect(const std::vector<std::string>& argv) {
       ++failed_frames;
     }
   };
-  const int input_errors = forEachInputFrame(args.positional(), on_frame, report_error);
+  const int input_errors = forEachInputFrame(args.positional(), DetectorLimits::kMaxImageSide,
+                                             DetectorLimits::kMaxImageSide, on_frame, report_error);
   const int errors = input_errors + failed_frames;
   if (!json) {
     std::cout << frames << " image" << (frames == 1 ? "" : "s") << ", " << markers_total << " marker"

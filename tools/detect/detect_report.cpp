@@ -11,12 +11,17 @@
 namespace fidpose::tools {
 
 std::string detectionJsonLine(const InputFrame& frame, const std::vector<MarkerDetection>& markers,
-                              double time_ms, const FramePoses* poses, double pose_time_ms) {
+                              double time_ms, const FramePoses* poses, double pose_time_ms,
+                              const FrameNotes* notes) {
   JsonWriter w;
   w.beginObject().key("image").string(frame.path);
   if (!validUtf8(frame.path)) w.key("image_percent").string(percentEncoded(frame.path));
   if (frame.frame) w.key("frame").number(*frame.frame);
   w.key("width").number(frame.image.cols).key("height").number(frame.image.rows);
+  if (notes != nullptr && notes->significant_bits > 0) {
+    w.key("significant_bits").number(notes->significant_bits);
+    w.key("significant_bits_source").string(notes->bits_source);
+  }
   w.key("time_ms").number(time_ms, kTimeDecimals);
   if (poses != nullptr) w.key("pose_time_ms").number(pose_time_ms, kTimeDecimals);
   w.key("markers").beginArray();
@@ -38,6 +43,11 @@ std::string detectionJsonLine(const InputFrame& frame, const std::vector<MarkerD
   }
   w.endArray();
   if (poses != nullptr) writeTargetPose(w, *poses);
+  if (notes != nullptr && !notes->warnings.empty()) {
+    w.key("warnings").beginArray();
+    for (const std::string& warning : notes->warnings) w.string(warning);
+    w.endArray();
+  }
   w.endObject();
   return w.str();
 }

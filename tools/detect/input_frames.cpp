@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <system_error>
+#include <utility>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -17,11 +18,30 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void readImageFile(const fs::path& path, const FrameHandler& on_frame) {
+struct Limits {
+  int max_width;
+  int max_height;
+};
+
+void readImageFile(const fs::path& path, const Limits& limits, const FrameHandler& on_frame) {
+  LoadedImage loaded = loadImage(path, limits.max_width, limits.max_height);
   InputFrame frame;
   frame.path = path.string();
-  frame.image = readImage(path);
+  frame.image = std::move(loaded.image);
+  frame.warnings = std::move(loaded.warnings);
+  frame.significant_bits = loaded.header.significant_bits;
   on_frame(frame);
+}
+
+/// Why `status` (of an input that is neither a folder nor a regular file) cannot be read.
+std::string kindProblem(const fs::file_status& status) {
+  switch (status.type()) {
+    case fs::file_type::fifo: return "not a regular file (a FIFO)";
+    case fs::file_type::block:
+    case fs::file_type::character: return "not a regular file (a device)";
+    case fs::file_type::socket: return "not a regular file (a socket)";
+    default: return "not a regular file or folder";
+  }
 }
 
 void readVideoFile(const fs::path& path, const FrameHandler& on_frame) {
@@ -62,11 +82,19 @@ bool looksLikeImage(const fs::path& path) {
 }
 
 // Reads one command-line input; returns the number of errors reported for files inside a folder.
-int readInput(const std::string& input, const FrameHandler& on_frame, const InputErrorHandler& on_error) {
+int readInput(const std::string& input, const Limits& limits, const FrameHandler& on_frame,
+              const InputErrorHandler& on_error) {
   const fs::path path(input);
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) throw ToolError(input + ": no such file or folder");
+  if (ec && ec != std::errc::no_such_file_or_directory) {
+    if (ec == std::errc::too_many_symbolic_link_levels) {
+      throw ToolError(input + ": symlink loop (too many levels of symbolic links)");
+    }
+    if (ec == std::errc::permission_denied) throw ToolError(input + ": permission denied");
+    throw ToolError(input + ": " + ec.message());
+  }
+  if (!fs::exists(status)) throw ToolError(input + ": no such file or folder");
   if (fs::is_directory(status)) {
     const std::vector<fs::path> images = listImages(path);
     if (images.empty()) throw ToolError(input + ": folder contains no image files");
@@ -74,7 +102,7 @@ int readInput(const std::string& input, const FrameHandler& on_frame, const Inpu
     int errors = 0;
     for (const fs::path& image : images) {
       try {
-        readImageFile(image, on_frame);
+        readImageFile(image, limits, on_frame);
       } catch (const ToolError& e) {
         on_error(e.what());
         ++errors;
@@ -82,13 +110,13 @@ int readInput(const std::string& input, const FrameHandler& on_frame, const Inpu
     }
     return errors;
   }
-  if (!fs::is_regular_file(status)) throw ToolError(input + ": not a regular file or folder");
+  if (!fs::is_regular_file(status)) throw ToolError(input + ": " + kindProblem(status));
   if (hasImageExtension(path)) {
-    readImageFile(path, on_frame);
+    readImageFile(path, limits, on_frame);
   } else if (hasVideoExtension(path)) {
     readVideoFile(path, on_frame);
   } else if (looksLikeImage(path)) {
-    readImageFile(path, on_frame);
+    readImageFile(path, limits, on_frame);
   } else {
     throw ToolError(input + ": unsupported input type '" + path.extension().string() +
                     "' (expected an image, a folder of images or a video)");
@@ -98,12 +126,13 @@ int readInput(const std::string& input, const FrameHandler& on_frame, const Inpu
 
 }  // namespace
 
-int forEachInputFrame(const std::vector<std::string>& inputs, const FrameHandler& on_frame,
-                      const InputErrorHandler& on_error) {
+int forEachInputFrame(const std::vector<std::string>& inputs, int max_width, int max_height,
+                      const FrameHandler& on_frame, const InputErrorHandler& on_error) {
+  const Limits limits{max_width, max_height};
   int errors = 0;
   for (const std::string& input : inputs) {
     try {
-      errors += readInput(input, on_frame, on_error);
+      errors += readInput(input, limits, on_frame, on_error);
     } catch (const ToolError& e) {
       on_error(e.what());
       ++errors;

@@ -30,6 +30,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
+std::string readBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 void writeBytes(const fs::path& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary);
   out << bytes;
@@ -39,9 +46,177 @@ void writeBytes(const fs::path& path, const std::string& bytes) {
 fs::path photo17() { return realDir() / "choriginal.jpg"; }  // 17 DICT_6X6_250 markers
 fs::path photo6() { return realDir() / "singlemarkersoriginal.jpg"; }
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+std::uint32_t crc32(const std::string& bytes) {
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (const char ch : bytes) {
+    c ^= static_cast<unsigned char>(ch);
+    for (int k = 0; k < 8; ++k) c = (c & 1u) != 0 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+  }
+  return c ^ 0xFFFFFFFFu;
+}
+
+std::string be32(std::uint32_t v) {
+  return {static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8),
+          static_cast<char>(v)};
+}
+
+/// One PNG chunk: length, type, data, CRC.
+std::string pngChunk(const std::string& type, const std::string& data) {
+  return be32(static_cast<std::uint32_t>(data.size())) + type + data + be32(crc32(type + data));
+}
+
+/// A PNG signature and an IHDR of `width` x `height` (8-bit grey), then the start of an IDAT only: the
+/// header of a huge image in a few dozen bytes.
+std::string forgedHugePng(std::uint32_t width, std::uint32_t height) {
+  std::string ihdr = be32(width) + be32(height);
+  ihdr += std::string("\x08\x00\x00\x00\x00", 5);
+  return std::string("\x89PNG\r\n\x1a\n", 8) + pngChunk("IHDR", ihdr) + be32(1u << 20) + "IDAT\x78\x9c";
+}
+
+/// The number of markers `detect --json` finds in `image`, and its one JSON line.
+JsonValue detectJson(const std::vector<std::string>& extra, const std::string& image) {
+  std::vector<std::string> args{"detect", "--json"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  args.push_back(image);
+  const auto result = runFidpose(args);
+  INFO(result.err);
+  REQUIRE(result.exit_code == 0);
+  const auto json = jsonLines(result.out);
+  REQUIRE(json.size() == 1);
+  return json[0];
+}
 
 }  // namespace
+
+TEST_CASE("detect refuses a 30000 x 30000 PNG from its header, undecoded (too large, decoded in full before)",
+          "[cli][hostile]") {
+  const fs::path dir = scratchDir("hostile_huge");
+  const fs::path huge = dir / "huge.png";
+  writeBytes(huge, forgedHugePng(30000, 30000));
+  CHECK(fs::file_size(huge) < 100);
+  const fs::path huger = dir / "huger.png";
+  writeBytes(huger, forgedHugePng(100000, 100000));
+  const fs::path wide = dir / "wide.png";
+  writeBytes(wide, forgedHugePng(20000, 10));
+
+  for (const fs::path& path : {huge, huger, wide}) {
+    const auto result = runFidpose({"detect", "--json", path.string()});
+    CHECK(result.exit_code == 1);
+    CHECK(result.out.empty());
+    const auto err = lines(result.err);
+    REQUIRE(err.size() == 1);
+    INFO(err[0]);
+    CHECK(contains(err[0], path.string()));
+    CHECK(contains(err[0], "image too large"));
+    CHECK(contains(err[0], "limit 16384 x 16384"));
+    CHECK_FALSE(contains(err[0], "Assertion"));
+  }
+  CHECK(contains(runFidpose({"detect", huge.string()}).err, "image too large: 30000 x 30000"));
+  CHECK(contains(runFidpose({"detect", huger.string()}).err, "image too large: 100000 x 100000"));
+}
+
+TEST_CASE("detect reports a truncated JPEG or PNG (premature end was suppressed, half the markers, exit 0)",
+          "[cli][hostile]") {
+  const fs::path dir = scratchDir("hostile_truncated");
+  const std::string whole = readBytes(photo17());
+  const fs::path cut = dir / "cut45.jpg";
+  writeBytes(cut, whole.substr(0, whole.size() * 45 / 100));
+
+  SECTION("text: a warning line naming the file; the partial image is still detected in") {
+    const auto result = runFidpose({"detect", cut.string()});
+    CHECK(result.exit_code == 0);
+    const auto err = lines(result.err);
+    REQUIRE(err.size() == 1);
+    CHECK(contains(err[0], "warning"));
+    CHECK(contains(err[0], cut.string()));
+    CHECK(contains(err[0], "truncated"));
+    CHECK(contains(result.out, "1 image"));
+  }
+  SECTION("JSON: the line's warnings name the truncation; a whole file has none") {
+    const JsonValue line = detectJson({}, cut.string());
+    REQUIRE(line.has("warnings"));
+    REQUIRE(line["warnings"].size() == 1);
+    CHECK(contains(line["warnings"][0].asString(), "truncated"));
+    CHECK(line["markers"].size() < 17);
+    const JsonValue good = detectJson({}, photo17().string());
+    CHECK_FALSE(good.has("warnings"));
+    CHECK(good["markers"].size() == 17);
+  }
+  SECTION("a JPEG whose last bytes are cut, and a PNG without its IEND chunk") {
+    const fs::path tail = dir / "tail.jpg";
+    writeBytes(tail, whole.substr(0, whole.size() - 2));  // only the end-of-image marker gone
+    const JsonValue line = detectJson({}, tail.string());
+    REQUIRE(line.has("warnings"));
+    CHECK(contains(line["warnings"][0].asString(), "end-of-image"));
+
+    std::vector<std::uint8_t> png;
+    REQUIRE(cv::imencode(".png", cv::imread(photo6().string(), cv::IMREAD_GRAYSCALE), png));
+    const std::string png_bytes(png.begin(), png.end());
+    const fs::path no_end = dir / "no_iend.png";
+    writeBytes(no_end, png_bytes.substr(0, png_bytes.size() - 12));  // the 12-byte IEND chunk removed
+    const JsonValue png_line = detectJson({}, no_end.string());
+    REQUIRE(png_line.has("warnings"));
+    CHECK(contains(png_line["warnings"][0].asString(), "IEND"));
+
+    const fs::path half = dir / "half.png";
+    writeBytes(half, png_bytes.substr(0, png_bytes.size() / 2));
+    const auto r = runFidpose({"detect", "--json", half.string()});
+    CHECK(r.exit_code == 1);
+    CHECK(contains(r.err, half.string()));
+    CHECK(contains(r.err, "truncated"));
+  }
+}
+
+TEST_CASE(
+    "detect scales 16-bit images by their significant bits (12-bit data was scaled by 1/257, 0 markers)",
+    "[cli][hostile]") {
+  const fs::path dir = scratchDir("hostile_bits");
+  const cv::Mat grey = cv::imread(photo17().string(), cv::IMREAD_GRAYSCALE);
+  REQUIRE_FALSE(grey.empty());
+  cv::Mat twelve;
+  grey.convertTo(twelve, CV_16U, 4095.0 / 255.0);  // 12-bit data in a 16-bit file
+  const fs::path path = dir / "twelve.png";
+  REQUIRE(cv::imwrite(path.string(), twelve));
+
+  SECTION("without sBIT: the image's maximum gives 12 bits, with a warning") {
+    const JsonValue line = detectJson({}, path.string());
+    CHECK(line["significant_bits"].asInt() == 12);
+    CHECK(line["significant_bits_source"].asString() == "image maximum");
+    REQUIRE(line.has("warnings"));
+    CHECK(contains(line["warnings"][0].asString(), "12 significant bits"));
+    CHECK(line["markers"].size() == 17);
+    const auto text = runFidpose({"detect", path.string()});
+    CHECK(contains(text.err, "warning"));
+    CHECK(contains(text.err, path.string()));
+  }
+  SECTION("--bits 16 keeps the old scaling (and finds nothing); --bits 12 finds them all") {
+    const JsonValue sixteen = detectJson({"--bits", "16"}, path.string());
+    CHECK(sixteen["significant_bits"].asInt() == 16);
+    CHECK(sixteen["significant_bits_source"].asString() == "--bits");
+    CHECK(sixteen["markers"].size() == 0);
+    CHECK(detectJson({"--bits", "12"}, path.string())["markers"].size() == 17);
+    for (const std::string bad : {"0", "17", "x", "12.5"}) {
+      CHECK(runFidpose({"detect", "--bits", bad, path.string()}).exit_code == 2);
+    }
+  }
+  SECTION("a PNG's sBIT chunk gives the count") {
+    const std::string bytes = readBytes(path);
+    const std::size_t after_ihdr = 8 + 12 + 13;
+    const std::string with_sbit =
+        bytes.substr(0, after_ihdr) + pngChunk("sBIT", "\x0c") + bytes.substr(after_ihdr);
+    const fs::path sbit = dir / "sbit.png";
+    writeBytes(sbit, with_sbit);
+    const JsonValue line = detectJson({}, sbit.string());
+    CHECK(line["significant_bits"].asInt() == 12);
+    CHECK(line["significant_bits_source"].asString() == "png sBIT");
+    CHECK_FALSE(line.has("warnings"));
+    CHECK(line["markers"].size() == 17);
+  }
+}
 
 TEST_CASE("detect --json stays valid for file names that are not UTF-8 (raw bytes made invalid JSON)",
           "[cli][hostile]") {
@@ -89,8 +264,8 @@ TEST_CASE("detect gives a reason with every null pose (pose null without a reaso
              "   data: [ 628.158, 0., 324.099, 0., 628.156, 260.908, 0., 0., 1. ]\n"
              "distortion_coefficients: !!opencv-matrix\n   rows: 5\n   cols: 1\n   dt: d\n"
              "   data: [ -50., 0., 0., 0., 0. ]\n");
-  const auto result =
-      runFidpose({"detect", "--json", "--camera", camera.string(), "--marker-length", "0.05", photo17().string()});
+  const auto result = runFidpose(
+      {"detect", "--json", "--camera", camera.string(), "--marker-length", "0.05", photo17().string()});
   INFO(result.err);
   const auto json = jsonLines(result.out);
   REQUIRE(json.size() == 1);
@@ -103,6 +278,44 @@ TEST_CASE("detect gives a reason with every null pose (pose null without a reaso
     CHECK_FALSE(m["pose_error"].asString().empty());
   }
   CHECK(null_poses > 0);
-  const auto text = runFidpose({"detect", "--camera", camera.string(), "--marker-length", "0.05", photo17().string()});
+  const auto text =
+      runFidpose({"detect", "--camera", camera.string(), "--marker-length", "0.05", photo17().string()});
   CHECK(contains(text.out, "pose: none ("));
+}
+
+TEST_CASE("detect names the real cause for a folder, FIFO, symlink loop or unreadable file given as an image",
+          "[cli][hostile]") {
+  const fs::path dir = scratchDir("hostile_kinds");
+  const fs::path folder = dir / "folder.png";
+  fs::create_directories(folder / "inner");
+  const fs::path fifo = dir / "fifo.png";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  const fs::path loop = dir / "loop.png";
+  fs::create_symlink("loop.png", loop);
+  const fs::path locked = dir / "locked.png";
+  fs::copy_file(photo6(), locked);
+  fs::permissions(locked, fs::perms::none);
+  fs::copy_file(photo6(), dir / "good.jpg");
+
+  SECTION("each given on the command line") {
+    const auto f = runFidpose({"detect", fifo.string()});  // returns: a FIFO is never opened for reading
+    CHECK(f.exit_code == 1);
+    CHECK(contains(f.err, fifo.string() + ": not a regular file (a FIFO)"));
+    const auto l = runFidpose({"detect", loop.string()});
+    CHECK(l.exit_code == 1);
+    CHECK(contains(l.err, loop.string() + ": symlink loop"));
+  }
+  SECTION("found inside an input folder: each named, the good image still detected in") {
+    const auto result = runFidpose({"detect", "--json", dir.string()});
+    CHECK(result.exit_code == 1);
+    const auto json = jsonLines(result.out);
+    const std::size_t readable = ::geteuid() == 0 ? 2 : 1;  // root reads a file of mode 000
+    REQUIRE(json.size() == readable);
+    CHECK(contains(result.err, folder.string() + ": is a folder, not an image file"));
+    CHECK(contains(result.err, fifo.string() + ": not a regular file (a FIFO)"));
+    CHECK(contains(result.err, loop.string() + ": symlink loop"));
+    if (::geteuid() != 0) CHECK(contains(result.err, locked.string() + ": permission denied"));
+    CHECK_FALSE(contains(result.err, "cannot decode"));
+  }
+  fs::permissions(locked, fs::perms::owner_all);
 }
