@@ -14,6 +14,7 @@
 #include "tools/common/cli/dictionary_list.hpp"
 #include "tools/common/cli/tool_error.hpp"
 #include "tools/common/io/image_io.hpp"
+#include "tools/common/io/output_dir.hpp"
 #include "tools/common/pipeline/host_detector.hpp"
 #include "tools/common/pipeline/overlay.hpp"
 #include "tools/common/pipeline/pose_stage.hpp"
@@ -35,8 +36,14 @@ Detects fiducial markers in images, folders of images (their image files, sorted
                       e.g. DICT_6X6_250,DICT_APRILTAG_36h11; default DICT_6X6_250
   --dots              also detect dot markers (a square frame with k internal dots, reported with
                       dictionary "DOTS" and id k); with --dots and no --dictionary only dot markers
-  --draw OUTDIR       write an overlay per image to OUTDIR/<input stem>.png (video frames:
-                      <stem>_f<frame>.png): outline, corner 0 marked in red, id
+  --draw OUTDIR       write an overlay per image into OUTDIR: outline, corner 0 marked in red, id. Each
+                      overlay is named after the image's path as given (a folder input's path + the file
+                      name), without its root, "." and ".." parts, + ".png": a/x.jpg -> OUTDIR/a/x.jpg.png,
+                      /data/b/x.png -> OUTDIR/data/b/x.png.png; a video frame k: OUTDIR/v.mp4_f<k, 6
+                      digits>.png. Bytes that cannot be in a file name become '_', a leading dot '_'; a
+                      name already written in the run gets "~2", "~3"... before ".png", so no overlay
+                      replaces another. Each file is written atomically. OUTDIR must not be an input
+                      folder, inside one, or hold an input (refused before anything is read or written)
   --json              one JSON line per image: {"image", ["image_percent",] ["frame",] "width", "height",
                       ["significant_bits", "significant_bits_source",] "time_ms", "markers": [{"id",
                       "dictionary", "corners", "corner_sigma_px", "margin"}], ["warnings"]}
@@ -106,6 +113,39 @@ void warn(const std::string& message) {
   std::cerr << "fidpose detect: warning: " << message << '\n';
 }
 
+/// Whether `inner` is `outer` or lies inside it (both absolute and canonical).
+bool isWithin(const std::filesystem::path& inner, const std::filesystem::path& outer) {
+  const std::filesystem::path rel = inner.lexically_relative(outer);
+  return !rel.empty() && *rel.begin() != "..";
+}
+
+/// Refuses a --draw folder that is an input folder, lies inside one or holds an input: the overlays
+/// would be written among the inputs (and over them). Checked before anything is read or written.
+void checkDrawFolder(const std::string& draw, const std::vector<std::string>& inputs) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path out = fs::weakly_canonical(fs::absolute(draw, ec), ec);
+  if (ec) throw ToolError(draw + ": cannot resolve the overlay folder (" + ec.message() + ")");
+  for (const std::string& input : inputs) {
+    std::error_code input_ec;
+    const fs::path in = fs::weakly_canonical(fs::absolute(input, input_ec), input_ec);
+    if (input_ec) continue;  // the input's own error is reported when it is read
+    const bool folder = fs::is_directory(in, input_ec);
+    std::string problem;
+    if (in == out) {
+      problem = "is the input folder " + input;
+    } else if (isWithin(in, out)) {
+      problem = "holds the input " + input;
+    } else if (folder && isWithin(out, in)) {
+      problem = "is inside the input folder " + input;
+    }
+    if (!problem.empty()) {
+      throw UsageError("--draw " + draw + " " + problem +
+                       ": the overlays would be written among the inputs; give another folder");
+    }
+  }
+}
+
 /// The --bits value: an integer in 1..16.
 std::optional<int> bitsFromArgs(const ParsedArgs& args) {
   const std::optional<std::string> text = args.value("bits");
@@ -165,16 +205,14 @@ int runDetect(const std::vector<std::string>& argv) {
   const DetectorParams params = paramsFromArgs(args);
   const std::optional<int> bits = bitsFromArgs(args);
   const bool json = args.has("json");
-  std::optional<std::filesystem::path> draw_dir;
-  if (const auto dir = args.value("draw")) {
-    draw_dir = *dir;
-    std::error_code ec;
-    std::filesystem::create_directories(*draw_dir, ec);
-    if (ec) throw ToolError(*dir + ": cannot create overlay folder (" + ec.message() + ")");
-  }
+  const std::optional<std::string> draw = args.value("draw");
+  if (draw) checkDrawFolder(*draw, args.positional());
 
   std::optional<PoseStage> pose_stage;
   if (const std::optional<PoseSettings> settings = poseSettingsFromArgs(args)) pose_stage.emplace(*settings);
+  std::optional<OutputDir> draw_dir;
+  if (draw) draw_dir.emplace(*draw);
+  OverlayNamer overlay_names;
 
   HostDetector detector(params);
   int frames = 0;
@@ -234,7 +272,7 @@ int runDetect(const std::vector<std::string>& argv) {
       if (draw_dir) {
         cv::Mat overlay = notes.significant_bits > 0 ? toBgr(grey) : toBgr(frame.image);
         drawMarkers(overlay, run.markers);
-        writeImage(*draw_dir / overlayFileName(frame), overlay);
+        draw_dir->writeImage(overlay_names.nameFor(frame), overlay);
       }
     } catch (const ToolError& e) {
       // Named here because the detector's and the writer's messages do not know the input.

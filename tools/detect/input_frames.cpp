@@ -2,12 +2,15 @@
 #include "tools/detect/input_frames.hpp"
 
 #include <cstdio>
+#include <string_view>
 #include <system_error>
 #include <utility>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "text/file_name.hpp"
+#include "text/utf8.hpp"
 #include "tools/common/cli/quiet_stderr.hpp"
 #include "tools/common/cli/tool_error.hpp"
 #include "tools/common/io/image_io.hpp"
@@ -141,14 +144,53 @@ int forEachInputFrame(const std::vector<std::string>& inputs, int max_width, int
   return errors;
 }
 
-std::string overlayFileName(const InputFrame& frame) {
-  std::string name = fs::path(frame.path).stem().string();
+namespace {
+
+/// Room left in a component for "_f000000", "~NN" and ".png".
+constexpr std::size_t kOverlaySuffixRoom = 24;
+
+/// `component` as one plain file name: bytes that are not printable UTF-8 (or are '\') become '_', a
+/// leading dot '_', and it is cut (at a character boundary) to leave room for the suffixes.
+std::string safeComponent(std::string_view component) {
+  std::string out;
+  std::size_t i = 0;
+  while (i < component.size()) {
+    const auto lead = static_cast<unsigned char>(component[i]);
+    const std::size_t length = lead < 0x80 ? 1 : lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC0 ? 2 : 1;
+    const std::string_view ch = component.substr(i, length);
+    if (ch.size() == length && printableUtf8(ch) && ch != "\\" && ch != "/") {
+      out += ch;
+      i += length;
+    } else {
+      out += '_';
+      ++i;
+    }
+  }
+  if (out.empty()) out.push_back('_');
+  if (out[0] == '.') out[0] = '_';
+  return std::string(utf8Prefix(out, kMaxFileNameBytes - kOverlaySuffixRoom));
+}
+
+}  // namespace
+
+std::string OverlayNamer::nameFor(const InputFrame& frame) {
+  std::string base;
+  for (const fs::path& part : fs::path(frame.path).lexically_normal().relative_path()) {
+    const std::string text = part.string();
+    if (text.empty() || text == "." || text == "..") continue;
+    if (!base.empty()) base += '/';
+    base += safeComponent(text);
+  }
+  if (base.empty()) base.push_back('_');
   if (frame.frame) {
     char suffix[32];
     std::snprintf(suffix, sizeof suffix, "_f%06d", *frame.frame);
-    name += suffix;
+    base += suffix;
   }
-  return name + ".png";
+  std::string name = base + ".png";
+  for (int n = 2; used_.count(name) != 0; ++n) name = base + "~" + std::to_string(n) + ".png";
+  used_.insert(name);
+  return name;
 }
 
 }  // namespace fidpose::tools

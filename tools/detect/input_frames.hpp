@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -38,8 +39,18 @@ using InputErrorHandler = std::function<void(const std::string&)>;
 int forEachInputFrame(const std::vector<std::string>& inputs, int max_width, int max_height,
                       const FrameHandler& on_frame, const InputErrorHandler& on_error);
 
-/// File name of the overlay written for a frame: the input's stem + ".png", with "_f<frame>" (six
-/// digits) before the extension for a video frame.
-std::string overlayFileName(const InputFrame& frame);
+/// Names the overlays of one run, each unique: the frame's path as given (folder input + file name),
+/// lexically normalised, without its root, "." and ".." components, + ".png" (a/x.jpg -> a/x.jpg.png,
+/// /data/b/x.png -> data/b/x.png.png), with "_f<frame>" (six digits) before ".png" for a video frame.
+/// A byte that cannot be in a file name (not printable UTF-8, '\') becomes '_', a leading dot '_',
+/// and a long component is shortened, so that every name passes OutputDir's rule. A name already given
+/// in the run gets "~2", "~3", ... before ".png": no overlay of the run replaces another.
+class OverlayNamer {
+ public:
+  std::string nameFor(const InputFrame& frame);
+
+ private:
+  std::set<std::string> used_;
+};
 
 }  // namespace fidpose::tools

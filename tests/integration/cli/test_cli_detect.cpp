@@ -123,7 +123,8 @@ TEST_CASE("detect without --json prints a summary and --draw writes overlays", "
   CHECK(result.exit_code == 0);
   CHECK(result.out.find("singlemarkersoriginal.jpg") != std::string::npos);
   CHECK(result.out.find("6 markers") != std::string::npos);
-  const cv::Mat overlay = cv::imread((draw / "singlemarkersoriginal.png").string());
+  // Named after the input's path without its root (detect --help, --draw).
+  const cv::Mat overlay = cv::imread((draw / (photo.relative_path().string() + ".png")).string());
   REQUIRE_FALSE(overlay.empty());
   const cv::Mat input = cv::imread(photo.string());
   CHECK(overlay.size() == input.size());

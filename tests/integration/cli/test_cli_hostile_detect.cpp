@@ -50,6 +50,16 @@ bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
+/// The regular files under `dir`, relative to it, sorted.
+std::vector<std::string> filesUnder(const fs::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (entry.is_regular_file()) out.push_back(entry.path().lexically_relative(dir).string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 std::uint32_t crc32(const std::string& bytes) {
   std::uint32_t c = 0xFFFFFFFFu;
   for (const char ch : bytes) {
@@ -91,6 +101,76 @@ JsonValue detectJson(const std::vector<std::string>& extra, const std::string& i
 }
 
 }  // namespace
+
+TEST_CASE("detect --draw refuses a folder holding the inputs (the overlays overwrote the input images)",
+          "[cli][hostile]") {
+  const fs::path dir = scratchDir("hostile_draw_inplace");
+  const fs::path in = dir / "inplace";
+  fs::create_directories(in);
+  fs::copy_file(photo17(), in / "x.jpg");
+  fs::copy_file(photo6(), in / "y.png");
+  const std::string x_before = readBytes(in / "x.jpg");
+  const std::string y_before = readBytes(in / "y.png");
+
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+           {"detect", in.string(), "--draw", in.string()},
+           {"detect", (in / "x.jpg").string(), "--draw", in.string()},
+           {"detect", in.string(), "--draw", (in / "sub").string()},
+           {"detect", (in / "y.png").string(), "--draw", dir.string()},
+           {"detect", (dir / "." / "inplace").string(), "--draw", (in / ".." / "inplace").string()}}) {
+    INFO(args[1] << " --draw " << args[3]);
+    const auto result = runFidpose(args);
+    CHECK(result.exit_code == 2);
+    const auto err = lines(result.err);
+    REQUIRE(err.size() == 1);
+    CHECK(contains(err[0], "--draw"));
+    CHECK(contains(err[0], "input"));
+    CHECK(result.out.empty());  // refused before any image was read
+  }
+  CHECK(readBytes(in / "x.jpg") == x_before);
+  CHECK(readBytes(in / "y.png") == y_before);
+  CHECK(filesUnder(in) == std::vector<std::string>{"x.jpg", "y.png"});  // no overlay, no "sub" folder
+
+  // A folder beside the inputs is fine.
+  const auto ok = runFidpose({"detect", in.string(), "--draw", (dir / "out").string()});
+  CHECK(ok.exit_code == 0);
+  CHECK(filesUnder(dir / "out").size() == 2);
+}
+
+TEST_CASE("detect --draw gives every input its own overlay (same stems silently overwrote one file)",
+          "[cli][hostile]") {
+  const fs::path dir = scratchDir("hostile_draw_names");
+  fs::create_directories(dir / "a");
+  fs::create_directories(dir / "b");
+  fs::copy_file(photo17(), dir / "a" / "x.jpg");
+  cv::imwrite((dir / "a" / "x.png").string(), cv::imread(photo6().string()));
+  cv::imwrite((dir / "b" / "x.png").string(), cv::imread(photo17().string()));
+  const fs::path out = dir / "out";
+
+  // Relative inputs, run from the scratch folder through a shell-free absolute path would be longer;
+  // absolute inputs keep their path without the root.
+  const auto result =
+      runFidpose({"detect", (dir / "a").string(), (dir / "b").string(), "--draw", out.string()});
+  INFO(result.err);
+  REQUIRE(result.exit_code == 0);
+  const std::string rel = dir.relative_path().string();
+  const std::vector<std::string> expected{rel + "/a/x.jpg.png", rel + "/a/x.png.png", rel + "/b/x.png.png"};
+  CHECK(filesUnder(out) == expected);
+  // Each overlay is its own input's: sizes and content differ between a/x.png (6 markers) and b/x.png.
+  const cv::Mat ax = cv::imread((out / expected[1]).string());
+  const cv::Mat bx = cv::imread((out / expected[2]).string());
+  REQUIRE_FALSE(ax.empty());
+  REQUIRE_FALSE(bx.empty());
+  CHECK(cv::norm(ax, bx, cv::NORM_L1) > 0.0);
+
+  // The same file given twice (and through its folder): one overlay each, none replaced.
+  const fs::path out2 = dir / "out2";
+  const auto twice = runFidpose({"detect", (dir / "b" / "x.png").string(), (dir / "b").string(),
+                                 (dir / "b" / "." / "x.png").string(), "--draw", out2.string()});
+  REQUIRE(twice.exit_code == 0);
+  CHECK(filesUnder(out2) ==
+        std::vector<std::string>{rel + "/b/x.png.png", rel + "/b/x.png~2.png", rel + "/b/x.png~3.png"});
+}
 
 TEST_CASE("detect refuses a 30000 x 30000 PNG from its header, undecoded (too large, decoded in full before)",
           "[cli][hostile]") {
