@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tools/detect/detect_command.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -33,7 +34,8 @@ Detects fiducial markers in images, folders of images (their image files, sorted
 (every frame).
 
   --dictionary NAMES  comma-separated OpenCV dictionary names searched in one pass (at most 4),
-                      e.g. DICT_6X6_250,DICT_APRILTAG_36h11; default DICT_6X6_250
+                      e.g. DICT_6X6_250,DICT_APRILTAG_36h11; default DICT_6X6_250, or with --map the
+                      dictionaries (and dot markers) of the map's markers
   --dots              also detect dot markers (a square frame with k internal dots, reported with
                       dictionary "DOTS" and id k); with --dots and no --dictionary only dot markers
   --draw OUTDIR       write an overlay per image into OUTDIR: outline, corner 0 marked in red, id. Each
@@ -62,7 +64,10 @@ Detects fiducial markers in images, folders of images (their image files, sorted
                       "target": {"q_wxyz", "t", "cov", "inliers", "matched", "rms_px"} per image (null,
                       with "target_error", when there is none), "in_map" per marker; markers of the
                       map get their pose with the map's side unless --marker-length is given.
-                      Detections of ids not in the map are reported but not used for the target
+                      Detections of ids not in the map are reported but not used for the target.
+                      Without --dictionary and --dots, the map's dictionaries (at most 4) and its dot
+                      markers are searched; with them, a warning names what the map uses and is not
+                      searched
   -h, --help          this text
 
 Corners are in OpenCV's order (top-left, top-right, bottom-right, bottom-left of the marker as printed)
@@ -84,9 +89,9 @@ before decoding: an image larger than the detector's largest (16384 x 16384) is 
 ("image too large"); other formats are checked once decoded. A truncated or damaged file (PNG: no IEND
 chunk or a chunk's CRC wrong; JPEG: no end-of-image marker; BMP, PNM: fewer bytes than the header says)
 that still decodes is detected in as far as the decoder got, with a warning: on stderr, and in --json in
-the line's "warnings"; one that does not decode is an error. JSON strings are valid UTF-8: bytes of a file name that are not UTF-8 become U+FFFD in "image", and
-"image_percent" then holds the exact name percent-encoded (every byte outside printable ASCII, and '%',
-as %HH).
+the line's "warnings"; one that does not decode is an error. JSON strings are valid UTF-8: bytes of a
+file name that are not UTF-8 become U+FFFD in "image", and "image_percent" then holds the exact name
+percent-encoded (every byte outside printable ASCII, and '%', as %HH).
 
 A calibration or map file that cannot be read or parsed is one error line and exit status 1 before any
 image is processed. Each unreadable or unsupported input, and each image whose size does not match the
@@ -111,6 +116,49 @@ DetectorParams paramsFromArgs(const ParsedArgs& args) {
 void warn(const std::string& message) {
   std::cout.flush();
   std::cerr << "fidpose detect: warning: " << message << '\n';
+}
+
+bool searches(const DetectorParams& params, DictionaryId id) {
+  for (int i = 0; i < params.dictionary_count; ++i) {
+    if (params.dictionaries[i] == id) return true;
+  }
+  return false;
+}
+
+/// With a map: without --dictionary and --dots, the map's dictionaries (in the order they first appear,
+/// at most kMaxDictionariesPerPass) and its dot markers are searched; with either option the user's
+/// choice stays, and a warning names what the map uses but is not searched.
+void fitParamsToMap(const MarkerMap& map, const std::string& map_path, bool user_chose,
+                    DetectorParams* params) {
+  std::vector<DictionaryId> used;
+  bool dots = false;
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    const MapMarker& m = map.marker(i);
+    if (m.kind == MarkerKind::kDots) {
+      dots = true;
+    } else if (std::find(used.begin(), used.end(), m.dictionary) == used.end()) {
+      used.push_back(m.dictionary);
+    }
+  }
+  if (!user_chose && (dots || !used.empty())) {
+    params->detect_dots = dots;
+    params->dictionary_count = 0;
+    for (const DictionaryId id : used) {
+      if (params->dictionary_count < kMaxDictionariesPerPass)
+        params->dictionaries[params->dictionary_count++] = id;
+    }
+  }
+  std::string missing;
+  for (const DictionaryId id : used) {
+    if (!searches(*params, id)) missing += std::string(missing.empty() ? "" : ", ") + dictionary(id).name;
+  }
+  if (dots && !params->detect_dots)
+    missing += std::string(missing.empty() ? "" : ", ") + "dot markers (--dots)";
+  if (!missing.empty()) {
+    warn("the map " + map_path + " uses " + missing + ", not searched" +
+         (user_chose ? " (give them to --dictionary / --dots to find those markers)"
+                     : " (at most " + std::to_string(kMaxDictionariesPerPass) + " dictionaries per pass)"));
+  }
 }
 
 /// Whether `inner` is `outer` or lies inside it (both absolute and canonical).
@@ -202,14 +250,19 @@ int runDetect(const std::vector<std::string>& argv) {
     return 0;
   }
   if (args.positional().empty()) throw UsageError("no INPUT given");
-  const DetectorParams params = paramsFromArgs(args);
+  DetectorParams params = paramsFromArgs(args);
   const std::optional<int> bits = bitsFromArgs(args);
   const bool json = args.has("json");
+  const std::optional<PoseSettings> settings = poseSettingsFromArgs(args);
   const std::optional<std::string> draw = args.value("draw");
   if (draw) checkDrawFolder(*draw, args.positional());
 
   std::optional<PoseStage> pose_stage;
-  if (const std::optional<PoseSettings> settings = poseSettingsFromArgs(args)) pose_stage.emplace(*settings);
+  if (settings) pose_stage.emplace(*settings);
+  if (pose_stage && pose_stage->hasMap()) {
+    fitParamsToMap(pose_stage->map(), settings->map_path, args.has("dictionary") || args.has("dots"),
+                   &params);
+  }
   std::optional<OutputDir> draw_dir;
   if (draw) draw_dir.emplace(*draw);
   OverlayNamer overlay_names;

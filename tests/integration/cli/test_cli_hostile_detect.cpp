@@ -298,6 +298,42 @@ TEST_CASE(
   }
 }
 
+TEST_CASE(
+    "detect --map searches the map's dictionaries (the Stewart scene gave 0 markers, too few map markers)",
+    "[cli][hostile]") {
+  const fs::path dir = scratchDir("hostile_stewart");
+  const fs::path scene = fidpose::test::sourceDir() / "tools" / "sim" / "scenes" / "stewart_platform.yaml";
+  const auto sim = runFidpose({"sim", scene.string(), "--out", dir.string(), "--frames", "3", "--quiet"});
+  INFO(sim.err);
+  REQUIRE(sim.exit_code == 0);
+  const std::string camera = (dir / "camera.yaml").string();
+  const std::string map = (dir / "platform.map.yaml").string();
+
+  const auto result = runFidpose({"detect", dir.string(), "--camera", camera, "--map", map, "--json"});
+  INFO(result.err);
+  REQUIRE(result.exit_code == 0);
+  const auto json = jsonLines(result.out);
+  REQUIRE(json.size() == 3);
+  for (const JsonValue& line : json) {
+    CHECK(line["markers"].size() == 3);
+    for (const JsonValue& m : line["markers"].asArray()) {
+      CHECK(m["dictionary"].asString() == "DICT_ARUCO_ORIGINAL");
+      CHECK(m["in_map"].asBool());
+    }
+    CHECK(line["target"].isObject());
+  }
+  CHECK(result.err.empty());
+
+  // The user's own choice stays, with a warning naming the map's dictionary.
+  const auto chosen = runFidpose(
+      {"detect", dir.string(), "--camera", camera, "--map", map, "--json", "--dictionary", "DICT_6X6_250"});
+  const auto err = lines(chosen.err);
+  REQUIRE_FALSE(err.empty());
+  CHECK(contains(err[0], "warning"));
+  CHECK(contains(err[0], "DICT_ARUCO_ORIGINAL"));
+  for (const JsonValue& line : jsonLines(chosen.out)) CHECK(line["markers"].size() == 0);
+}
+
 TEST_CASE("detect --json stays valid for file names that are not UTF-8 (raw bytes made invalid JSON)",
           "[cli][hostile]") {
   const fs::path dir = scratchDir("hostile_names");
