@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tools/detect/detect_command.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +15,7 @@
 #include "tools/common/cli/dictionary_list.hpp"
 #include "tools/common/cli/tool_error.hpp"
 #include "tools/common/io/image_io.hpp"
+#include "tools/common/io/output_dir.hpp"
 #include "tools/common/pipeline/host_detector.hpp"
 #include "tools/common/pipeline/overlay.hpp"
 #include "tools/common/pipeline/pose_stage.hpp"
@@ -24,32 +27,47 @@ namespace fidpose::tools {
 namespace {
 
 constexpr const char* kUsage =
-    R"(usage: fidpose detect [--dictionary NAME[,NAME...]] [--dots] [--draw OUTDIR] [--json]
+    R"(usage: fidpose detect [--dictionary NAME[,NAME...]] [--dots] [--draw OUTDIR] [--json] [--bits N]
                      [--camera FILE [--marker-length M] [--map FILE]] INPUT...
 
 Detects fiducial markers in images, folders of images (their image files, sorted by name) and videos
 (every frame).
 
   --dictionary NAMES  comma-separated OpenCV dictionary names searched in one pass (at most 4),
-                      e.g. DICT_6X6_250,DICT_APRILTAG_36h11; default DICT_6X6_250
+                      e.g. DICT_6X6_250,DICT_APRILTAG_36h11; default DICT_6X6_250, or with --map the
+                      dictionaries (and dot markers) of the map's markers
   --dots              also detect dot markers (a square frame with k internal dots, reported with
                       dictionary "DOTS" and id k); with --dots and no --dictionary only dot markers
-  --draw OUTDIR       write an overlay per image to OUTDIR/<input stem>.png (video frames:
-                      <stem>_f<frame>.png): outline, corner 0 marked in red, id
-  --json              one JSON line per image: {"image", ["frame",] "width", "height", "time_ms",
-                      "markers": [{"id", "dictionary", "corners", "corner_sigma_px", "margin"}]}
+  --draw OUTDIR       write an overlay per image into OUTDIR: outline, corner 0 marked in red, id. Each
+                      overlay is named after the image's path as given (a folder input's path + the file
+                      name), without its root, "." and ".." parts, + ".png": a/x.jpg -> OUTDIR/a/x.jpg.png,
+                      /data/b/x.png -> OUTDIR/data/b/x.png.png; a video frame k: OUTDIR/v.mp4_f<k, 6
+                      digits>.png. Bytes that cannot be in a file name become '_', a leading dot '_'; a
+                      name already written in the run gets "~2", "~3"... before ".png", so no overlay
+                      replaces another. Each file is written atomically. OUTDIR must not be an input
+                      folder, inside one, or hold an input (refused before anything is read or written)
+  --json              one JSON line per image: {"image", ["image_percent",] ["frame",] "width", "height",
+                      ["significant_bits", "significant_bits_source",] "time_ms", "markers": [{"id",
+                      "dictionary", "corners", "corner_sigma_px", "margin"}], ["warnings"]}
+  --bits N            significant bits (1..16) of 16-bit images: values 0..2^N-1 are scaled to 0..255.
+                      Without it, a PNG's sBIT chunk gives the count, else the image's largest value
+                      (the fewest bits, 8..16, that hold it: 12-bit data in a 16-bit file gives 12, with a
+                      warning). 8-bit images are used as they are
   --camera FILE       camera calibration (OpenCV FileStorage or ROS camera_info YAML); needed for poses.
                       Each image must have the calibration's size; a file without a size takes the
                       image's. The corner refinement then takes the lens distortion out (sides fitted
                       as straight lines of the undistorted image; corners still in pixels)
   --marker-length M   side of the markers' black square, metres: a pose per marker, T_C_M. In --json
                       each marker gains "pose": {"q_wxyz", "t", "cov", "ambiguous", "rms_px", "side_m"}
-                      (null when the estimate failed)
+                      (null, with "pose_error": the reason, when the estimate failed)
   --map FILE          marker map of the target (map/marker_map_format.md): the target's pose T_C_T,
                       "target": {"q_wxyz", "t", "cov", "inliers", "matched", "rms_px"} per image (null,
                       with "target_error", when there is none), "in_map" per marker; markers of the
                       map get their pose with the map's side unless --marker-length is given.
-                      Detections of ids not in the map are reported but not used for the target
+                      Detections of ids not in the map are reported but not used for the target.
+                      Without --dictionary and --dots, the map's dictionaries (at most 4) and its dot
+                      markers are searched; with them, a warning names what the map uses and is not
+                      searched
   -h, --help          this text
 
 Corners are in OpenCV's order (top-left, top-right, bottom-right, bottom-left of the marker as printed)
@@ -65,10 +83,20 @@ the camera frame (rad^2). "ambiguous": the two planar solutions of a single mark
 "pose_time_ms" is the wall time of all pose estimates of the image. Without --json, poses are printed in
 millimetres and Z-Y-X angles in degrees.
 
+Inputs: only regular files are opened (a folder, FIFO, device or symlink loop given or found where an
+image is expected is an error naming it). The header of a PNG, JPEG, BMP, PNM or TIFF file is read
+before decoding: an image larger than the detector's largest (16384 x 16384) is refused undecoded
+("image too large"); other formats are checked once decoded. A truncated or damaged file (PNG: no IEND
+chunk or a chunk's CRC wrong; JPEG: no end-of-image marker; BMP, PNM: fewer bytes than the header says)
+that still decodes is detected in as far as the decoder got, with a warning: on stderr, and in --json in
+the line's "warnings"; one that does not decode is an error. JSON strings are valid UTF-8: bytes of a
+file name that are not UTF-8 become U+FFFD in "image", and "image_percent" then holds the exact name
+percent-encoded (every byte outside printable ASCII, and '%', as %HH).
+
 A calibration or map file that cannot be read or parsed is one error line and exit status 1 before any
 image is processed. Each unreadable or unsupported input, and each image whose size does not match the
-calibration, gives one error line on stderr; the other inputs are still
-processed and the exit status is 1. Usage errors exit with 2.
+calibration, gives one error line on stderr; the other inputs are still processed and the exit status is
+1. Warnings do not change the exit status. Usage errors exit with 2.
 )";
 
 DetectorParams paramsFromArgs(const ParsedArgs& args) {
@@ -83,6 +111,100 @@ DetectorParams paramsFromArgs(const ParsedArgs& args) {
   params.dictionary_count = static_cast<int>(ids.size());
   for (std::size_t i = 0; i < ids.size(); ++i) params.dictionaries[i] = ids[i];
   return params;
+}
+
+void warn(const std::string& message) {
+  std::cout.flush();
+  std::cerr << "fidpose detect: warning: " << message << '\n';
+}
+
+bool searches(const DetectorParams& params, DictionaryId id) {
+  for (int i = 0; i < params.dictionary_count; ++i) {
+    if (params.dictionaries[i] == id) return true;
+  }
+  return false;
+}
+
+/// With a map: without --dictionary and --dots, the map's dictionaries (in the order they first appear,
+/// at most kMaxDictionariesPerPass) and its dot markers are searched; with either option the user's
+/// choice stays, and a warning names what the map uses but is not searched.
+void fitParamsToMap(const MarkerMap& map, const std::string& map_path, bool user_chose,
+                    DetectorParams* params) {
+  std::vector<DictionaryId> used;
+  bool dots = false;
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    const MapMarker& m = map.marker(i);
+    if (m.kind == MarkerKind::kDots) {
+      dots = true;
+    } else if (std::find(used.begin(), used.end(), m.dictionary) == used.end()) {
+      used.push_back(m.dictionary);
+    }
+  }
+  if (!user_chose && (dots || !used.empty())) {
+    params->detect_dots = dots;
+    params->dictionary_count = 0;
+    for (const DictionaryId id : used) {
+      if (params->dictionary_count < kMaxDictionariesPerPass)
+        params->dictionaries[params->dictionary_count++] = id;
+    }
+  }
+  std::string missing;
+  for (const DictionaryId id : used) {
+    if (!searches(*params, id)) missing += std::string(missing.empty() ? "" : ", ") + dictionary(id).name;
+  }
+  if (dots && !params->detect_dots)
+    missing += std::string(missing.empty() ? "" : ", ") + "dot markers (--dots)";
+  if (!missing.empty()) {
+    warn("the map " + map_path + " uses " + missing + ", not searched" +
+         (user_chose ? " (give them to --dictionary / --dots to find those markers)"
+                     : " (at most " + std::to_string(kMaxDictionariesPerPass) + " dictionaries per pass)"));
+  }
+}
+
+/// Whether `inner` is `outer` or lies inside it (both absolute and canonical).
+bool isWithin(const std::filesystem::path& inner, const std::filesystem::path& outer) {
+  const std::filesystem::path rel = inner.lexically_relative(outer);
+  return !rel.empty() && *rel.begin() != "..";
+}
+
+/// Refuses a --draw folder that is an input folder, lies inside one or holds an input: the overlays
+/// would be written among the inputs (and over them). Checked before anything is read or written.
+void checkDrawFolder(const std::string& draw, const std::vector<std::string>& inputs) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path out = fs::weakly_canonical(fs::absolute(draw, ec), ec);
+  if (ec) throw ToolError(draw + ": cannot resolve the overlay folder (" + ec.message() + ")");
+  for (const std::string& input : inputs) {
+    std::error_code input_ec;
+    const fs::path in = fs::weakly_canonical(fs::absolute(input, input_ec), input_ec);
+    if (input_ec) continue;  // the input's own error is reported when it is read
+    const bool folder = fs::is_directory(in, input_ec);
+    std::string problem;
+    if (in == out) {
+      problem = "is the input folder " + input;
+    } else if (isWithin(in, out)) {
+      problem = "holds the input " + input;
+    } else if (folder && isWithin(out, in)) {
+      problem = "is inside the input folder " + input;
+    }
+    if (!problem.empty()) {
+      throw UsageError("--draw " + draw + " " + problem +
+                       ": the overlays would be written among the inputs; give another folder");
+    }
+  }
+}
+
+/// The --bits value: an integer in 1..16.
+std::optional<int> bitsFromArgs(const ParsedArgs& args) {
+  const std::optional<std::string> text = args.value("bits");
+  if (!text) return std::nullopt;
+  int value = 0;
+  const char* end = text->data() + text->size();
+  const auto [ptr, err] = std::from_chars(text->data(), end, value);
+  if (text->empty() || err != std::errc() || ptr != end || value < 1 || value > 16) {
+    throw UsageError("--bits: '" + *text + "' is not a bit count in 1..16");
+  }
+  return value;
 }
 
 /// The pose options, checked: --marker-length and --map need --camera; the length is a positive number.
@@ -119,6 +241,7 @@ int runDetect(const std::vector<std::string>& argv) {
                                {"dots", false},
                                {"draw", true},
                                {"json", false},
+                               {"bits", true},
                                {"camera", true},
                                {"marker-length", true},
                                {"map", true}});
@@ -127,18 +250,22 @@ int runDetect(const std::vector<std::string>& argv) {
     return 0;
   }
   if (args.positional().empty()) throw UsageError("no INPUT given");
-  const DetectorParams params = paramsFromArgs(args);
+  DetectorParams params = paramsFromArgs(args);
+  const std::optional<int> bits = bitsFromArgs(args);
   const bool json = args.has("json");
-  std::optional<std::filesystem::path> draw_dir;
-  if (const auto dir = args.value("draw")) {
-    draw_dir = *dir;
-    std::error_code ec;
-    std::filesystem::create_directories(*draw_dir, ec);
-    if (ec) throw ToolError(*dir + ": cannot create overlay folder (" + ec.message() + ")");
-  }
+  const std::optional<PoseSettings> settings = poseSettingsFromArgs(args);
+  const std::optional<std::string> draw = args.value("draw");
+  if (draw) checkDrawFolder(*draw, args.positional());
 
   std::optional<PoseStage> pose_stage;
-  if (const std::optional<PoseSettings> settings = poseSettingsFromArgs(args)) pose_stage.emplace(*settings);
+  if (settings) pose_stage.emplace(*settings);
+  if (pose_stage && pose_stage->hasMap()) {
+    fitParamsToMap(pose_stage->map(), settings->map_path, args.has("dictionary") || args.has("dots"),
+                   &params);
+  }
+  std::optional<OutputDir> draw_dir;
+  if (draw) draw_dir.emplace(*draw);
+  OverlayNamer overlay_names;
 
   HostDetector detector(params);
   int frames = 0;
@@ -150,13 +277,35 @@ int runDetect(const std::vector<std::string>& argv) {
   };
   const auto on_frame = [&](const InputFrame& frame) {
     try {
+      FrameNotes notes;
+      notes.warnings = frame.warnings;
+      if (frame.image.depth() == CV_16U) {
+        if (bits) {
+          notes.significant_bits = *bits;
+          notes.bits_source = "--bits";
+        } else if (frame.significant_bits > 0 && frame.significant_bits <= 16) {
+          notes.significant_bits = frame.significant_bits;
+          notes.bits_source = "png sBIT";
+        } else {
+          notes.significant_bits = significantBitsFromMaximum(frame.image);
+          notes.bits_source = "image maximum";
+          notes.warnings.push_back(
+              frame.path + ": 16-bit image scaled from " + std::to_string(notes.significant_bits) +
+              " significant bits (its largest value; the file does not say; --bits N sets it)");
+        }
+      }
+      if (!json) {
+        for (const std::string& warning : notes.warnings) warn(warning);
+      }
       // The camera first: an image the calibration does not fit is not detected in at all.
       std::optional<CameraModel> camera;
       if (pose_stage) {
         camera = pose_stage->cameraFor(frame.image.cols, frame.image.rows);
         detector.setCamera(*camera);  // corners refined with the lens distortion taken out
       }
-      const DetectionRun run = detector.detect(toGrey(frame.image));
+      const cv::Mat grey =
+          notes.significant_bits > 0 ? toGrey(frame.image, notes.significant_bits) : toGrey(frame.image);
+      const DetectionRun run = detector.detect(grey);
       std::optional<FramePoses> poses;
       double pose_time_ms = 0.0;
       if (pose_stage) {
@@ -168,14 +317,15 @@ int runDetect(const std::vector<std::string>& argv) {
       ++frames;
       markers_total += run.markers.size();
       if (json) {
-        std::cout << detectionJsonLine(frame, run.markers, run.time_ms, poses_ptr, pose_time_ms) << '\n';
+        std::cout << detectionJsonLine(frame, run.markers, run.time_ms, poses_ptr, pose_time_ms, &notes)
+                  << '\n';
       } else {
         std::cout << detectionSummary(frame, run.markers, run.time_ms, poses_ptr);
       }
       if (draw_dir) {
-        cv::Mat overlay = toBgr(frame.image);
+        cv::Mat overlay = notes.significant_bits > 0 ? toBgr(grey) : toBgr(frame.image);
         drawMarkers(overlay, run.markers);
-        writeImage(*draw_dir / overlayFileName(frame), overlay);
+        draw_dir->writeImage(overlay_names.nameFor(frame), overlay);
       }
     } catch (const ToolError& e) {
       // Named here because the detector's and the writer's messages do not know the input.
@@ -185,7 +335,8 @@ int runDetect(const std::vector<std::string>& argv) {
       ++failed_frames;
     }
   };
-  const int input_errors = forEachInputFrame(args.positional(), on_frame, report_error);
+  const int input_errors = forEachInputFrame(args.positional(), DetectorLimits::kMaxImageSide,
+                                             DetectorLimits::kMaxImageSide, on_frame, report_error);
   const int errors = input_errors + failed_frames;
   if (!json) {
     std::cout << frames << " image" << (frames == 1 ? "" : "s") << ", " << markers_total << " marker"
