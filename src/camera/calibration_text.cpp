@@ -7,6 +7,7 @@
 #include <cstring>
 #include <string>
 
+#include "camera/distortion_check.hpp"
 #include "text/fields.hpp"
 #include "text/yaml.hpp"
 
@@ -135,6 +136,37 @@ bool checkCameraMatrix(Fields& root, const MatrixText& K) {
   return true;
 }
 
+/// Largest distortion coefficient magnitude taken: calibrations, rational ones included, stay far below.
+constexpr double kMaxCoefficient = 1e6;
+/// Largest focal length taken, pixels.
+constexpr double kMaxFocal = 1e7;
+
+/// Refuses values no calibration has: a coefficient or a focal length beyond the bounds above.
+bool checkPlausible(Fields& root, const MatrixText& K, const MatrixText& D, LensModel lens) {
+  static constexpr const char* kRadTanNames[8] = {"k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6"};
+  static constexpr const char* kFisheyeNames[4] = {"k1", "k2", "k3", "k4"};
+  char text[128];
+  for (int j = 0; j < 2; ++j) {
+    const int i = j == 0 ? 0 : 4;
+    if (K.data[i] > kMaxFocal) {
+      std::snprintf(text, sizeof text, "%s = %g is not a plausible focal length (at most %g pixels)",
+                    j == 0 ? "fx" : "fy", K.data[i], kMaxFocal);
+      return root.failAt(*K.items[i], K.path + ".data[" + std::to_string(i) + "]", text,
+                         StatusCode::kInvalidArgument);
+    }
+  }
+  for (int i = 0; i < D.count && i < 8; ++i) {
+    if (std::abs(D.data[i]) > kMaxCoefficient) {
+      std::snprintf(
+          text, sizeof text, "%s = %g is not a plausible distortion coefficient (|value| at most %g)",
+          lens == LensModel::kFisheye ? kFisheyeNames[i % 4] : kRadTanNames[i], D.data[i], kMaxCoefficient);
+      return root.failAt(*D.items[i], D.path + ".data[" + std::to_string(i) + "]", text,
+                         StatusCode::kInvalidArgument);
+    }
+  }
+  return true;
+}
+
 /// The image size from the file or the caller.
 bool readImageSize(Fields& root, const CalibrationOptions& options, int* width, int* height) {
   root.integer("image_width", 1, CameraModel::kMaxImageSide, width);
@@ -194,8 +226,8 @@ ParseError parseCameraCalibration(std::string_view text, CameraCalibration* out,
                 StatusCode::kInvalidArgument);
     return error;
   }
-  if (!checkCoefficientCount(root, D, lens, model_name) || !readImageSize(root, options, &width, &height) ||
-      !root.text("camera_name", &name)) {
+  if (!checkCoefficientCount(root, D, lens, model_name) || !checkPlausible(root, K, D, lens) ||
+      !readImageSize(root, options, &width, &height) || !root.text("camera_name", &name)) {
     return error;
   }
 
@@ -207,6 +239,10 @@ ParseError parseCameraCalibration(std::string_view text, CameraCalibration* out,
   if (const Status s = result.camera.validate(); !s.ok()) {
     return ParseError::failure(s.code, 0, 0, {}, "%s",
                                s.detail != nullptr ? s.detail : statusMessage(s.code));
+  }
+  if (const DistortionInvertibility inv = checkDistortionInvertible(result.camera); !inv.ok) {
+    root.failAt(*D.node, D.path, inv.text, StatusCode::kInvalidArgument);
+    return error;
   }
   std::string_view head = text;
   if (head.substr(0, 3) == "\xEF\xBB\xBF") head.remove_prefix(3);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tools/common/io/camera_file.hpp"
 
+#include "camera/distortion_check.hpp"
 #include "platform/files/camera_calibration_file.hpp"
 #include "tools/common/cli/tool_error.hpp"
 
@@ -40,6 +41,17 @@ CameraModel CalibrationFile::cameraFor(int width, int height) const {
   CameraModel camera = camera_;
   if (!has_image_size_) {
     camera.setImageSize(width, height);
+    // The file had no size, so its distortion was checked over no image: check it over this one's (once
+    // per size).
+    if (width != checked_width_ || height != checked_height_) {
+      const DistortionInvertibility inv = checkDistortionInvertible(camera);
+      if (!inv.ok) {
+        throw ToolError("camera: '" + path_ + "': distortion_coefficients: " + inv.text + " for " +
+                        std::to_string(width) + "x" + std::to_string(height) + " images");
+      }
+      checked_width_ = width;
+      checked_height_ = height;
+    }
     return camera;
   }
   if (camera.width() != width || camera.height() != height) {

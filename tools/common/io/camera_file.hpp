@@ -21,7 +21,9 @@ class CalibrationFile {
   static CalibrationFile load(const std::string& path);
 
   /// The camera for an image of `width` x `height` pixels: the file's model, with the image's size when
-  /// the file has none. Throws ToolError naming both sizes when the file's size differs.
+  /// the file has none. Throws ToolError naming both sizes when the file's size differs, or naming the file
+  /// when its distortion is not invertible over such an image (checkDistortionInvertible; a file with a
+  /// size was checked at load).
   [[nodiscard]] CameraModel cameraFor(int width, int height) const;
 
   /// Whether the file gave the image size.
@@ -34,6 +36,8 @@ class CalibrationFile {
   std::string path_;
   CameraModel camera_;
   bool has_image_size_ = false;
+  mutable int checked_width_ = 0;  ///< the image size the distortion was last checked for (no file size)
+  mutable int checked_height_ = 0;
 };
 
 }  // namespace fidpose::tools
