@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "platform/crypto/hmac_sha256.hpp"
+#include "platform/files/text_file.hpp"
 
 namespace fidpose::platform {
 namespace {
@@ -109,16 +110,12 @@ Status parseKeyText(std::string_view text, HmacKey* key) {
 
 Status loadKeyFile(const std::string& path, HmacKey* key, std::string* error) {
   const std::string where = "key file '" + path + "': ";
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    *error = where + "cannot open: " + std::strerror(errno);
-    return Status::failure(StatusCode::kIoError, "cannot open the key file");
-  }
   struct stat info {};
-  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
-    ::close(fd);
-    *error = where + "not a regular file";
-    return Status::failure(StatusCode::kIoError, "the key file is not a regular file");
+  std::string open_error;
+  const int fd = openRegularFile(path, &info, &open_error);
+  if (fd < 0) {
+    *error = "key file: " + open_error;
+    return Status::failure(StatusCode::kIoError, "the key file cannot be opened or is not a regular file");
   }
   if (!checkKeyFileAccess(info, where, error)) {
     ::close(fd);

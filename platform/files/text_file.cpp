@@ -31,25 +31,33 @@ const char* kindOf(mode_t mode) {
 
 }  // namespace
 
-bool readTextFile(const std::string& path, std::string* text, std::string* error, std::size_t max_bytes) {
+int openRegularFile(const std::string& path, struct ::stat* info, std::string* error) {
   // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer, for ever. It changes
   // nothing for a regular file, the only kind read.
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) {
     *error = describe("cannot open", path, errno);
-    return false;
+    return -1;
   }
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
     *error = describe("cannot stat", path, errno);
     ::close(fd);
-    return false;
+    return -1;
   }
   if (!S_ISREG(st.st_mode)) {
     *error = "'" + path + "' is not a regular file (it is " + kindOf(st.st_mode) + ")";
     ::close(fd);
-    return false;
+    return -1;
   }
+  if (info != nullptr) *info = st;
+  return fd;
+}
+
+bool readTextFile(const std::string& path, std::string* text, std::string* error, std::size_t max_bytes) {
+  struct stat st {};
+  const int fd = openRegularFile(path, &st, error);
+  if (fd < 0) return false;
   if (static_cast<unsigned long long>(st.st_size) > max_bytes) {
     *error = "'" + path + "' is larger than " + std::to_string(max_bytes) + " bytes";
     ::close(fd);

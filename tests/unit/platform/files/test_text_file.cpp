@@ -60,3 +60,28 @@ TEST_CASE("readTextFile reads whole files and names the path on failure", "[plat
     CHECK(readTextFile(dir.file("big.txt"), &text, &error, 2000));
   }
 }
+
+TEST_CASE("FIFOs: openRegularFile, the check of binary files such as keys, refuses one at once",
+          "[platform][files]") {
+  const fidpose::test::ScratchDir dir;
+  std::string error;
+  struct stat info {};
+  SECTION("a regular file opens, with its stat") {
+    std::ofstream(dir.file("k.hex")) << "abcd";
+    const int fd = fidpose::platform::openRegularFile(dir.file("k.hex"), &info, &error);
+    REQUIRE(fd >= 0);
+    CHECK(info.st_size == 4);
+    char bytes[8] = {};
+    CHECK(::read(fd, bytes, sizeof bytes) == 4);
+    ::close(fd);
+  }
+  SECTION("a FIFO without a writer") {
+    REQUIRE(::mkfifo(dir.file("fifo").c_str(), 0600) == 0);
+    CHECK(fidpose::platform::openRegularFile(dir.file("fifo"), &info, &error) == -1);
+    CHECK(error == "'" + dir.file("fifo") + "' is not a regular file (it is a FIFO)");
+  }
+  SECTION("a missing file names the errno reason") {
+    CHECK(fidpose::platform::openRegularFile(dir.file("none"), nullptr, &error) == -1);
+    CHECK(error == "cannot open '" + dir.file("none") + "': No such file or directory");
+  }
+}
