@@ -11,6 +11,7 @@
 #include <mutex>
 
 #include "fidpose/map_upload_t.hpp"
+#include "firmware/map/map_config_files.hpp"
 #include "firmware/map/map_store_files.hpp"
 #include "firmware/map/token_bucket.hpp"
 #include "firmware/map/upload_map.hpp"
@@ -48,6 +49,7 @@ class MapManagerImpl {
   bool handle(std::span<const std::uint8_t> bytes, map_ack_t* ack, std::int64_t now_ns);
   bool take(MarkerMap* active, std::int32_t* version);
   Status loadKeys(const MapManagerConfig& config);
+  [[nodiscard]] const std::string& storeWriteError() const { return store_.lastWriteError(); }
 
   std::string last_error_;
   std::string warning_;
@@ -158,11 +160,11 @@ Status MapManagerImpl::loadKeys(const MapManagerConfig& config) {
   std::string error;
   if (!config.key_path.empty()) {
     const Status s = keys_.load(config.key_id, config.key_path, &error);
-    if (!s.ok()) return fail(s, error);
+    if (!s.ok()) return fail(s, "map.key: " + error);
   }
   if (!config.next_key_path.empty()) {
     const Status s = keys_.load(config.next_key_id, config.next_key_path, &error);
-    if (!s.ok()) return fail(s, "next_key: " + error);
+    if (!s.ok()) return fail(s, "map.next_key: " + error);
   }
   keys_loaded_ = static_cast<int>(keys_.size());
   return Status::success();
@@ -170,6 +172,13 @@ Status MapManagerImpl::loadKeys(const MapManagerConfig& config) {
 
 Status MapManagerImpl::loadStore(MarkerMap* active, std::string* error) {
   store_.init(config_.store_path, config_.store_syscalls);
+  if (config_.store_provision_auto && config_.store_syscalls == nullptr) {
+    // A bench's store may start absent: its folder too, with missing parents (the store creates one level).
+    std::string note;
+    if (const Status folder = prepareStoreFolder(config_.store_path, true, &note, error); !folder.ok())
+      return folder;
+    if (!note.empty()) addWarning(&warning_, note);
+  }
   const StoredUploadCheck check = [](void* user, std::span<const std::uint8_t> bytes) {
     MapManagerImpl* self = static_cast<MapManagerImpl*>(user);
     return self->storedUploadUsable(bytes, &self->candidate_);
@@ -185,6 +194,11 @@ Status MapManagerImpl::loadStore(MarkerMap* active, std::string* error) {
     s = store_.load(check, this, &load, error);
   }
   if (!s.ok()) return s;
+  if (config_.store_syscalls == nullptr) {
+    std::string note, why;
+    if (!prepareStoreFolder(config_.store_path, false, &note, &why).ok())
+      addWarning(&warning_, why + ": every upload will be refused");
+  }
   store_fell_back_.store(load.fell_back);
   if (load.fell_back) {
     addWarning(&warning_, "map store: started from generation " + std::to_string(load.in_use.generation) +
@@ -208,17 +222,7 @@ Status MapManagerImpl::loadInitialMap(MarkerMap* active, std::string* error) {
     active->clear();
     return Status::success();
   }
-  std::string text;
-  if (!platform::readTextFile(config_.initial_map_path, &text, error)) {
-    *error = "initial map: " + *error;
-    return Status::failure(StatusCode::kIoError, "initial map cannot be read");
-  }
-  const ParseError parsed = parseMarkerMap(text, active, &candidate_);
-  if (!parsed.ok()) {
-    *error = "initial map '" + config_.initial_map_path + "': " + parsed.message;
-    return Status::failure(parsed.code, "initial map does not read");
-  }
-  return Status::success();
+  return loadMapFile(config_.initial_map_path, active, &candidate_, error);
 }
 
 bool MapManagerImpl::storedUploadUsable(std::span<const std::uint8_t> bytes, MarkerMap* map) {
@@ -389,6 +393,8 @@ bool MapManager::takePending(MarkerMap* active, std::int32_t* version) {
 std::string_view MapManager::lastError() const { return impl_->last_error_; }
 
 std::string_view MapManager::warning() const { return impl_->warning_; }
+
+std::string_view MapManager::lastStoreError() const { return impl_->storeWriteError(); }
 
 bool MapManager::storeFellBack() const { return impl_->store_fell_back_.load(); }
 

@@ -91,6 +91,10 @@ class MapManager {
   /// Warnings from init() to log, one a line (a key file readable by group or others, a store fallback,
   /// an automatic provisioning); empty when none.
   [[nodiscard]] std::string_view warning() const;
+  /// After a handleUpload() refused for the store (REASON_STORAGE_FAILED): one line naming the file step's
+  /// whole path and errno (the ack's text has room for the file's name only); empty otherwise. Same thread
+  /// as handleUpload().
+  [[nodiscard]] std::string_view lastStoreError() const;
   /// The store's newest generation could not be used at init (health_t.map_store_fallback).
   [[nodiscard]] bool storeFellBack() const;
   /// A store write failed after its rename: uploads are refused until restart (health_t.map_store_in_doubt).

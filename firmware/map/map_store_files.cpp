@@ -88,11 +88,24 @@ std::span<const std::uint8_t> bytesOf(const std::string& text) {
   return {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()};
 }
 
+/// The file a failed write step was on: the temporary file before the rename, the destination after.
+std::string failedFile(const platform::FileWriteResult& r, const std::string& path) {
+  const bool on_temp =
+      r.failed_step == platform::FileStep::kOpenTemp || r.failed_step == platform::FileStep::kWrite ||
+      r.failed_step == platform::FileStep::kSyncTemp || r.failed_step == platform::FileStep::kCloseTemp;
+  return on_temp ? platform::temporaryPathFor(path) : path;
+}
+
+/// The refusal of a failed store write: the step, the generation, the errno and the file's name (the ack's
+/// text holds 63 characters: the whole path is in MapStore::lastWriteError()).
 UploadVerdict storageFailed(const char* what, unsigned long long generation,
-                            const platform::FileWriteResult& r) {
+                            const platform::FileWriteResult& r, const std::string& path) {
   const char* name = strerrorname_np(r.error_number);
-  return UploadVerdict::refuse(map_ack_t::REASON_STORAGE_FAILED, "store: %s gen %llu%s failed: %s",
-                               platform::fileStepName(r.failed_step), generation, what, name ? name : "?");
+  const std::size_t slash = path.find_last_of('/');
+  const char* file = path.c_str() + (slash == std::string::npos ? 0 : slash + 1);
+  return UploadVerdict::refuse(map_ack_t::REASON_STORAGE_FAILED, "store: %s gen %llu%s failed: %s ('%s')",
+                               platform::fileStepName(r.failed_step), generation, what, name ? name : "?",
+                               file);
 }
 
 }  // namespace
@@ -216,6 +229,7 @@ Status MapStore::provision(const SequenceFloors& floors, bool force, SequenceFlo
 }
 
 UploadVerdict MapStore::write(std::span<const std::uint8_t> upload, std::int32_t key_id, std::int64_t seq) {
+  last_write_error_.clear();
   if (!loaded_) return UploadVerdict::refuse(map_ack_t::REASON_STORAGE_FAILED, "store: not loaded");
   if (in_doubt_) {
     return UploadVerdict::refuse(map_ack_t::REASON_STORAGE_FAILED,
@@ -238,7 +252,9 @@ UploadVerdict MapStore::write(std::span<const std::uint8_t> upload, std::int32_t
       in_use_.floors = raised;
       in_doubt_ = true;
     }
-    return storageFailed(" (floor)", static_cast<unsigned long long>(same.generation), r);
+    last_write_error_ = "map store: " + r.describe(slotPath(slot_in_use_));
+    return storageFailed(" (floor)", static_cast<unsigned long long>(same.generation), r,
+                         failedFile(r, slotPath(slot_in_use_)));
   }
   in_use_.floors = raised;
 
@@ -259,7 +275,9 @@ UploadVerdict MapStore::write(std::span<const std::uint8_t> upload, std::int32_t
       in_doubt_ = true;
       platform::removeFileDurably(*sys_, slotPath(other));
     }
-    return storageFailed("", static_cast<unsigned long long>(next.generation), r);
+    last_write_error_ = "map store: " + r.describe(slotPath(other));
+    return storageFailed("", static_cast<unsigned long long>(next.generation), r,
+                         failedFile(r, slotPath(other)));
   }
   in_use_ = std::move(next);
   slot_in_use_ = other;

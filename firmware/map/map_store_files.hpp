@@ -67,6 +67,10 @@ class MapStore {
   [[nodiscard]] const SequenceFloors& floors() const { return in_use_.floors; }
   /// A write failed after a rename; writes are refused until restart.
   [[nodiscard]] bool inDoubt() const { return in_doubt_; }
+  /// One line about the last write()'s failing file step, naming the whole path and the errno ("map store:
+  /// creating '/var/lib/fidpose/map.store.b.tmp' failed: ENOENT (No such file or directory)"); empty when
+  /// the last write() did not fail on a file.
+  [[nodiscard]] const std::string& lastWriteError() const { return last_write_error_; }
   /// The file of generation slot 0 (".a") or 1 (".b").
   [[nodiscard]] std::string slotPath(int slot) const;
 
@@ -78,6 +82,7 @@ class MapStore {
   int slot_in_use_ = 0;
   StoreGeneration in_use_;
   std::string text_;  ///< the generation file being written
+  std::string last_write_error_;
 };
 
 }  // namespace fidpose::node

@@ -22,7 +22,7 @@ target_compile_options(fidpose_node_base PRIVATE ${FIDPOSE_WARNINGS} $<$<BOOL:${
 # The frame processing, the LCM link and the composition root, with the tracker and the map manager
 # (firmware/map, configured before this directory). The capture backends that were built are compiled in;
 # the others refuse with a clear error at start.
-add_library(fidpose_node_app STATIC lcm_link.cpp messages.cpp pose_processor.cpp node_app.cpp)
+add_library(fidpose_node_app STATIC config_check.cpp lcm_link.cpp messages.cpp pose_processor.cpp node_app.cpp)
 add_library(fidpose::node_app ALIAS fidpose_node_app)
 target_link_libraries(fidpose_node_app PUBLIC fidpose::node_base fidpose::platform_lcm fidpose::node_map)
 target_compile_options(fidpose_node_app PRIVATE ${FIDPOSE_WARNINGS} $<$<BOOL:${FIDPOSE_WERROR}>:-Werror>)

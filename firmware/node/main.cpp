@@ -11,6 +11,7 @@
 #include <time.h>
 
 #include "firmware/map/map_store_files.hpp"
+#include "firmware/node/config_check.hpp"
 #include "firmware/node/node_app.hpp"
 #include "firmware/node/node_config.hpp"
 #include "firmware/node/stop_signals.hpp"
@@ -23,7 +24,8 @@ constexpr const char* kUsage =
     "       fidpose-node --config FILE --provision --seq-floor N|now [--force]\n"
     "  --config FILE    the node's YAML config (firmware/README.md; examples in firmware/config/)\n"
     "  --frames N       stop after N processed frames (default: run until SIGTERM or SIGINT)\n"
-    "  --check-config   parse and check the config, print the result and exit\n"
+    "  --check-config   parse and check the config and open and check every file it names (calibration,\n"
+    "                   initial map, keys, the store's folder), print the result and exit\n"
     "  --provision      write an empty map store (map.store) and exit; the node refuses to start without\n"
     "                   one. --seq-floor: every upload must carry a sender_seq above it (0 for a node that\n"
     "                   never accepted one; after a store loss, above every sequence ever signed for it,\n"
@@ -144,8 +146,15 @@ int main(int argc, char** argv) {
   }
   if (provision) return provisionStore(config_path, config, seq_floor, force);
   if (check_only) {
-    std::fprintf(stdout, "fidpose-node: config '%s' is valid (backend %s)\n", config_path.c_str(),
-                 fidpose::node::cameraBackendName(config.camera.backend));
+    // Every file the config names, opened and checked as the start reads it (nothing is created).
+    const fidpose::node::ConfigFilesCheck files = fidpose::node::checkConfigFiles(config);
+    for (const std::string& line : files.errors)
+      std::fprintf(stderr, "fidpose-node: config '%s': %s\n", config_path.c_str(), line.c_str());
+    if (!files.ok()) return 1;
+    std::string checked;
+    for (const std::string& note : files.notes) checked += "; " + note;
+    std::fprintf(stdout, "fidpose-node: config '%s' is valid (backend %s%s)\n", config_path.c_str(),
+                 fidpose::node::cameraBackendName(config.camera.backend), checked.c_str());
     return 0;
   }
 

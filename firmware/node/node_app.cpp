@@ -147,7 +147,7 @@ bool NodeApp::openMap(std::string* error) {
         map_manager_->lastError().empty() ? statusText(s) : std::string(map_manager_->lastError());
     // With uploads on, a store that is missing or unusable stops every backend's start (sim too): a node
     // must not take uploads, or run a map, without its replay floors.
-    *error = "map: " + why;
+    *error = why;
     return false;
   }
   for (std::string_view rest = map_manager_->warning(); !rest.empty();) {
@@ -294,6 +294,12 @@ void NodeApp::onUpload(std::span<const std::uint8_t> bytes, void* user) {
   if (!self->map_manager_->handleUpload(bytes, &self->ack_)) {
     self->stats_.map_uploads_rejected.fetch_add(1, std::memory_order_relaxed);
     return;
+  }
+  if (self->ack_.reason == map_ack_t::REASON_STORAGE_FAILED &&
+      !self->map_manager_->lastStoreError().empty()) {
+    // The receive thread, not the frame path; one line per upload the store refused (a signed one).
+    const std::string_view why = self->map_manager_->lastStoreError();
+    std::fprintf(stderr, "fidpose-node: upload refused: %.*s\n", static_cast<int>(why.size()), why.data());
   }
   auto& counter = self->ack_.accepted ? self->stats_.map_uploads_accepted : self->stats_.map_uploads_rejected;
   counter.fetch_add(1, std::memory_order_relaxed);

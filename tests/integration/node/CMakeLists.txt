@@ -28,7 +28,8 @@ if(NOT TARGET fidpose-node OR NOT TARGET fidpose)
 endif()
 
 add_executable(test_node_integration test_node.cpp test_node_store.cpp test_node_faults.cpp
-  test_node_upload_protocol.cpp test_node_examples.cpp test_node_soak.cpp node_harness.cpp)
+  test_node_upload_protocol.cpp test_node_examples.cpp test_node_soak.cpp test_node_hostile_files.cpp
+  node_harness.cpp)
 target_link_libraries(test_node_integration PRIVATE fidpose_test_main fidpose_tool_eval fidpose::platform_lcm
   fidpose_map_upload_fixture fidpose::platform_store fidpose_render_fixture)
 target_include_directories(test_node_integration PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)

@@ -5,6 +5,7 @@
 // (--check-config), and node-v4l2.yaml runs on a fake V4L2 kernel in tests/unit/firmware/node.
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
 #include <fstream>
 #include <regex>
 
@@ -97,12 +98,20 @@ TEST_CASE("the shipped node-lcm.yaml starts as it is with its camera.yaml and ma
 TEST_CASE("the shipped node-v4l2.yaml and node-libcamera.yaml pass --check-config", "[node][examples]") {
   // No camera here: the libcamera one is only checked (this build may not even have the backend; see
   // tests/unit/firmware/node for node-v4l2.yaml running on a fake V4L2 kernel).
+  // --check-config reads the files each names: the v4l2 and libcamera ones read their key as systemd's
+  // credential map-key, given here as the service would have it.
   const fs::path dir = nodeScratchDir("example_check");
+  fs::create_directories(dir / "credentials");
+  writeKey(dir / "credentials" / "map-key");
+  REQUIRE(::setenv("CREDENTIALS_DIRECTORY", (dir / "credentials").c_str(), 1) == 0);
   for (const char* name : {"node-v4l2.yaml", "node-libcamera.yaml", "node-sim.yaml", "node-lcm.yaml"}) {
     INFO(name);
     CHECK(runProgram({nodeBinary(), "--config", (kConfigDir / name).string(), "--check-config"},
                      dir / "check.log") == 0);
+    INFO(readText(dir / "check.log"));
+    CHECK(readText(dir / "check.log").find("is valid") != std::string::npos);
   }
+  ::unsetenv("CREDENTIALS_DIRECTORY");
   WARN("node-libcamera.yaml: no libcamera camera on this machine: checked only, not run");
 }
 

@@ -72,6 +72,10 @@ TEST_CASE("a lost store refuses uploads while the node tracks, and no restart re
     const std::string text(reinterpret_cast<const char*>(ack.reason_text));
     INFO(text);
     CHECK(text.find("ENOENT") != std::string::npos);
+    // The ack names the file; the node's log has its whole path.
+    CHECK(text.find("('map.store.") != std::string::npos);
+    CHECK(node.log().find("fidpose-node: upload refused: map store: creating '" + (dir / "state").string() +
+                          "/map.store.") != std::string::npos);
     listener.poses.clear();
     REQUIRE(listener.waitFor([&] { return countOk(listener.poses) >= 5; }, 30s));
     CHECK(listener.poses.back().map_version == 2);

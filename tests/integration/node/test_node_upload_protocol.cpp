@@ -225,7 +225,7 @@ TEST_CASE("a key file open to others or owned by another user stops the node at 
     CHECK(node.stop(10000ms, SIGCONT) == 1);
     INFO(node.log());
     CHECK(contains(node.log(),
-                   "fidpose-node: map: key file '" + key.string() + "': permissions 0644 are too open"));
+                   "fidpose-node: map.key: key file '" + key.string() + "': permissions 0644 are too open"));
   }
   SECTION("another owner") {
     REQUIRE(::chown(key.c_str(), 4242, static_cast<gid_t>(-1)) == 0);

@@ -14,7 +14,7 @@ target_link_libraries(firmware_map_crash_child PRIVATE fidpose_map_upload_fixtur
 
 fidpose_add_test(NAME test_firmware_map HOST
   SOURCES test_map_manager.cpp test_map_refusals.cpp test_map_protocol.cpp test_map_store.cpp
-    test_map_store_faults.cpp test_map_crash.cpp
+    test_map_store_faults.cpp test_map_crash.cpp test_map_config_files.cpp
   LIBS fidpose_map_upload_fixture fidpose::platform_store fidpose::platform_clock fidpose_alloc_counter)
 target_compile_definitions(test_firmware_map PRIVATE
   FIDPOSE_MAP_CRASH_CHILD="$<TARGET_FILE:firmware_map_crash_child>")

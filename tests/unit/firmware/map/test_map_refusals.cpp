@@ -241,8 +241,12 @@ TEST_CASE("a store whose directory vanished refuses the upload and keeps the old
   CHECK_FALSE(ack.accepted);
   CHECK(ack.reason == map_ack_t::REASON_STORAGE_FAILED);
   INFO(platform::mapAckReasonText(ack));
-  CHECK(platform::mapAckReasonText(ack).find("creating gen 2 (floor) failed: ENOENT") !=
+  CHECK(platform::mapAckReasonText(ack).find("creating gen 2 (floor) failed: ENOENT ('map.store.") !=
         std::string_view::npos);
+  // The ack has room for the file's name; the whole path is in the store's error.
+  const std::string why(node.manager.lastStoreError());
+  CHECK(why.find("map store: creating '" + dir + "/state/map.store.") == 0);
+  CHECK(why.find(".tmp' failed: ENOENT (No such file or directory)") != std::string::npos);
   CHECK(ack.active_version == 0);
   CHECK_FALSE(node.manager.takePending(&node.active, &node.version));
   CHECK_FALSE(node.manager.storeInDoubt());
