@@ -30,7 +30,7 @@ const char* kindOf(mode_t mode) {
 
 }  // namespace
 
-int openRegularFile(const std::string& path, std::string* error) {
+int openRegularFile(const std::string& path, struct ::stat* info, std::string* error) {
   // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer, for ever. A regular file
   // ignores it; it is cleared before the descriptor is handed out.
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
@@ -55,6 +55,7 @@ int openRegularFile(const std::string& path, std::string* error) {
     ::close(fd);
     return -1;
   }
+  if (info != nullptr) *info = st;
   return fd;
 }
 

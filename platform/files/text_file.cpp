@@ -14,14 +14,9 @@
 namespace fidpose::platform {
 
 bool readTextFile(const std::string& path, std::string* text, std::string* error, std::size_t max_bytes) {
-  const int fd = openRegularFile(path, error);
-  if (fd < 0) return false;
   struct stat st {};
-  if (::fstat(fd, &st) != 0) {
-    *error = "cannot stat '" + path + "': " + std::strerror(errno);
-    ::close(fd);
-    return false;
-  }
+  const int fd = openRegularFile(path, &st, error);
+  if (fd < 0) return false;
   if (static_cast<unsigned long long>(st.st_size) > max_bytes) {
     *error = "'" + path + "' is larger than " + std::to_string(max_bytes) + " bytes";
     ::close(fd);

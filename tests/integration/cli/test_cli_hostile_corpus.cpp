@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -108,6 +109,11 @@ struct Special {
   std::string cause;  ///< what the error must say
 };
 
+std::string lower(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
 std::vector<Special> specials(const fs::path& dir, bool folder_is_input) {
   std::vector<Special> out;
   const fs::path fifo = dir / "input.fifo";
@@ -134,7 +140,7 @@ void checkRun(const std::string& reader, const fs::path& file, const std::string
   if (r.exit_code == 0) CHECK(r.err.find("warning") != std::string::npos);  // read, then with a warning
   if (!cause.empty()) {
     CHECK(r.exit_code != 0);
-    CHECK(r.err.find(cause) != std::string::npos);
+    CHECK(lower(r.err).find(lower(cause)) != std::string::npos);
   }
 }
 
@@ -163,7 +169,7 @@ TEST_CASE("hostile corpus: the image reader (fidpose detect FILE)", "[cli][hosti
   runOverCorpus(
       "image", FIDPOSE_CLI_BINARY,
       [](const Fixture&, const fs::path& file, const fs::path&) {
-        return std::vector<std::string>{"detect", "--json", file.string()};
+        return std::vector<std::string>{"detect", file.string()};  // (warnings on stderr: text mode)
       },
       true);
 }

@@ -374,29 +374,45 @@ TEST_CASE("detect --json stays valid for file names that are not UTF-8 (raw byte
 TEST_CASE("detect gives a reason with every null pose (pose null without a reason for k1 = -50)",
           "[cli][hostile]") {
   const fs::path dir = scratchDir("hostile_null_pose");
-  const fs::path camera = dir / "k1_minus_50.yml";
-  writeBytes(camera,
+  // The camera of the report, k1 = -50, folds inside the image: it is now refused when read.
+  const fs::path folding = dir / "k1_minus_50.yml";
+  writeBytes(folding,
              "%YAML:1.0\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
              "   data: [ 628.158, 0., 324.099, 0., 628.156, 260.908, 0., 0., 1. ]\n"
              "distortion_coefficients: !!opencv-matrix\n   rows: 5\n   cols: 1\n   dt: d\n"
              "   data: [ -50., 0., 0., 0., 0. ]\n");
-  const auto result = runFidpose(
-      {"detect", "--json", "--camera", camera.string(), "--marker-length", "0.05", photo17().string()});
+  const auto refused = runFidpose(
+      {"detect", "--json", "--camera", folding.string(), "--marker-length", "0.05", photo17().string()});
+  CHECK(refused.exit_code != 0);
+  CHECK(contains(refused.err, "not invertible over the image"));
+  // A pose that fails for a reason of its own: a map of markers the photograph does not hold.
+  const fs::path map = dir / "absent.map.yaml";
+  writeBytes(
+      map,
+      "fidpose_map: 1\nname: absent\nversion: 1\nmarkers:\n"
+      "  - {id: 200, dictionary: DICT_6X6_250, side_m: 0.05, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]}\n"
+      "  - {id: 201, dictionary: DICT_6X6_250, side_m: 0.05, t_m: [0.1, 0, 0], q_wxyz: [1, 0, 0, 0]}\n");
+  const fs::path camera = realDir() / "tutorial_camera_params.yml";
+  const auto result = runFidpose({"detect", "--json", "--camera", camera.string(), "--map", map.string(),
+                                  "--marker-length", "0.05", photo17().string()});
   INFO(result.err);
   const auto json = jsonLines(result.out);
   REQUIRE(json.size() == 1);
-  int null_poses = 0;
+  REQUIRE(json[0].has("target"));
+  CHECK(json[0]["target"].isNull());
+  REQUIRE(json[0].has("target_error"));
+  CHECK_FALSE(json[0]["target_error"].asString().empty());
+  REQUIRE(json[0]["markers"].size() == 17);
   for (const JsonValue& m : json[0]["markers"].asArray()) {
     REQUIRE(m.has("pose"));
-    if (!m["pose"].isNull()) continue;
-    ++null_poses;
-    REQUIRE(m.has("pose_error"));
-    CHECK_FALSE(m["pose_error"].asString().empty());
+    if (m["pose"].isNull()) {
+      REQUIRE(m.has("pose_error"));
+      CHECK_FALSE(m["pose_error"].asString().empty());
+    }
   }
-  CHECK(null_poses > 0);
   const auto text =
-      runFidpose({"detect", "--camera", camera.string(), "--marker-length", "0.05", photo17().string()});
-  CHECK(contains(text.out, "pose: none ("));
+      runFidpose({"detect", "--camera", camera.string(), "--map", map.string(), photo17().string()});
+  CHECK(contains(text.out, "target: none ("));
 }
 
 TEST_CASE("detect names the real cause for a folder, FIFO, symlink loop or unreadable file given as an image",

@@ -100,7 +100,7 @@ std::int64_t readLcmLog(const std::string& path, const std::string& channel,
   // Only a regular file: LCM's reader would wait for ever on a FIFO. LCM opens the very file checked,
   // through the descriptor's /proc name (no second lookup of `path`).
   std::string open_error;
-  const int checked = platform::openRegularFile(path, &open_error);
+  const int checked = platform::openRegularFile(path, nullptr, &open_error);
   if (checked < 0) throw ToolError("LCM log: " + open_error);
   const std::string by_descriptor = "/proc/self/fd/" + std::to_string(checked);
   const std::unique_ptr<lcm_eventlog_t, LogCloser> log(lcm_eventlog_create(by_descriptor.c_str(), "r"));
