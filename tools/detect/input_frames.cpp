@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tools/detect/input_frames.hpp"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <string_view>
 #include <system_error>
@@ -9,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "platform/files/regular_file.hpp"
 #include "text/file_name.hpp"
 #include "text/utf8.hpp"
 #include "tools/common/cli/quiet_stderr.hpp"
@@ -34,17 +37,6 @@ void readImageFile(const fs::path& path, const Limits& limits, const FrameHandle
   frame.warnings = std::move(loaded.warnings);
   frame.significant_bits = loaded.header.significant_bits;
   on_frame(frame);
-}
-
-/// Why `status` (of an input that is neither a folder nor a regular file) cannot be read.
-std::string kindProblem(const fs::file_status& status) {
-  switch (status.type()) {
-    case fs::file_type::fifo: return "not a regular file (a FIFO)";
-    case fs::file_type::block:
-    case fs::file_type::character: return "not a regular file (a device)";
-    case fs::file_type::socket: return "not a regular file (a socket)";
-    default: return "not a regular file or folder";
-  }
 }
 
 void readVideoFile(const fs::path& path, const FrameHandler& on_frame) {
@@ -90,14 +82,14 @@ int readInput(const std::string& input, const Limits& limits, const FrameHandler
   const fs::path path(input);
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
-  if (ec && ec != std::errc::no_such_file_or_directory) {
-    if (ec == std::errc::too_many_symbolic_link_levels) {
-      throw ToolError(input + ": symlink loop (too many levels of symbolic links)");
-    }
-    if (ec == std::errc::permission_denied) throw ToolError(input + ": permission denied");
-    throw ToolError(input + ": " + ec.message());
+  if (!fs::is_directory(status)) {
+    // Anything but a folder must be a regular file; openRegularFile names the real cause otherwise (no
+    // such file, permission, a symlink loop, a FIFO, a device), as every reader of the tools does.
+    std::string why;
+    const int fd = platform::openRegularFile(input, nullptr, &why);
+    if (fd < 0) throw ToolError(why);
+    ::close(fd);
   }
-  if (!fs::exists(status)) throw ToolError(input + ": no such file or folder");
   if (fs::is_directory(status)) {
     const std::vector<fs::path> images = listImages(path);
     if (images.empty()) throw ToolError(input + ": folder contains no image files");
@@ -113,7 +105,6 @@ int readInput(const std::string& input, const Limits& limits, const FrameHandler
     }
     return errors;
   }
-  if (!fs::is_regular_file(status)) throw ToolError(input + ": " + kindProblem(status));
   if (hasImageExtension(path)) {
     readImageFile(path, limits, on_frame);
   } else if (hasVideoExtension(path)) {

@@ -432,10 +432,10 @@ TEST_CASE("detect names the real cause for a folder, FIFO, symlink loop or unrea
   SECTION("each given on the command line") {
     const auto f = runFidpose({"detect", fifo.string()});  // returns: a FIFO is never opened for reading
     CHECK(f.exit_code == 1);
-    CHECK(contains(f.err, fifo.string() + ": not a regular file (a FIFO)"));
+    CHECK(contains(f.err, "'" + fifo.string() + "' is not a regular file (it is a FIFO)"));
     const auto l = runFidpose({"detect", loop.string()});
     CHECK(l.exit_code == 1);
-    CHECK(contains(l.err, loop.string() + ": symlink loop"));
+    CHECK(contains(l.err, loop.string() + "': too many levels of symbolic links"));
   }
   SECTION("found inside an input folder: each named, the good image still detected in") {
     const auto result = runFidpose({"detect", "--json", dir.string()});
@@ -443,10 +443,10 @@ TEST_CASE("detect names the real cause for a folder, FIFO, symlink loop or unrea
     const auto json = jsonLines(result.out);
     const std::size_t readable = ::geteuid() == 0 ? 2 : 1;  // root reads a file of mode 000
     REQUIRE(json.size() == readable);
-    CHECK(contains(result.err, folder.string() + ": is a folder, not an image file"));
-    CHECK(contains(result.err, fifo.string() + ": not a regular file (a FIFO)"));
-    CHECK(contains(result.err, loop.string() + ": symlink loop"));
-    if (::geteuid() != 0) CHECK(contains(result.err, locked.string() + ": permission denied"));
+    CHECK(contains(result.err, "'" + folder.string() + "' is not a regular file (it is a folder)"));
+    CHECK(contains(result.err, "'" + fifo.string() + "' is not a regular file (it is a FIFO)"));
+    CHECK(contains(result.err, loop.string() + "': too many levels of symbolic links"));
+    if (::geteuid() != 0) CHECK(contains(result.err, locked.string() + "': Permission denied"));
     CHECK_FALSE(contains(result.err, "cannot decode"));
   }
   fs::permissions(locked, fs::perms::owner_all);

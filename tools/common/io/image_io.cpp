@@ -20,6 +20,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "detect/detector.hpp"
+#include "platform/files/regular_file.hpp"
 #include "tools/common/cli/quiet_stderr.hpp"
 #include "tools/common/cli/tool_error.hpp"
 
@@ -298,25 +299,6 @@ void parseTiff(std::string_view b, ImageHeader* h) {
   }
 }
 
-/// One line naming the real cause of an open() or read failure.
-std::string openProblem(int error) {
-  switch (error) {
-    case ENOENT: return "no such file";
-    case EACCES: return "permission denied";
-    case ELOOP: return "symlink loop (too many levels of symbolic links)";
-    case ENOTDIR: return "a component of the path is not a folder";
-    default: return std::strerror(error);
-  }
-}
-
-std::string kindProblem(mode_t mode) {
-  if (S_ISDIR(mode)) return "is a folder, not an image file";
-  if (S_ISFIFO(mode)) return "not a regular file (a FIFO)";
-  if (S_ISCHR(mode) || S_ISBLK(mode)) return "not a regular file (a device)";
-  if (S_ISSOCK(mode)) return "not a regular file (a socket)";
-  return "not a regular file";
-}
-
 /// Closes a file descriptor at scope exit.
 struct FdCloser {
   int fd;
@@ -345,26 +327,30 @@ ImageHeader readImageHeader(std::string_view b) {
 
 std::string readImageBytes(const std::filesystem::path& path) {
   const std::string name = path.string();
-  // O_NONBLOCK: opening a FIFO does not wait for a writer; the fstat below refuses it.
-  const int fd = ::open(name.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) throw ToolError(name + ": " + openProblem(errno));
-  const FdCloser closer{fd};
+  std::string error;
   struct stat st {};
-  if (::fstat(fd, &st) != 0) throw ToolError(name + ": " + openProblem(errno));
-  if (!S_ISREG(st.st_mode)) throw ToolError(name + ": " + kindProblem(st.st_mode));
+  const int fd = platform::openRegularFile(name, &st, &error);
+  if (fd < 0) throw ToolError(error);
+  const FdCloser closer{fd};
+  if (static_cast<unsigned long long>(st.st_size) > kMaxImageFileBytes) {
+    throw ToolError("'" + name + "': " + std::to_string(st.st_size) +
+                    " bytes, larger than an image file may be (" + std::to_string(kMaxImageFileBytes >> 20) +
+                    " MiB)");
+  }
   std::string bytes;
   bytes.reserve(static_cast<std::size_t>(st.st_size));
   char buffer[1 << 16];
-  while (true) {
+  while (bytes.size() <= kMaxImageFileBytes) {
     const ssize_t n = ::read(fd, buffer, sizeof buffer);
     if (n < 0) {
       if (errno == EINTR) continue;
-      throw ToolError(name + ": cannot read (" + openProblem(errno) + ")");
+      throw ToolError("cannot read '" + name + "': " + std::strerror(errno));
     }
-    if (n == 0) break;
+    if (n == 0) return bytes;
     bytes.append(buffer, static_cast<std::size_t>(n));
   }
-  return bytes;
+  throw ToolError("'" + name + "': grew beyond " + std::to_string(kMaxImageFileBytes >> 20) +
+                  " MiB while read");
 }
 
 LoadedImage loadImage(const std::filesystem::path& path, int max_width, int max_height) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -42,9 +43,13 @@ struct ImageHeader {
 /// content gives an empty format and no size.
 ImageHeader readImageHeader(std::string_view bytes);
 
-/// The whole content of an image file. Only a regular file is opened (without blocking, so a FIFO never
-/// hangs the read); throws ToolError naming the path and the real cause: no such file, permission
-/// denied, symlink loop, a folder, or "not a regular file" (FIFO, device, socket).
+/// Largest image file read, bytes (an image within the detector's 16384 x 16384 limit, stored as 16-bit
+/// RGBA without compression, is 2 GiB; a camera's files are far smaller).
+inline constexpr std::size_t kMaxImageFileBytes = std::size_t{1} << 30;
+
+/// The whole content of an image file. Only a regular file is opened (platform::openRegularFile: a FIFO
+/// is refused at once); throws ToolError naming the path and the real cause: no such file, permission
+/// denied, a symlink loop, a folder, a FIFO or device, or a file over kMaxImageFileBytes.
 std::string readImageBytes(const std::filesystem::path& path);
 
 /// A decoded image file with its header and what was wrong with it but did not stop the decoding.
