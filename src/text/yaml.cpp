@@ -18,6 +18,46 @@ namespace {
 
 constexpr std::string_view kCoreTagPrefix = "tag:yaml.org,2002:";
 constexpr std::string_view kOpenCvHeader = "%YAML:1.0";
+constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
+
+/// The 1-based line and column of byte `offset` of `text` (the text after a leading byte order mark, so
+/// that they agree with libyaml's marks): lines end at LF, CRLF or a lone CR; columns count characters.
+void positionOf(std::string_view text, std::size_t offset, int* line, int* column) {
+  offset = std::min(offset, text.size());
+  *line = 1;
+  *column = 1;
+  for (std::size_t i = 0; i < offset; ++i) {
+    const char c = text[i];
+    if (c == '\n' || (c == '\r' && (i + 1 >= text.size() || text[i + 1] != '\n'))) {
+      ++*line;
+      *column = 1;
+    } else if ((static_cast<unsigned char>(c) & 0xC0) != 0x80 && c != '\r') {
+      ++*column;  // a character starts here (not a UTF-8 continuation byte, not the CR of a CRLF)
+    }
+  }
+}
+
+/// What the text may not hold before libyaml reads it (`text` is after a leading byte order mark): a NUL
+/// byte (libyaml's scanner would take it for the end of the text), a byte order mark anywhere else (an
+/// invisible character that makes two equal-looking keys differ), a UTF-16 byte order mark at the start.
+ParseError checkBytes(std::string_view text) {
+  int line = 0;
+  int column = 0;
+  if (const std::size_t at = text.find('\0'); at != std::string_view::npos) {
+    positionOf(text, at, &line, &column);
+    return ParseError::failure(StatusCode::kParseError, line, column, {}, "a NUL byte");
+  }
+  if (const std::size_t at = text.find(kUtf8Bom); at != std::string_view::npos) {
+    positionOf(text, at, &line, &column);
+    return ParseError::failure(StatusCode::kParseError, line, column, {},
+                               "a byte order mark (U+FEFF) is allowed only as the text's first character");
+  }
+  if (text.substr(0, 2) == "\xFF\xFE" || text.substr(0, 2) == "\xFE\xFF") {
+    return ParseError::failure(StatusCode::kParseError, 1, 1, {},
+                               "a UTF-16 byte order mark: the text must be UTF-8");
+  }
+  return ParseError::success();
+}
 
 /// One collection being built: its node, and for a mapping the key waiting for its value.
 struct Frame {
@@ -35,6 +75,8 @@ class EventSource {
     if (ready_) {
       yaml_parser_set_input_string(&parser_, reinterpret_cast<const unsigned char*>(text.data()),
                                    text.size());
+      // UTF-8 only: libyaml would otherwise take a UTF-16 byte order mark as a reason to decode UTF-16.
+      yaml_parser_set_encoding(&parser_, YAML_UTF8_ENCODING);
     }
   }
   ~EventSource() {
@@ -74,18 +116,9 @@ class EventSource {
  private:
   /// A bad byte (invalid UTF-8, a control character): libyaml gives its offset only, not a mark.
   [[nodiscard]] ParseError readerError() const {
-    const std::size_t offset = std::min(parser_.problem_offset, text_.size());
     int line = 1;
     int column = 1;
-    for (std::size_t i = 0; i < offset; ++i) {
-      const char c = text_[i];
-      if (c == '\n' || (c == '\r' && (i + 1 >= text_.size() || text_[i + 1] != '\n'))) {
-        ++line;
-        column = 1;
-      } else if ((static_cast<unsigned char>(c) & 0xC0) != 0x80) {
-        ++column;  // a character starts here (not a UTF-8 continuation byte)
-      }
-    }
+    positionOf(text_, parser_.problem_offset, &line, &column);
     const char* problem = parser_.problem != nullptr ? parser_.problem : "unreadable text";
     return ParseError::failure(StatusCode::kParseError, line, column, {}, "%s", problem);
   }
@@ -298,13 +331,15 @@ ParseError parseYaml(std::string_view text, YamlNode* root, const YamlLimits& li
                                "%zu bytes: larger than the reader's limit of %zu bytes", text.size(),
                                limits.max_bytes);
   }
+  // A leading byte order mark is not part of the text: lines and columns count from after it.
+  if (text.substr(0, kUtf8Bom.size()) == kUtf8Bom) text.remove_prefix(kUtf8Bom.size());
+  if (ParseError error = checkBytes(text); !error.ok()) return error;
   // OpenCV's `%YAML:1.0` is not a YAML directive: read it as the comment it stands for (same length, so
   // every line and column stays where it was).
-  const std::size_t bom = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
   std::string patched;
-  if (text.substr(bom, kOpenCvHeader.size()) == kOpenCvHeader) {
+  if (text.substr(0, kOpenCvHeader.size()) == kOpenCvHeader) {
     patched.assign(text);
-    patched[bom] = '#';
+    patched[0] = '#';
     text = patched;
   }
   EventSource events(text);

@@ -8,7 +8,12 @@
 //
 // What it adds to libyaml:
 // - OpenCV's header line `%YAML:1.0` (cv::FileStorage's non-standard form of the directive) is read as a
-//   comment; a standard `%YAML 1.1` directive is libyaml's own. A UTF-8 byte order mark is skipped.
+//   comment; a standard `%YAML 1.1` directive is libyaml's own.
+// - Bytes, the same rule for every file: the text is UTF-8. A UTF-8 byte order mark as its very first
+//   bytes is accepted and skipped (lines and columns count from after it, so they are the same with or
+//   without it); a byte order mark anywhere else is refused (an invisible character that would make two
+//   equal-looking keys differ), as is a UTF-16 one at the start. A NUL byte anywhere is refused with its
+//   line and column ("a NUL byte (line 4, column 9)"), before libyaml reads the text.
 // - Tags: `!!name` (e.g. OpenCV's `!!opencv-matrix`) is kept on a mapping as "name", any other tag in
 //   full; the schema readers decide what a tag means. Tags on scalars and sequences are refused (a tag
 //   would change what a number means).

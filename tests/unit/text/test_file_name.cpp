@@ -16,12 +16,12 @@ TEST_CASE("validUtf8 takes well-formed UTF-8 only", "[text][utf8]") {
   CHECK(validUtf8("target-1"));
   CHECK(validUtf8("\xc3\xa9tage \xe2\x82\xac \xf0\x9f\x9b\xb0"));  // é, €, a satellite
   CHECK_FALSE(validUtf8("\xff"));
-  CHECK_FALSE(validUtf8("a\x80"));                    // stray continuation byte
-  CHECK_FALSE(validUtf8("\xc3"));                     // cut character
-  CHECK_FALSE(validUtf8("\xc0\xaf"));                 // overlong '/'
-  CHECK_FALSE(validUtf8("\xed\xa0\x80"));             // a surrogate
-  CHECK_FALSE(validUtf8("\xf4\x90\x80\x80"));         // above U+10FFFF
-  CHECK(validUtf8(std::string("a\0b", 3)));           // NUL is well-formed ...
+  CHECK_FALSE(validUtf8("a\x80"));                     // stray continuation byte
+  CHECK_FALSE(validUtf8("\xc3"));                      // cut character
+  CHECK_FALSE(validUtf8("\xc0\xaf"));                  // overlong '/'
+  CHECK_FALSE(validUtf8("\xed\xa0\x80"));              // a surrogate
+  CHECK_FALSE(validUtf8("\xf4\x90\x80\x80"));          // above U+10FFFF
+  CHECK(validUtf8(std::string("a\0b", 3)));            // NUL is well-formed ...
   CHECK_FALSE(printableUtf8(std::string("a\0b", 3)));  // ... but not printable
 }
 
@@ -39,8 +39,18 @@ TEST_CASE("a name that becomes a file name is one plain component", "[text][file
   CHECK(fileNameProblem("cube-2_A.v3") == nullptr);
   CHECK(fileNameProblem("\xc3\xa9tage") == nullptr);
   CHECK(fileNameProblem(std::string(128, 'a')) == nullptr);
-  const std::string refused[] = {"",        ".",     "..",    ".hidden", "../../../x", "/tmp/x", "a/b",
-                                 "a\\b",    "a\nb",  "a\x01", "\xff",    std::string("a\0b", 3),
+  const std::string refused[] = {"",
+                                 ".",
+                                 "..",
+                                 ".hidden",
+                                 "../../../x",
+                                 "/tmp/x",
+                                 "a/b",
+                                 "a\\b",
+                                 "a\nb",
+                                 "a\x01",
+                                 "\xff",
+                                 std::string("a\0b", 3),
                                  std::string(129, 'a')};
   for (const std::string& name : refused) {
     INFO("name '" << name << "'");

@@ -116,6 +116,61 @@ TEST_CASE("the YAML reader takes OpenCV's header, a directive, a BOM, CRLF and a
   }
 }
 
+TEST_CASE("the YAML reader has one byte rule for every file: a leading BOM skipped, a NUL refused",
+          "[text][yaml]") {
+  const std::string bom = "\xEF\xBB\xBF";
+  SECTION("a leading byte order mark leaves every line and column where it is without it") {
+    const std::string text = "a: 1\nb: [2, 3]\n";
+    const YamlNode plain = parsed(text);
+    const YamlNode marked = parsed(bom + text);
+    REQUIRE(marked.entries.size() == 2);
+    CHECK(marked.entries[0].key == "a");  // the mark is not part of the first key
+    CHECK(marked.entries[0].column == plain.entries[0].column);
+    CHECK(marked.find("b")->items[1].column == plain.find("b")->items[1].column);
+    CHECK(marked.find("b")->line == 2);
+  }
+  SECTION("an error on the first line after a byte order mark is placed as without it") {
+    const std::string text = std::string("a: \x01\n");
+    const ParseError without = refused(text);
+    const ParseError with = refused(bom + text);
+    CHECK(with.line == 1);
+    CHECK(with.column == without.column);
+    CHECK(with.column == 4);
+    CHECK(refused(bom + "a: [1\n").column == refused("a: [1\n").column);
+  }
+  SECTION("a byte order mark anywhere else is refused at its place") {
+    const ParseError second = refused(bom + bom + "a: 1\n");
+    CHECK(second.line == 1);
+    CHECK(second.column == 1);
+    CHECK(message(second).find("byte order mark") != std::string::npos);
+    const ParseError inside = refused("a: 1\nb: x" + bom + "y\n");
+    CHECK(inside.line == 2);
+    CHECK(inside.column == 5);
+    CHECK(message(refused(std::string("\xFF\xFE"
+                                      "a\0:\0",
+                                      6)))
+              .find("NUL") != std::string::npos);  // UTF-16 LE: NULs
+    CHECK(message(refused("\xFE\xFF"
+                          "a: 1\n"))
+              .find("UTF-16") != std::string::npos);
+  }
+  SECTION("a NUL byte anywhere is refused with its line and column") {
+    const ParseError in_value = refused(std::string("a: 1\nname: ab\0cd\n", 18));
+    CHECK(message(in_value) == "a NUL byte (line 2, column 9)");
+    CHECK(in_value.line == 2);
+    CHECK(in_value.column == 9);
+    const ParseError in_comment = refused(std::string("a: 1 # x\0 y\nb: 2\n", 18));
+    CHECK(in_comment.line == 1);
+    CHECK(in_comment.column == 9);
+    const ParseError at_end = refused(std::string("a: 1\r\nb: 2\r\n\0", 13));
+    CHECK(at_end.line == 3);
+    CHECK(at_end.column == 1);
+    const ParseError after_bom = refused(bom + std::string("\xC3\xA9: \0", 5));
+    CHECK(after_bom.line == 1);
+    CHECK(after_bom.column == 4);  // characters, not bytes, and the mark is not one
+  }
+}
+
 TEST_CASE("the YAML reader refuses with line and column what the files may not hold", "[text][yaml]") {
   SECTION("duplicate keys, at any depth") {
     const ParseError e = refused("a: 1\nb: 2\na: 3\n");
