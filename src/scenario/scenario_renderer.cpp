@@ -5,6 +5,22 @@
 
 namespace fidpose {
 
+std::size_t scenarioRendererBytes(const SceneSpec& spec) {
+  const auto w = static_cast<std::size_t>(spec.camera.camera.width);
+  const auto h = static_cast<std::size_t>(spec.camera.camera.height);
+  const auto k = static_cast<std::size_t>(spec.camera.supersample);
+  std::size_t markers = 0;
+  for (const TargetSpec& t : spec.targets) markers += t.markers.size();
+  const std::size_t pixels = w * h;
+  std::size_t bytes = 2 * sizeof(double) * (w * k + 2) * (h * k);               // CoverageRasterizer::init
+  bytes += sizeof(float) * (2 * pixels + pixels * k);                           // clean, blurred, blur pass
+  if (k > 1) bytes += sizeof(float) * pixels * k * k;                           // the supersampled image
+  if (spec.camera.motion_samples > 1) bytes += sizeof(float) * pixels * k * k;  // the sub-exposure sum
+  bytes += sizeof(float) * (3 * w + 2 * (w * k + 4));                           // rows, the noise lattice
+  bytes += sizeof(MarkerTruth) * std::max<std::size_t>(markers, 1);
+  return bytes;
+}
+
 Status ScenarioRenderer::init(const SceneSpec& spec) {
   spec_ = &spec;
   frame_ = -1;

@@ -5,6 +5,7 @@
 // number of sensor realisations of it. `fidpose sim` writes realisation 0 of every frame; `fidpose eval`'s
 // Monte Carlo re-renders realisations 1..N of chosen frames.
 
+#include <cstddef>
 #include <vector>
 
 #include "core/status.hpp"
@@ -14,6 +15,15 @@
 #include "sim/renderer.hpp"
 
 namespace fidpose {
+
+/// The bytes ScenarioRenderer::init allocates for `spec` (its Renderer's buffers, as Renderer::init sizes
+/// them: the rasteriser's two double accumulators on the supersampled grid, the clean and blurred images,
+/// the blur pass, the supersampled image and the sub-exposure sum when used, rows, the noise lattice and
+/// the marker truth). The per-frame scene lists come on top (small: a few hundred bytes per marker). With
+/// W x H pixels at supersample k that is about (20 k^2 + 4 k + 8) W H bytes, 4 k^2 W H more with motion
+/// blur: at most kRendererBytesPerSupersampledPixel per supersampled pixel, so within the scene limit of
+/// kMaxSceneSupersampledPixels a renderer needs about 2 GiB at most.
+std::size_t scenarioRendererBytes(const SceneSpec& spec);
 
 /// One scenario's frames through the renderer. Allocates at init (and the per-frame scene lists grow to
 /// the largest frame once); the spec must outlive it.

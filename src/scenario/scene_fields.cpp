@@ -14,11 +14,19 @@ constexpr double kDegToRad = M_PI / 180.0;
 
 }  // namespace
 
-bool readVector3(Fields& f, std::string_view key, Eigen::Vector3d* v) {
+bool readVector3(Fields& f, std::string_view key, Eigen::Vector3d* v, double limit) {
   double xyz[3];
   int n = 0;
   if (!f.numbers(key, xyz, 3, 3, &n)) return false;
-  if (n == 3) *v = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
+  if (n != 3) return true;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(xyz[i]) > limit) {
+      char why[96];
+      std::snprintf(why, sizeof why, "must hold numbers in [-%g, %g], not %g", limit, limit, xyz[i]);
+      return f.failAt(f.value(key)->items[static_cast<std::size_t>(i)], indexPath(f.pathOf(key), i), why);
+    }
+  }
+  *v = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
   return true;
 }
 

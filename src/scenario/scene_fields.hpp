@@ -10,13 +10,15 @@
 #include <vector>
 
 #include "geometry/pose.hpp"
+#include "scenario/scene_file.hpp"
 #include "scenario/scene_spec.hpp"
 #include "text/fields.hpp"
 
 namespace fidpose {
 
-/// A 3-vector `key: [x, y, z]`; absent: `*v` keeps its value.
-bool readVector3(Fields& f, std::string_view key, Eigen::Vector3d* v);
+/// A 3-vector `key: [x, y, z]`, each |component| at most `limit` (a position's bound by default, metres;
+/// refused at the component, "t_m[2]"); absent: `*v` keeps its value.
+bool readVector3(Fields& f, std::string_view key, Eigen::Vector3d* v, double limit = kMaxScenePositionM);
 
 /// The pose keys of `f`: `t_m: [x, y, z]` and `rpy_deg: [roll, pitch, yaw]` (R = Rz(yaw) Ry(pitch)
 /// Rx(roll)) or `q_wxyz: [w, x, y, z]` (unit norm) instead of rpy_deg; each part optional (the origin,

@@ -2,6 +2,7 @@
 #include "scenario/scene_file.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "scenario/scene_fields.hpp"
 #include "scenario/scene_targets.hpp"
@@ -97,6 +98,19 @@ bool readCamera(Fields f, CameraSpec* c) {
   f.integer("motion_samples", 1, 63, &c->motion_samples);
   f.integer("supersample", 1, kMaxSupersample, &c->supersample);
   if (!f.ok()) return false;
+  const std::int64_t k = c->supersample;
+  const std::int64_t supersampled = std::int64_t{cam.width} * cam.height * k * k;
+  if (supersampled > kMaxSceneSupersampledPixels) {
+    char why[256];
+    std::snprintf(
+        why, sizeof why,
+        "%d x %d pixels at supersample %d are %lld supersampled pixels a frame, more than the limit "
+        "of %lld (a rendering thread would need over %lld MiB)",
+        cam.width, cam.height, c->supersample, static_cast<long long>(supersampled),
+        static_cast<long long>(kMaxSceneSupersampledPixels),
+        static_cast<long long>(kMaxSceneSupersampledPixels * kRendererBytesPerSupersampledPixel >> 20));
+    return f.fail(f.has("supersample") ? "supersample" : "resolution", why);
+  }
   if (c->motion_samples % 2 == 0) {
     return f.fail("motion_samples", "must be odd, so that the middle sub-exposure is at the frame time");
   }

@@ -7,6 +7,7 @@
 #include "scenario/scene_fields.hpp"
 #include "scenario/scene_file.hpp"
 #include "scenario/scene_targets.hpp"
+#include "text/file_name.hpp"
 
 namespace fidpose {
 namespace {
@@ -59,7 +60,7 @@ bool addGridAt(Fields& at, const GridLayout& g, const Pose& T_T_P, double half_w
 bool readBox(Fields& f, ParseError* error, TargetSpec* t) {
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
   f.require("size_m");
-  if (!readVector3(f, "size_m", &size)) return false;
+  if (!readVector3(f, "size_m", &size, kMaxSceneSizeM)) return false;
   if (!(size.minCoeff() > 0.0)) return f.fail("size_m", "must be positive");
   double reflectance = 0.6;
   f.number("face_reflectance", 0, 1, &reflectance);
@@ -134,7 +135,8 @@ bool readPlates(Fields& f, ParseError* error, TargetSpec* t) {
     double wh[2];
     pl.require("size_m");
     if (!pl.numbers("size_m", wh, 2, 2)) return false;
-    if (!(wh[0] > 0 && wh[1] > 0)) return pl.fail("size_m", "must be positive");
+    if (!(wh[0] > 0 && wh[1] > 0 && wh[0] <= kMaxSceneSizeM && wh[1] <= kMaxSceneSizeM))
+      return pl.fail("size_m", "must be positive and at most 100 m");
     if (!readPose(pl.section("pose"), &plate.T_T_P)) return false;
     const double hw = 0.5 * wh[0], hh = 0.5 * wh[1];
     plate.vertices_m = {{-hw, hh}, {hw, hh}, {hw, -hh}, {-hw, -hh}};
@@ -147,6 +149,10 @@ bool readMarkerList(Fields& f, ParseError* error, TargetSpec* t) {
   f.require("list");
   const YamlNode* list = readSequence(f, "list", true, "must be a list of markers");
   if (list == nullptr) return false;
+  if (list->items.size() > static_cast<std::size_t>(kMaxTargetMarkers)) {
+    return f.fail("list", "more than " + std::to_string(kMaxTargetMarkers) + " markers on one target",
+                  StatusCode::kCapacityExceeded);
+  }
   for (std::size_t i = 0; i < list->items.size(); ++i) {
     Fields m = itemSection(*list, f.pathOf("list"), i, error);
     m.allowKeys({"id", "dictionary", "dots", "side_m", "t_m", "rpy_deg", "q_wxyz"});
@@ -219,7 +225,7 @@ bool readIso9283Poses(Fields& f, std::vector<Pose>* poses) {
   f.require("centre_m");
   readVector3(f, "centre_m", &centre);
   f.require("size_m");
-  readVector3(f, "size_m", &size);
+  readVector3(f, "size_m", &size, kMaxSceneSizeM);
   readVector3(f, "box_rpy_deg", &box_rpy);
   readVector3(f, "orientation_rpy_deg", &rpy);
   if (!f.ok()) return false;
@@ -232,9 +238,11 @@ bool readIso9283Poses(Fields& f, std::vector<Pose>* poses) {
   return true;
 }
 
-bool readRotationSlide(Fields& f, double rate_hz, ParseError* error, std::vector<TrajectorySample>* once) {
+bool readRotationSlide(Fields& f, double rate_hz, int frames, ParseError* error,
+                       std::vector<TrajectorySample>* once) {
   RotationSlideParams p;
   p.frame_rate_hz = rate_hz;
+  p.frames = frames;
   double rate_deg = 0.0;
   if (!readPose(requiredSection(f, "start", error), &p.T_B_T0)) return false;
   readVector3(f, "axis", &p.axis_B);
@@ -242,13 +250,21 @@ bool readRotationSlide(Fields& f, double rate_hz, ParseError* error, std::vector
   f.number("rate_deg_s", -36000, 36000, &rate_deg);
   readVector3(f, "slide", &p.slide_B);
   f.number("speed_m_s", -1000, 1000, &p.speed_m_s);
-  f.require("frames");
-  f.integer("frames", 1, kMaxSceneFrames, &p.frames);
   if (!f.ok()) return false;
   p.rate_rad_s = rate_deg * kDegToRad;
   return statusOk(f, rotationWithSlide(p, once));
 }
 
+/// Whether `per_run` samples repeated `runs` times fit the frame limit, checked before any sample is made.
+bool fitsFrames(Fields& f, std::int64_t per_run, int runs) {
+  if (per_run * runs <= kMaxSceneFrames) return true;
+  return f.fail("",
+                std::to_string(per_run * runs) + " frames, more than the scene's limit of " +
+                    std::to_string(kMaxSceneFrames),
+                StatusCode::kCapacityExceeded);
+}
+
+/// The trajectory of `t`.
 bool readTrajectory(Fields f, double rate_hz, ParseError* error, TargetSpec* t) {
   std::string kind;
   f.require("kind");
@@ -259,18 +275,24 @@ bool readTrajectory(Fields f, double rate_hz, ParseError* error, TargetSpec* t) 
                   "must be static, poses, rotation_slide, stewart_table or iso9283 (got '" + kind + "')");
   }
   if (!allowTrajectoryKeys(f, kind)) return false;
+  int runs = 1;
+  double gap = 0.0;
+  f.integer("runs", 1, 10000, &runs);
+  f.number("run_gap_s", 0, 1e6, &gap);
   std::vector<TrajectorySample> once;
   int frames_per_pose = 1;
   f.integer("frames_per_pose", 1, kMaxSceneFrames, &frames_per_pose);
+  int frames = 1;
+  if (kind == "rotation_slide") f.require("frames");
+  f.integer("frames", 1, kMaxSceneFrames, &frames);
+  if (!f.ok()) return false;
   if (kind == "static") {
     Pose T = Pose::Identity();
-    int frames = 1;
-    f.integer("frames", 1, kMaxSceneFrames, &frames);
-    if (!readPose(requiredSection(f, "pose", error), &T)) return false;
+    if (!readPose(requiredSection(f, "pose", error), &T) || !fitsFrames(f, frames, runs)) return false;
     if (!statusOk(f, poseTableTrajectory({T}, frames, rate_hz, &once))) return false;
     for (TrajectorySample& s : once) s.pose_index = -1;
   } else if (kind == "rotation_slide") {
-    if (!readRotationSlide(f, rate_hz, error, &once)) return false;
+    if (!fitsFrames(f, frames, runs) || !readRotationSlide(f, rate_hz, frames, error, &once)) return false;
   } else {
     std::vector<Pose> poses;
     if (kind == "poses") {
@@ -282,15 +304,10 @@ bool readTrajectory(Fields f, double rate_hz, ParseError* error, TargetSpec* t) 
     } else if (!readIso9283Poses(f, &poses)) {
       return false;
     }
+    if (!fitsFrames(f, static_cast<std::int64_t>(poses.size()) * frames_per_pose, runs)) return false;
     if (!statusOk(f, poseTableTrajectory(poses, frames_per_pose, rate_hz, &once))) return false;
   }
-  int runs = 1;
-  double gap = 0.0;
-  f.integer("runs", 1, 10000, &runs);
-  f.number("run_gap_s", 0, 1e6, &gap);
   if (!f.ok()) return false;
-  if (static_cast<long long>(once.size()) * runs > kMaxSceneFrames)
-    return f.fail("", "more than " + std::to_string(kMaxSceneFrames) + " frames");
   return statusOk(f, repeatRuns(once, runs, gap, rate_hz, &t->trajectory));
 }
 
@@ -354,6 +371,12 @@ bool readTargets(Fields& root, ParseError* error, SceneSpec* spec) {
   root.require("targets");
   const YamlNode* targets = readSequence(root, "targets", true, "must be a list of at least one target");
   if (targets == nullptr) return false;
+  if (targets->items.size() > static_cast<std::size_t>(kMaxSceneTargets)) {
+    return root.fail("targets",
+                     "more than " + std::to_string(kMaxSceneTargets) + " targets (the scene's limit)",
+                     StatusCode::kCapacityExceeded);
+  }
+  std::size_t markers = 0;
   for (std::size_t i = 0; i < targets->items.size(); ++i) {
     Fields f = itemSection(*targets, "targets", i, error);
     TargetSpec t;
@@ -363,6 +386,12 @@ bool readTargets(Fields& root, ParseError* error, SceneSpec* spec) {
     f.require("kind");
     f.text("kind", &kind, true);
     if (!f.ok()) return false;
+    if (const char* why = fileNameProblem(t.name); why != nullptr) {
+      return f.fail("name",
+                    std::string("must be usable as a file name (its map is written as <name>.map.yaml), "
+                                "but it ") +
+                        why);
+    }
     for (const TargetSpec& other : spec->targets) {
       if (other.name == t.name) return f.fail("name", "target '" + t.name + "' named twice");
     }
@@ -372,11 +401,32 @@ bool readTargets(Fields& root, ParseError* error, SceneSpec* spec) {
     if (!allowTargetKeys(f, kind) || !readTargetKind(f, kind, error, &t) || !readTargetErrors(f, &t)) {
       return false;
     }
+    if (t.markers.size() > static_cast<std::size_t>(kMaxTargetMarkers)) {
+      return f.fail("",
+                    std::to_string(t.markers.size()) + " markers, more than " +
+                        std::to_string(kMaxTargetMarkers) + " on one target (a marker map's capacity)",
+                    StatusCode::kCapacityExceeded);
+    }
+    markers += t.markers.size();
+    if (markers > static_cast<std::size_t>(kMaxSceneMarkers)) {
+      return f.fail("",
+                    "the targets up to this one hold " + std::to_string(markers) + " markers, more than " +
+                        std::to_string(kMaxSceneMarkers) + " in one scene",
+                    StatusCode::kCapacityExceeded);
+    }
     if (!readTrajectory(requiredSection(f, "trajectory", error), spec->camera.frame_rate_hz, error, &t)) {
       return false;
     }
     spec->frames = std::max(spec->frames, static_cast<int>(t.trajectory.size()));
     spec->targets.push_back(std::move(t));
+  }
+  const std::int64_t truth = std::int64_t{spec->frames} * static_cast<std::int64_t>(markers);
+  if (root.ok() && truth > kMaxSceneTruthEntries) {
+    return root.fail("targets",
+                     std::to_string(spec->frames) + " frames of " + std::to_string(markers) +
+                         " markers are " + std::to_string(truth) + " marker truth entries, more than " +
+                         std::to_string(kMaxSceneTruthEntries) + " (the scene's limit)",
+                     StatusCode::kCapacityExceeded);
   }
   return root.ok();
 }
