@@ -3,6 +3,7 @@
 // (text/yaml.hpp) and field reader (text/fields.hpp).
 
 #include <algorithm>
+#include <cmath>
 #include <cstdarg>
 #include <cstdint>
 #include <cstdio>
@@ -193,8 +194,23 @@ bool MapReader::readField(Fields& fields, std::string_view key, Draft* d) {
   MapMarker& m = d->marker;
   if (key == "id") return readInteger(fields, key, &d->id);
   if (key == "dots") return readInteger(fields, key, &d->dots);
-  if (key == "side_m") return readNumber(fields, key, &m.side_m);
-  if (key == "t_m") return fields.numbers(key, m.t_T_M.data(), 3, 3);
+  if (key == "side_m") {
+    if (!readNumber(fields, key, &m.side_m)) return false;
+    if (m.side_m <= kMaxMapMarkerSideM) return true;  // the lower bound is checkMarker's, in finishMarker
+    return fields.fail(key, printed("must be at most %g m, not %s", kMaxMapMarkerSideM,
+                                    shownValue(*fields.value(key)).c_str()));
+  }
+  if (key == "t_m") {
+    if (!fields.numbers(key, m.t_T_M.data(), 3, 3)) return false;
+    for (int i = 0; i < 3; ++i) {
+      if (std::abs(m.t_T_M[i]) <= kMaxMapPositionM) continue;
+      const YamlNode& item = fields.value(key)->items[static_cast<std::size_t>(i)];
+      return fields.failAt(
+          item, indexPath(fields.pathOf(key), static_cast<std::size_t>(i)),
+          printed("must be within +-%g m, not %s", kMaxMapPositionM, shownValue(item).c_str()));
+    }
+    return true;
+  }
   if (key == "rpy_deg") return fields.numbers(key, d->rpy_deg, 3, 3);
   if (key == "q_wxyz") {
     double q[4] = {};

@@ -20,6 +20,13 @@ namespace fidpose {
 /// normalised; beyond it the marker is refused.
 inline constexpr double kQuaternionNormTolerance = 1e-6;
 
+/// Largest |coordinate| of a marker's centre in a map file (marker_map_format.md), metres: a target is a
+/// board, a mock-up or a platform, not a planet. The map reader refuses more.
+inline constexpr double kMaxMapPositionM = 1e4;
+
+/// Largest marker side in a map file, metres; sides are in (0, kMaxMapMarkerSideM].
+inline constexpr double kMaxMapMarkerSideM = 100.0;
+
 /// One marker of a target, in the target frame T (the marker map's frame).
 ///
 /// Marker frame M (DESIGN.md): origin at the marker's centre, x right and y up as printed, z out of the

@@ -276,3 +276,74 @@ TEST_CASE("Corrupted and truncated map texts are read or refused, never half-rea
 }
 
 }  // namespace fidpose
+
+namespace fidpose {
+
+TEST_CASE("Map coordinates and sides beyond a target's size are refused at their component", "[map]") {
+  MarkerMap map;
+  REQUIRE(map.init(16).ok());
+  REQUIRE(map.setName("kept").ok());
+  const auto refusedWith = [&](const std::string& fields) {
+    const ParseError e = parseMarkerMap(kHeader + marker(fields), &map);
+    INFO(fields << "\n--- message: " << e.message);
+    REQUIRE_FALSE(e.ok());
+    CHECK(e.code == StatusCode::kParseError);
+    CHECK(e.line == 5);
+    CHECK(map.name() == "kept");
+    return e;
+  };
+  SECTION("t = 1e308 and -1e5") {
+    const ParseError far = refusedWith("dots: 1, side_m: 0.1, t_m: [0, 0, 1e308], q_wxyz: [1, 0, 0, 0]");
+    CHECK(std::string(far.path) == "markers[0].t_m[2]");
+    CHECK(std::string(far.message) ==
+          "markers[0].t_m[2]: must be within +-10000 m, not '1e308' (line 5, column 40)");
+    CHECK(std::string(refusedWith("dots: 1, side_m: 0.1, t_m: [-1e5, 0, 0], q_wxyz: [1, 0, 0, 0]").path) ==
+          "markers[0].t_m[0]");
+  }
+  SECTION("a side of 1e300 and of 100.5") {
+    const ParseError huge = refusedWith("dots: 1, side_m: 1e300, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]");
+    CHECK(std::string(huge.path) == "markers[0].side_m");
+    CHECK(std::string(huge.message).find("must be at most 100 m, not '1e300'") != std::string::npos);
+    CHECK(std::string(refusedWith("dots: 1, side_m: 100.5, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]").path) ==
+          "markers[0].side_m");
+  }
+  SECTION("the bounds themselves are accepted") {
+    const ParseError e = parseMarkerMap(
+        kHeader + marker("dots: 1, side_m: 100, t_m: [10000, -10000, 0], q_wxyz: [1, 0, 0, 0]"), &map);
+    INFO(e.message);
+    REQUIRE(e.ok());
+    CHECK(map.marker(0).t_T_M.x() == kMaxMapPositionM);
+    CHECK(map.marker(0).side_m == kMaxMapMarkerSideM);
+  }
+}
+
+TEST_CASE("A map file follows the one byte rule: a leading BOM is read, a NUL refused at its place",
+          "[map]") {
+  MarkerMap map;
+  REQUIRE(map.init(16).ok());
+  SECTION("a byte order mark before the first key") {
+    const ParseError e = parseMarkerMap("\xEF\xBB\xBF" + kHeader + kGood, &map);
+    INFO(e.message);
+    REQUIRE(e.ok());
+    CHECK(map.name() == "board");
+    CHECK(map.size() == 1);
+    const ParseError bad = parseMarkerMap(
+        "\xEF\xBB\xBF"
+        "fidpose_map: x\n",
+        &map);
+    CHECK(std::string(bad.message) == "fidpose_map: must be an integer, not 'x' (line 1, column 14)");
+  }
+  SECTION("a NUL byte in a value and in a comment") {
+    REQUIRE(map.setName("kept").ok());
+    const ParseError value = parseMarkerMap(std::string("fidpose_map: 1\nname: bo\0ard\n", 27), &map);
+    CHECK(std::string(value.message) == "a NUL byte (line 2, column 9)");
+    const ParseError comment =
+        parseMarkerMap(kHeader + std::string("  # \0 the rest\n", 15) + kGood + "  - {junk", &map);
+    CHECK(comment.line == 5);
+    CHECK(comment.column == 5);
+    CHECK(std::string(comment.message).find("a NUL byte") == 0);
+    CHECK(map.name() == "kept");
+  }
+}
+
+}  // namespace fidpose

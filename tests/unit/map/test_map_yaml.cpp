@@ -66,7 +66,7 @@ void fillRandomMap(std::uint64_t seed, MarkerMap* map) {
       m.dictionary = static_cast<DictionaryId>(rng() % kDictionaryCount);
       m.id = static_cast<int>(rng() % static_cast<std::uint64_t>(dictionary(m.dictionary).marker_count));
     }
-    m.side_m = std::abs(randomValue(rng, 1.0)) + 1e-6;
+    m.side_m = std::abs(randomValue(rng, 0.1)) + 1e-6;  // within the format's (0, 100] m
     m.t_T_M = Eigen::Vector3d(randomValue(rng, 10), randomValue(rng, 10), randomValue(rng, 10));
     m.q_T_M = Eigen::Quaterniond(Eigen::Vector4d::Random()).normalized();
     if (rng() % 3 == 0) {
