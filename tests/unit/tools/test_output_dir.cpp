@@ -18,7 +18,8 @@ using fidpose::tools::ToolError;
 namespace {
 
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("fidpose_output_dir_" + std::to_string(::getpid())) / name;
+  const fs::path dir =
+      fs::temp_directory_path() / ("fidpose_output_dir_" + std::to_string(::getpid())) / name;
   fs::remove_all(dir);
   return dir;
 }

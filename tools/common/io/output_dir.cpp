@@ -26,8 +26,9 @@ void makeFolder(const std::filesystem::path& dir) {
   struct stat st {};
   if (::lstat(dir.c_str(), &st) == 0) {
     if (S_ISDIR(st.st_mode)) return;
-    throw ToolError("'" + dir.string() + "': " +
-                    (S_ISLNK(st.st_mode) ? "is a symbolic link, not a folder" : "exists and is not a folder"));
+    throw ToolError(
+        "'" + dir.string() +
+        "': " + (S_ISLNK(st.st_mode) ? "is a symbolic link, not a folder" : "exists and is not a folder"));
   }
   if (::mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST)
     throw ToolError("'" + dir.string() + "': cannot create the folder: " + systemReason(errno));
@@ -61,7 +62,8 @@ std::filesystem::path OutputDir::resolve(std::string_view name) const {
   std::size_t begin = 0;
   while (true) {
     const std::size_t slash = name.find('/', begin);
-    const std::string_view part = name.substr(begin, slash == std::string_view::npos ? name.npos : slash - begin);
+    const std::string_view part =
+        name.substr(begin, slash == std::string_view::npos ? name.npos : slash - begin);
     if (const char* problem = fileNameProblem(part)) {
       throw ToolError("output name '" + std::string(name) + "': '" + std::string(part) + "' " + problem +
                       " (an output file name must be plain: no '..', no leading dot, no control bytes)");
