@@ -8,7 +8,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <thread>
 
@@ -18,6 +17,7 @@
 #include "scenario/scenario_renderer.hpp"
 #include "tools/common/cli/args.hpp"
 #include "tools/common/cli/tool_error.hpp"
+#include "tools/common/io/output_dir.hpp"
 #include "tools/common/pipeline/scene_output.hpp"
 
 namespace fidpose::tools {
@@ -34,20 +34,66 @@ Renders every frame of a scene file (src/scenario/scene_format.md) and writes in
   <target>.map.yaml     each target's marker map (nominal marker poses, before placement error)
   scene.yaml            a copy of the scene file (fidpose eval re-renders frames from it)
 
-  --out DIR    output folder (created; existing frames in it are overwritten)
-  --frames N   render only the first N frames
-  --jobs N     rendering threads (default: the number of cores)
+  --out DIR    output folder (created; existing frames in it are overwritten). Every file is written
+               atomically and only inside it
+  --frames N   render only the first N frames (N > 0; more than the scene has renders them all)
+  --jobs N     rendering threads, 1..64 (default: the number of cores, at most the frames, at most what
+               half of the machine's memory holds)
   --quiet      no progress bar (it is shown only on a terminal anyway)
+
+Memory: each job has its own renderer, about (20 k^2 + 4 k + 8) bytes per pixel at supersample k (4 k^2
+more with motion_samples > 1), plus 2 bytes per pixel for the image and its PNG: 1280 x 960 at k = 4 is
+about 0.42 GB a job, 0.5 GB with motion blur. A scene is refused when one frame needs over 2^26
+supersampled pixels (about 2 GiB a job; src/scenario/scene_format.md, "Limits"), and --jobs N when N jobs
+need more than half of the machine's memory. The truth of every frame is held until truth.jsonl is written
+(at most 2^22 marker entries, about 1.2 GB).
 
 Then, for example:
   fidpose detect DIR --camera DIR/camera.yaml --map DIR/<target>.map.yaml --json > DIR/poses.jsonl
   fidpose eval --truth DIR/truth.jsonl --poses DIR/poses.jsonl --target <target> --out REPORT
 )";
 
-void writeFile(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  if (!out) throw ToolError(path.string() + ": cannot write");
+constexpr int kMaxJobs = 64;
+
+/// Bytes one rendering job holds: its renderer, the 8-bit image and the PNG being encoded.
+std::size_t bytesPerJob(const SceneSpec& spec) {
+  const auto pixels = static_cast<std::size_t>(spec.camera.camera.width) *
+                      static_cast<std::size_t>(spec.camera.camera.height);
+  return scenarioRendererBytes(spec) + 2 * pixels;
+}
+
+/// Half of the machine's memory: what the jobs together may hold (0 when unknown: no bound).
+std::size_t memoryForJobs() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES);
+  const long page = ::sysconf(_SC_PAGESIZE);
+  if (pages <= 0 || page <= 0) return 0;
+  return static_cast<std::size_t>(pages) / 2 * static_cast<std::size_t>(page);
+}
+
+std::string mib(std::size_t bytes) { return std::to_string((bytes + (std::size_t{1} << 19)) >> 20) + " MiB"; }
+
+/// --jobs, bounded: 1..kMaxJobs, no more than the frames, and no more than half of the memory holds (an
+/// explicit --jobs beyond that is refused; the default is lowered to it).
+int jobCount(const ParsedArgs& parsed, const SceneSpec& spec, int frames) {
+  const std::size_t per_job = bytesPerJob(spec);
+  const std::size_t memory = memoryForJobs();
+  const int fit =
+      memory == 0 ? kMaxJobs : static_cast<int>(std::min<std::size_t>(kMaxJobs, memory / per_job));
+  if (auto n = parsed.positiveInt("jobs")) {
+    if (*n > kMaxJobs) {
+      throw UsageError("--jobs " + std::to_string(*n) + ": at most " + std::to_string(kMaxJobs) + " jobs");
+    }
+    if (*n > std::max(fit, 1)) {
+      throw UsageError("--jobs " + std::to_string(*n) + ": each job needs about " + mib(per_job) +
+                       " for this scene, and " + std::to_string(*n) +
+                       " jobs would need more than half of the "
+                       "machine's memory (" +
+                       mib(memory) + "); at most " + std::to_string(std::max(fit, 1)));
+    }
+    return std::min(*n, std::max(1, frames));
+  }
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return std::max(1, std::min({cores, frames, fit}));
 }
 
 class ProgressBar {
@@ -88,14 +134,12 @@ int run(const std::vector<std::string>& args) {
   const SceneSpec spec = loadScene(scene_path, &scene_text);
   int frames = spec.frames;
   if (auto n = parsed.positiveInt("frames")) frames = std::min(frames, *n);
-  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  if (auto n = parsed.positiveInt("jobs")) jobs = *n;
-  jobs = std::min(jobs, std::max(1, frames));
+  const int jobs = jobCount(parsed, spec, frames);
 
-  const std::filesystem::path out_dir = *parsed.value("out");
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw ToolError(out_dir.string() + ": cannot create the folder: " + ec.message());
+  // Every file goes through the output folder: atomically, and only inside it (a target's name is one
+  // plain file name, checked by the scene reader and again here).
+  const OutputDir out(*parsed.value("out"));
+  const std::filesystem::path& out_dir = out.path();
 
   TruthHeader header;
   header.scene = "scene.yaml";
@@ -105,11 +149,11 @@ int run(const std::vector<std::string>& args) {
   header.width = spec.camera.camera.width;
   header.height = spec.camera.camera.height;
   header.camera = "camera.yaml";
-  writeFile(out_dir / "scene.yaml", scene_text);
-  writeFile(out_dir / "camera.yaml", cameraFileText(spec.camera.pipeline_camera));
+  out.write("scene.yaml", scene_text);
+  out.write("camera.yaml", cameraFileText(spec.camera.pipeline_camera));
   for (const TargetSpec& t : spec.targets) {
     header.targets.push_back({t.name, t.name + ".map.yaml"});
-    writeFile(out_dir / (t.name + ".map.yaml"), targetMapText(t));
+    out.write(t.name + ".map.yaml", targetMapText(t));
   }
 
   std::vector<std::string> lines(static_cast<std::size_t>(frames));
@@ -128,9 +172,11 @@ int run(const std::vector<std::string>& args) {
       if (s.ok()) s = renderer.exposeFrame(0, view);
       if (!s.ok()) break;
       const std::string name = frameFileName(k);
-      if (!cv::imwrite((out_dir / name).string(), image, png)) {
+      try {
+        out.writeImage(name, image, png);
+      } catch (const ToolError& e) {
         const std::lock_guard<std::mutex> lock(error_mutex);
-        if (first_error.empty()) first_error = (out_dir / name).string() + ": cannot write the image";
+        if (first_error.empty()) first_error = e.what();
         next = frames;
         return;
       }
@@ -163,9 +209,17 @@ int run(const std::vector<std::string>& args) {
   bar.finish();
   if (!first_error.empty()) throw ToolError(first_error);
 
+  // One copy of the truth at a time: each frame's line is released once appended.
+  std::size_t bytes = 0;
+  for (const std::string& l : lines) bytes += l.size() + 1;
   std::string truth = truthHeaderLine(header) + "\n";
-  for (const std::string& l : lines) truth += l + "\n";
-  writeFile(out_dir / "truth.jsonl", truth);
+  truth.reserve(truth.size() + bytes);
+  for (std::string& l : lines) {
+    truth += l;
+    truth += '\n';
+    std::string().swap(l);
+  }
+  out.write("truth.jsonl", truth);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("fidpose sim: %d frames of %dx%d from '%s' in %.1f s (%.1f fps) -> %s\n", frames, header.width,
               header.height, spec.name.c_str(), s, frames / std::max(s, 1e-9), out_dir.string().c_str());

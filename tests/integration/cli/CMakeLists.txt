@@ -4,7 +4,8 @@ if(FIDPOSE_CORE_ONLY OR NOT TARGET fidpose)
   return()
 endif()
 fidpose_add_test(NAME test_cli HOST
-  SOURCES cli_runner.cpp test_cli_bench.cpp test_cli_detect.cpp test_cli_errors.cpp test_cli_pose.cpp
+  SOURCES cli_runner.cpp test_cli_bench.cpp test_cli_detect.cpp test_cli_errors.cpp test_cli_hostile_sim.cpp
+    test_cli_pose.cpp
   LIBS fidpose_tools_common ${OpenCV_LIBS})
 add_dependencies(test_cli fidpose)
 target_compile_definitions(test_cli PRIVATE
