@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "text/fields.hpp"
+#include "text/utf8.hpp"
 
 namespace fidpose {
 
@@ -37,26 +38,41 @@ void positionOf(std::string_view text, std::size_t offset, int* line, int* colum
   }
 }
 
-/// What the text may not hold before libyaml reads it (`text` is after a leading byte order mark): a NUL
-/// byte (libyaml's scanner would take it for the end of the text), a byte order mark anywhere else (an
-/// invisible character that makes two equal-looking keys differ), a UTF-16 byte order mark at the start.
-ParseError checkBytes(std::string_view text) {
-  int line = 0;
-  int column = 0;
-  if (const std::size_t at = text.find('\0'); at != std::string_view::npos) {
-    positionOf(text, at, &line, &column);
-    return ParseError::failure(StatusCode::kParseError, line, column, {}, "a NUL byte");
+/// True when libyaml's reader takes every byte of `text`: well-formed UTF-8 without control characters
+/// other than tab, line feed and carriage return (no DEL, no C1 control but NEL).
+bool readableByLibyaml(std::string_view text) {
+  if (!validUtf8(text)) return false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7F) return false;
+    if (c == 0xC2 && i + 1 < text.size()) {
+      const auto next = static_cast<unsigned char>(text[i + 1]);
+      if (next >= 0x80 && next <= 0x9F && next != 0x85) return false;
+    }
   }
-  if (const std::size_t at = text.find(kUtf8Bom); at != std::string_view::npos) {
-    positionOf(text, at, &line, &column);
-    return ParseError::failure(StatusCode::kParseError, line, column, {},
-                               "a byte order mark (U+FEFF) is allowed only as the text's first character");
-  }
+  return true;
+}
+
+/// What the text may not hold (`text` is after a leading byte order mark): a NUL byte (libyaml's scanner
+/// takes it for the end of the text), a byte order mark anywhere else (an invisible character that makes
+/// two equal-looking keys differ), a UTF-16 byte order mark at the start. With `first_only`, a NUL or a
+/// mark is reported only when no byte before it is one libyaml refuses (then libyaml names that earlier
+/// byte), so that the error is always at the first bad byte.
+ParseError checkBytes(std::string_view text, bool first_only) {
   if (text.substr(0, 2) == "\xFF\xFE" || text.substr(0, 2) == "\xFE\xFF") {
     return ParseError::failure(StatusCode::kParseError, 1, 1, {},
                                "a UTF-16 byte order mark: the text must be UTF-8");
   }
-  return ParseError::success();
+  const std::size_t at = std::min(text.find('\0'), text.find(kUtf8Bom));
+  if (at == std::string_view::npos || (first_only && !readableByLibyaml(text.substr(0, at)))) {
+    return ParseError::success();
+  }
+  int line = 0;
+  int column = 0;
+  positionOf(text, at, &line, &column);
+  if (text[at] == '\0') return ParseError::failure(StatusCode::kParseError, line, column, {}, "a NUL byte");
+  return ParseError::failure(StatusCode::kParseError, line, column, {},
+                             "a byte order mark (U+FEFF) is allowed only as the text's first character");
 }
 
 /// One collection being built: its node, and for a mapping the key waiting for its value.
@@ -333,7 +349,7 @@ ParseError parseYaml(std::string_view text, YamlNode* root, const YamlLimits& li
   }
   // A leading byte order mark is not part of the text: lines and columns count from after it.
   if (text.substr(0, kUtf8Bom.size()) == kUtf8Bom) text.remove_prefix(kUtf8Bom.size());
-  if (ParseError error = checkBytes(text); !error.ok()) return error;
+  if (ParseError error = checkBytes(text, true); !error.ok()) return error;
   // OpenCV's `%YAML:1.0` is not a YAML directive: read it as the comment it stands for (same length, so
   // every line and column stays where it was).
   std::string patched;
@@ -346,6 +362,7 @@ ParseError parseYaml(std::string_view text, YamlNode* root, const YamlLimits& li
   if (!events.ready()) return ParseError::failure(StatusCode::kCapacityExceeded, 0, 0, {}, "out of memory");
   TreeBuilder builder(limits);
   ParseError error = builder.run(events);
+  if (error.ok()) error = checkBytes(text, false);  // refused even where libyaml took them
   if (error.ok() && root != nullptr) *root = std::move(builder.root());
   return error;
 }

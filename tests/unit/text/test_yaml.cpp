@@ -146,10 +146,11 @@ TEST_CASE("the YAML reader has one byte rule for every file: a leading BOM skipp
     const ParseError inside = refused("a: 1\nb: x" + bom + "y\n");
     CHECK(inside.line == 2);
     CHECK(inside.column == 5);
-    CHECK(message(refused(std::string("\xFF\xFE"
-                                      "a\0:\0",
-                                      6)))
-              .find("NUL") != std::string::npos);  // UTF-16 LE: NULs
+    const std::string utf16le(
+        "\xFF\xFE"
+        "a\0:\0",
+        6);  // UTF-16 LE: its NULs are not what is named
+    CHECK(message(refused(utf16le)).find("UTF-16") != std::string::npos);
     CHECK(message(refused("\xFE\xFF"
                           "a: 1\n"))
               .find("UTF-16") != std::string::npos);
@@ -165,6 +166,14 @@ TEST_CASE("the YAML reader has one byte rule for every file: a leading BOM skipp
     const ParseError at_end = refused(std::string("a: 1\r\nb: 2\r\n\0", 13));
     CHECK(at_end.line == 3);
     CHECK(at_end.column == 1);
+    // The first bad byte is named: invalid UTF-8 or a control character before the NUL comes first.
+    const ParseError binary = refused(std::string("\x89PNG\r\n\x1a\n\0\0", 10));
+    CHECK(binary.line == 1);
+    CHECK(binary.column == 1);
+    const ParseError control = refused(std::string("a: \x01\nb: \0\n", 10));
+    CHECK(control.line == 1);
+    CHECK(control.column == 4);
+    CHECK(message(control).find("NUL") == std::string::npos);
     const ParseError after_bom = refused(bom + std::string("\xC3\xA9: \0", 5));
     CHECK(after_bom.line == 1);
     CHECK(after_bom.column == 4);  // characters, not bytes, and the mark is not one
