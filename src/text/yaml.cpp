@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "text/fields.hpp"
+#include "text/utf8.hpp"
 
 namespace fidpose {
 
@@ -18,6 +19,61 @@ namespace {
 
 constexpr std::string_view kCoreTagPrefix = "tag:yaml.org,2002:";
 constexpr std::string_view kOpenCvHeader = "%YAML:1.0";
+constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
+
+/// The 1-based line and column of byte `offset` of `text` (the text after a leading byte order mark, so
+/// that they agree with libyaml's marks): lines end at LF, CRLF or a lone CR; columns count characters.
+void positionOf(std::string_view text, std::size_t offset, int* line, int* column) {
+  offset = std::min(offset, text.size());
+  *line = 1;
+  *column = 1;
+  for (std::size_t i = 0; i < offset; ++i) {
+    const char c = text[i];
+    if (c == '\n' || (c == '\r' && (i + 1 >= text.size() || text[i + 1] != '\n'))) {
+      ++*line;
+      *column = 1;
+    } else if ((static_cast<unsigned char>(c) & 0xC0) != 0x80 && c != '\r') {
+      ++*column;  // a character starts here (not a UTF-8 continuation byte, not the CR of a CRLF)
+    }
+  }
+}
+
+/// True when libyaml's reader takes every byte of `text`: well-formed UTF-8 without control characters
+/// other than tab, line feed and carriage return (no DEL, no C1 control but NEL).
+bool readableByLibyaml(std::string_view text) {
+  if (!validUtf8(text)) return false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7F) return false;
+    if (c == 0xC2 && i + 1 < text.size()) {
+      const auto next = static_cast<unsigned char>(text[i + 1]);
+      if (next >= 0x80 && next <= 0x9F && next != 0x85) return false;
+    }
+  }
+  return true;
+}
+
+/// What the text may not hold (`text` is after a leading byte order mark): a NUL byte (libyaml's scanner
+/// takes it for the end of the text), a byte order mark anywhere else (an invisible character that makes
+/// two equal-looking keys differ), a UTF-16 byte order mark at the start. With `first_only`, a NUL or a
+/// mark is reported only when no byte before it is one libyaml refuses (then libyaml names that earlier
+/// byte), so that the error is always at the first bad byte.
+ParseError checkBytes(std::string_view text, bool first_only) {
+  if (text.substr(0, 2) == "\xFF\xFE" || text.substr(0, 2) == "\xFE\xFF") {
+    return ParseError::failure(StatusCode::kParseError, 1, 1, {},
+                               "a UTF-16 byte order mark: the text must be UTF-8");
+  }
+  const std::size_t at = std::min(text.find('\0'), text.find(kUtf8Bom));
+  if (at == std::string_view::npos || (first_only && !readableByLibyaml(text.substr(0, at)))) {
+    return ParseError::success();
+  }
+  int line = 0;
+  int column = 0;
+  positionOf(text, at, &line, &column);
+  if (text[at] == '\0') return ParseError::failure(StatusCode::kParseError, line, column, {}, "a NUL byte");
+  return ParseError::failure(StatusCode::kParseError, line, column, {},
+                             "a byte order mark (U+FEFF) is allowed only as the text's first character");
+}
 
 /// One collection being built: its node, and for a mapping the key waiting for its value.
 struct Frame {
@@ -35,6 +91,8 @@ class EventSource {
     if (ready_) {
       yaml_parser_set_input_string(&parser_, reinterpret_cast<const unsigned char*>(text.data()),
                                    text.size());
+      // UTF-8 only: libyaml would otherwise take a UTF-16 byte order mark as a reason to decode UTF-16.
+      yaml_parser_set_encoding(&parser_, YAML_UTF8_ENCODING);
     }
   }
   ~EventSource() {
@@ -74,18 +132,9 @@ class EventSource {
  private:
   /// A bad byte (invalid UTF-8, a control character): libyaml gives its offset only, not a mark.
   [[nodiscard]] ParseError readerError() const {
-    const std::size_t offset = std::min(parser_.problem_offset, text_.size());
     int line = 1;
     int column = 1;
-    for (std::size_t i = 0; i < offset; ++i) {
-      const char c = text_[i];
-      if (c == '\n' || (c == '\r' && (i + 1 >= text_.size() || text_[i + 1] != '\n'))) {
-        ++line;
-        column = 1;
-      } else if ((static_cast<unsigned char>(c) & 0xC0) != 0x80) {
-        ++column;  // a character starts here (not a UTF-8 continuation byte)
-      }
-    }
+    positionOf(text_, parser_.problem_offset, &line, &column);
     const char* problem = parser_.problem != nullptr ? parser_.problem : "unreadable text";
     return ParseError::failure(StatusCode::kParseError, line, column, {}, "%s", problem);
   }
@@ -298,19 +347,22 @@ ParseError parseYaml(std::string_view text, YamlNode* root, const YamlLimits& li
                                "%zu bytes: larger than the reader's limit of %zu bytes", text.size(),
                                limits.max_bytes);
   }
+  // A leading byte order mark is not part of the text: lines and columns count from after it.
+  if (text.substr(0, kUtf8Bom.size()) == kUtf8Bom) text.remove_prefix(kUtf8Bom.size());
+  if (ParseError error = checkBytes(text, true); !error.ok()) return error;
   // OpenCV's `%YAML:1.0` is not a YAML directive: read it as the comment it stands for (same length, so
   // every line and column stays where it was).
-  const std::size_t bom = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
   std::string patched;
-  if (text.substr(bom, kOpenCvHeader.size()) == kOpenCvHeader) {
+  if (text.substr(0, kOpenCvHeader.size()) == kOpenCvHeader) {
     patched.assign(text);
-    patched[bom] = '#';
+    patched[0] = '#';
     text = patched;
   }
   EventSource events(text);
   if (!events.ready()) return ParseError::failure(StatusCode::kCapacityExceeded, 0, 0, {}, "out of memory");
   TreeBuilder builder(limits);
   ParseError error = builder.run(events);
+  if (error.ok()) error = checkBytes(text, false);  // refused even where libyaml took them
   if (error.ok() && root != nullptr) *root = std::move(builder.root());
   return error;
 }

@@ -12,6 +12,7 @@ fidpose_add_test(NAME test_cli HOST
     test_cli_hostile_detect.cpp
     test_cli_hostile_eval.cpp
     test_cli_hostile_files.cpp
+    test_cli_hostile_sim.cpp
     test_cli_pose.cpp
   LIBS fidpose_tools_common ${OpenCV_LIBS})
 add_dependencies(test_cli fidpose)
