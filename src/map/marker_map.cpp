@@ -73,6 +73,9 @@ std::array<Eigen::Vector3d, 4> markerCornersT(const MapMarker& marker) {
   return corners;
 }
 
+// The two bounds as checkMarker's reasons state them.
+static_assert(kMaxMapMarkerSideM == 100.0 && kMaxMapPositionM == 1e4);
+
 MarkerFault checkMarker(const MapMarker& m) {
   if (m.kind == MarkerKind::kDictionary) {
     const int k = static_cast<int>(m.dictionary);
@@ -86,7 +89,9 @@ MarkerFault checkMarker(const MapMarker& m) {
     return {"kind", "is not a known marker kind"};
   }
   if (!std::isfinite(m.side_m) || m.side_m <= 0.0) return {"side_m", "must be a positive finite number"};
+  if (m.side_m > kMaxMapMarkerSideM) return {"side_m", "must be at most 100 m"};
   if (!m.t_T_M.allFinite()) return {"t_m", "must hold finite numbers"};
+  if (m.t_T_M.cwiseAbs().maxCoeff() > kMaxMapPositionM) return {"t_m", "must be within +-10000 m"};
   if (!m.q_T_M.coeffs().allFinite()) return {"q_wxyz", "must hold finite numbers"};
   if (std::abs(m.q_T_M.norm() - 1.0) > kQuaternionNormTolerance) {
     return {"q_wxyz", "must be a unit quaternion (norm within 1e-6 of 1)"};

@@ -243,13 +243,14 @@ TEST_CASE("fidpose eval checks Monte Carlo counts and jobs against their limits 
     CHECK(contains(r.err, "Monte Carlo: 2 job(s) of ~11 MB each (640x480, supersample 1)"));
   }
   SECTION("jobs whose memory exceeds the machine's are refused before any render") {
-    // The same frames claimed by an 8192 x 8192 scene at supersample 8 with motion blur: ~100 GB a job.
+    // The same frames claimed by an 8192 x 8192 scene at supersample 1 with motion blur (the largest frame
+    // a scene may have is 2^26 supersampled pixels): over 2 GB a job, over 500 GB for 256 jobs.
     const fs::path dir = a.truth.parent_path();
     std::string scene = readText(dir / "scene.yaml");
     const std::string resolution = "resolution: [640, 480]";
     REQUIRE(contains(scene, resolution));
     scene.replace(scene.find(resolution), resolution.size(), "resolution: [8192, 8192]");
-    scene.replace(scene.find("  sensor:"), 0, "  supersample: 8\n  motion_samples: 3\n  exposure_s: 0.01\n");
+    scene.replace(scene.find("  sensor:"), 0, "  supersample: 1\n  motion_samples: 3\n  exposure_s: 0.01\n");
     writeText(dir / "scene.yaml", scene);
     const std::string size = "\"width\": 640, \"height\": 480";
     const std::string big = "\"width\": 8192, \"height\": 8192";

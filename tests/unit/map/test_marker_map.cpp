@@ -129,9 +129,18 @@ TEST_CASE("MarkerMap refuses invalid markers, duplicates and overflow, and stays
     CHECK(std::string(checkMarker(m).field) == "side_m");
     m.side_m = std::numeric_limits<double>::infinity();
     CHECK(std::string(checkMarker(m).field) == "side_m");
+    m.side_m = 1e300;  // bounded as in a map file (an upload or a builder's marker too)
+    CHECK(std::string(checkMarker(m).field) == "side_m");
+    m.side_m = 100.0;
+    CHECK(checkMarker(m).ok());
     m.side_m = 0.05;
     m.t_T_M.y() = std::nan("");
     CHECK(std::string(checkMarker(m).field) == "t_m");
+    m.t_T_M.y() = -1e308;
+    CHECK(std::string(checkMarker(m).field) == "t_m");
+    refused(m, StatusCode::kInvalidArgument);
+    m.t_T_M.y() = -1e4;
+    CHECK(checkMarker(m).ok());
     m.t_T_M.y() = 0.0;
     m.q_T_M = Eigen::Quaterniond(1.0 + 2e-6, 0, 0, 0);
     CHECK(std::string(checkMarker(m).field) == "q_wxyz");
