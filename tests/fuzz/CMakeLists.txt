@@ -37,7 +37,7 @@ fidpose_add_fuzzer(NAME key_file SOURCES fuzz_key_file.cpp LIBS fidpose::platfor
 # LCM log reader wraps LCM's own (platform_lcm brings the library).
 fidpose_add_fuzzer(NAME json SOURCES fuzz_json.cpp ${tools_dir}/common/io/json_value.cpp)
 fidpose_add_fuzzer(NAME lcm_log SOURCES fuzz_lcm_log.cpp ${tools_dir}/common/io/lcm_log_reader.cpp
-  LIBS fidpose::platform_lcm)
+  LIBS fidpose::platform_lcm fidpose::platform_files)
 fidpose_add_fuzzer(NAME detector SOURCES fuzz_detector.cpp LIBS fidpose::detect)
 fidpose_add_fuzzer(NAME v4l2 SOURCES fuzz_v4l2.cpp
   ${PROJECT_SOURCE_DIR}/tests/unit/platform/capture/v4l2/fake_v4l2_device.cpp

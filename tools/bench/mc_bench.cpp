@@ -18,6 +18,7 @@
 #include "scenario/scenario_renderer.hpp"
 #include "tools/bench/bench_detector.hpp"
 #include "tools/common/cli/tool_error.hpp"
+#include "tools/common/io/output_dir.hpp"
 #include "tools/common/pipeline/host_detector.hpp"
 #include "tools/common/pipeline/monte_carlo.hpp"
 #include "tools/common/pipeline/pose_stage.hpp"
@@ -130,9 +131,7 @@ struct TempFolder {
   TempFolder& operator=(const TempFolder&) = delete;
   [[nodiscard]] std::string write(const std::string& name, const std::string& text) const {
     const std::string file = (path / name).string();
-    std::ofstream out(file);
-    out << text;
-    if (!out) throw ToolError(file + ": cannot write");
+    writeFileAtomically(file, text);
     return file;
   }
 };

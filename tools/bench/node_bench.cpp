@@ -11,6 +11,7 @@
 #include "tools/bench/node_bench_baselines.hpp"
 #include "tools/bench/node_bench_process.hpp"
 #include "tools/common/cli/tool_error.hpp"
+#include "tools/common/io/output_dir.hpp"
 
 namespace fidpose::tools {
 
@@ -61,10 +62,7 @@ std::string resolutionName(int width, int height) {
 }
 
 void writeText(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
-  out.close();
-  if (!out) throw ToolError(path.string() + ": cannot write");
+  writeFileAtomically(path, text);
 }
 
 /// A 3 x 4 board of 80 mm markers (12 markers, ids 0..11) moving slowly on a closed loop: one lap of a

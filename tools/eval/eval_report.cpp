@@ -8,26 +8,12 @@
 #include <system_error>
 
 #include "tools/common/cli/tool_error.hpp"
+#include "tools/common/io/output_dir.hpp"
 #include "tools/eval/report_tables.hpp"
 
 namespace fidpose::tools {
 
 namespace {
-
-void createFolder(const std::filesystem::path& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) {
-    throw ToolError(dir.string() + ": cannot create the report folder" + (ec ? ": " + ec.message() : ""));
-  }
-}
-
-void writeFile(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) throw ToolError(path.string() + ": cannot write");
-}
 
 // "a" when both ends print the same, else "a to b".
 std::string span(const std::string& lo, const std::string& hi) { return lo == hi ? lo : lo + " to " + hi; }
@@ -47,18 +33,16 @@ std::string topEntries(const CorrelationRow& row, std::size_t count) {
 }  // namespace
 
 std::string writeEvalReport(const EvalReportInput& in, const std::filesystem::path& dir) {
-  createFolder(dir);
-  createFolder(dir / "plots");
+  // Every file inside the report's folder, each written whole (OutputDir).
+  const OutputDir out(dir);
   const std::vector<ReportPlot> plots = evalPlots(in);
-  for (const ReportPlot& p : plots) writeFile(dir / "plots" / p.file, p.svg);
-  writeFile(dir / "frames.csv", framesCsv(in.frames));
-  writeFile(dir / "monte_carlo.csv", monteCarloCsv(in.monte_carlo));
+  for (const ReportPlot& p : plots) out.write("plots/" + p.file, p.svg);
+  out.write("frames.csv", framesCsv(in.frames));
+  out.write("monte_carlo.csv", monteCarloCsv(in.monte_carlo));
   const std::optional<std::vector<CorrelationRow>> rows = influenceCorrelations(in.frames);
-  writeFile(dir / "correlations.csv", correlationsCsv(rows ? *rows : std::vector<CorrelationRow>{}));
-  writeFile(dir / "repeatability.csv", repeatabilityCsv(in.repeatability));
-  const std::filesystem::path report = dir / "report.md";
-  writeFile(report, evalReportMarkdown(in, plots));
-  return report.string();
+  out.write("correlations.csv", correlationsCsv(rows ? *rows : std::vector<CorrelationRow>{}));
+  out.write("repeatability.csv", repeatabilityCsv(in.repeatability));
+  return out.write("report.md", evalReportMarkdown(in, plots)).string();
 }
 
 std::string evalSummaryText(const EvalReportInput& in, const std::string& report_path) {

@@ -7,15 +7,14 @@
 #include "platform/files/text_file.hpp"
 #include "scenario/scene_frames.hpp"
 #include "tools/common/cli/tool_error.hpp"
+#include "tools/common/io/output_dir.hpp"
 #include "tools/common/pipeline/scene_output.hpp"
 
 namespace fidpose::tools {
 namespace {
 
 void writeText(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw ToolError(path.string() + ": cannot write the file");
+  writeFileAtomically(path, text);
 }
 
 }  // namespace

@@ -23,6 +23,7 @@
 #include "platform/files/regular_file.hpp"
 #include "tools/common/cli/quiet_stderr.hpp"
 #include "tools/common/cli/tool_error.hpp"
+#include "tools/common/io/output_dir.hpp"
 
 namespace fidpose::tools {
 
@@ -444,13 +445,15 @@ ImageView viewOf(const cv::Mat& grey) {
 }
 
 void writeImage(const std::filesystem::path& path, const cv::Mat& image) {
+  std::vector<std::uint8_t> encoded;
   bool ok = false;
   try {
-    ok = cv::imwrite(path.string(), image);
+    ok = cv::imencode(path.extension().string(), image, encoded);
   } catch (const cv::Exception& e) {
     throw ToolError(path.string() + ": cannot write image (" + e.msg + ")");
   }
   if (!ok) throw ToolError(path.string() + ": cannot write image");
+  writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
 }
 
 }  // namespace fidpose::tools
