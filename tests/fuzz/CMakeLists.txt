@@ -35,7 +35,8 @@ fidpose_add_fuzzer(NAME map_store SOURCES fuzz_map_store.cpp LIBS fidpose::node_
 fidpose_add_fuzzer(NAME key_file SOURCES fuzz_key_file.cpp LIBS fidpose::platform_crypto)
 # The two tool readers are compiled in (their libraries bring OpenCV-heavy code the readers do not use); the
 # LCM log reader wraps LCM's own (platform_lcm brings the library).
-fidpose_add_fuzzer(NAME json SOURCES fuzz_json.cpp ${tools_dir}/common/io/json_value.cpp)
+fidpose_add_fuzzer(NAME json SOURCES fuzz_json.cpp ${tools_dir}/common/io/json_value.cpp
+  LIBS fidpose::platform_files)
 fidpose_add_fuzzer(NAME lcm_log SOURCES fuzz_lcm_log.cpp ${tools_dir}/common/io/lcm_log_reader.cpp
   LIBS fidpose::platform_lcm fidpose::platform_files)
 fidpose_add_fuzzer(NAME detector SOURCES fuzz_detector.cpp LIBS fidpose::detect)
