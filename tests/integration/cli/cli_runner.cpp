@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 namespace fidpose::test {
 
@@ -24,13 +25,6 @@ std::string shellQuote(const std::string& arg) {
   return quoted + "'";
 }
 
-std::string slurp(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 }  // namespace
 
 std::filesystem::path scratchDir(const std::string& name) {
@@ -43,26 +37,44 @@ std::filesystem::path scratchDir(const std::string& name) {
   return dir;
 }
 
-CliResult runFidpose(const std::vector<std::string>& args) {
+CliResult runProgram(const std::string& program, const std::vector<std::string>& args, int time_limit_s) {
   static int counter = 0;
   std::string io_name = "io_";
   io_name += std::to_string(counter++);
   const std::filesystem::path io = scratchDir(io_name);
-  std::string command = shellQuote(FIDPOSE_CLI_BINARY);
+  std::string command;
+  if (time_limit_s > 0) command = "timeout -s KILL " + std::to_string(time_limit_s) + " ";
+  command += shellQuote(program);
   for (const std::string& arg : args) {
     command += ' ';
     command += shellQuote(arg);
   }
-  command += " >";
+  command += " </dev/null >";
   command += shellQuote((io / "stdout").string());
   command += " 2>";
   command += shellQuote((io / "stderr").string());
   const int status = std::system(command.c_str());
   CliResult result;
   result.exit_code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
-  result.out = slurp(io / "stdout");
-  result.err = slurp(io / "stderr");
+  result.out = readFile(io / "stdout");
+  result.err = readFile(io / "stderr");
   return result;
+}
+
+CliResult runFidpose(const std::vector<std::string>& args) { return runProgram(FIDPOSE_CLI_BINARY, args); }
+
+std::string readFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void writeFile(const std::filesystem::path& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << bytes;
+  out.close();
+  if (!out) throw std::runtime_error("cannot write the test file '" + path.string() + "'");
 }
 
 std::vector<std::string> lines(const std::string& text) {

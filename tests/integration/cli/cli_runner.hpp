@@ -19,6 +19,16 @@ struct CliResult {
 /// Runs the built fidpose binary with `args` (each passed as one argument), capturing both streams.
 CliResult runFidpose(const std::vector<std::string>& args);
 
+/// Runs `program` with `args` and no standard input, capturing both streams; with `time_limit_s` > 0
+/// under `timeout -s KILL`, so that a run that hangs ends with exit code 137 (128 + SIGKILL).
+CliResult runProgram(const std::string& program, const std::vector<std::string>& args, int time_limit_s = 0);
+
+/// The whole content of the file `path` ("" when it cannot be read).
+std::string readFile(const std::filesystem::path& path);
+
+/// Writes `bytes` to `path` (replacing it); throws std::runtime_error naming the path when it cannot.
+void writeFile(const std::filesystem::path& path, const std::string& bytes);
+
 /// A fresh, empty folder for one test under the build tree's scratch folder (one subfolder per process).
 std::filesystem::path scratchDir(const std::string& name);
 

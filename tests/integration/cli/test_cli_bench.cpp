@@ -15,15 +15,12 @@
 
 using fidpose::test::jsonLines;
 using fidpose::test::lines;
+using fidpose::test::readFile;
 using fidpose::test::runFidpose;
+using fidpose::test::writeFile;
 using fidpose::tools::JsonValue;
 
 namespace {
-
-void writeText(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
 
 std::vector<std::string> splitCsv(const std::string& row) {
   std::vector<std::string> cells;
@@ -31,13 +28,6 @@ std::vector<std::string> splitCsv(const std::string& row) {
   for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
   if (!row.empty() && row.back() == ',') cells.emplace_back();
   return cells;
-}
-
-std::string readText(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 // A mock-up box turning slowly in front of the camera, no calibration or placement error: the pipeline's
@@ -82,12 +72,12 @@ const Bench& bench() {
   static const Bench b = [] {
     Bench r;
     r.dir = fidpose::test::scratchDir("bench");
-    writeText(r.dir / "scene.yaml", kMockup);
+    writeFile(r.dir / "scene.yaml", kMockup);
     r.sim = runFidpose({"sim", (r.dir / "scene.yaml").string(), "--out", (r.dir / "frames").string()});
     r.detect = runFidpose({"detect", (r.dir / "frames").string(), "--camera",
                            (r.dir / "frames/camera.yaml").string(), "--map",
                            (r.dir / "frames/mockup.map.yaml").string(), "--json"});
-    writeText(r.dir / "poses.jsonl", r.detect.out);
+    writeFile(r.dir / "poses.jsonl", r.detect.out);
     return r;
   }();
   return b;
@@ -99,7 +89,7 @@ TEST_CASE("fidpose sim writes the frames with their truth, calibration and map",
   const Bench& b = bench();
   INFO(b.sim.err);
   REQUIRE(b.sim.exit_code == 0);
-  const std::vector<JsonValue> truth = jsonLines(readText(b.dir / "frames/truth.jsonl"));
+  const std::vector<JsonValue> truth = jsonLines(readFile(b.dir / "frames/truth.jsonl"));
   REQUIRE(truth.size() == 13);
   CHECK(truth[0]["frames"].asInt() == 12);
   CHECK(truth[0]["targets"][0]["map"].asString() == "mockup.map.yaml");
@@ -121,15 +111,15 @@ TEST_CASE("fidpose sim writes the frames with their truth, calibration and map",
   REQUIRE(runFidpose({"sim", (b.dir / "scene.yaml").string(), "--out", again.string(), "--frames", "2",
                       "--jobs", "1"})
               .exit_code == 0);
-  CHECK(readText(again / "frame_000001.png") == readText(b.dir / "frames/frame_000001.png"));
-  CHECK(readText(b.dir / "frames/scene.yaml") == kMockup);
+  CHECK(readFile(again / "frame_000001.png") == readFile(b.dir / "frames/frame_000001.png"));
+  CHECK(readFile(b.dir / "frames/scene.yaml") == kMockup);
 }
 
 TEST_CASE("the detected corners of a rendered frame lie on the truth's exact corners", "[cli][bench]") {
   const Bench& b = bench();
   INFO(b.detect.err);
   REQUIRE(b.detect.exit_code == 0);
-  const std::vector<JsonValue> truth = jsonLines(readText(b.dir / "frames/truth.jsonl"));
+  const std::vector<JsonValue> truth = jsonLines(readFile(b.dir / "frames/truth.jsonl"));
   const std::vector<JsonValue> poses = jsonLines(b.detect.out);
   REQUIRE(poses.size() == 12);
   double sum2 = 0.0;
@@ -179,7 +169,7 @@ TEST_CASE("fidpose eval reports errors within the pipeline's uncertainty and an 
   CHECK(r.out.find("report.md") != std::string::npos);
   CHECK(std::filesystem::exists(report / "report.md"));
   // Every frame's error lies within its 99.9 % ellipsoid (chi-square, 6 dof).
-  const std::vector<std::string> rows = lines(readText(report / "frames.csv"));
+  const std::vector<std::string> rows = lines(readFile(report / "frames.csv"));
   REQUIRE(rows.size() == 13);
   const std::vector<std::string> header = [&] {
     std::vector<std::string> h;
@@ -205,7 +195,7 @@ TEST_CASE("fidpose eval reports errors within the pipeline's uncertainty and an 
   }
   // The Monte Carlo: 200 renders of frame 5; its 95 % ellipsoid holds 90-99 % of the estimates and the
   // mean NEES is 6 within 20 % (the mean of 200 chi-square(6) values has a standard deviation of 0.245).
-  const std::vector<std::string> mc = lines(readText(report / "monte_carlo.csv"));
+  const std::vector<std::string> mc = lines(readFile(report / "monte_carlo.csv"));
   REQUIRE(mc.size() == 7);  // header and six axes
   const std::vector<std::string> mc_header = splitCsv(mc[0]);
   const std::vector<std::string> mc_row = splitCsv(mc[1]);
@@ -227,7 +217,7 @@ TEST_CASE("fidpose eval reports errors within the pipeline's uncertainty and an 
     CHECK(std::stod(cell["std_over_sigma"]) > 0.8);  // actual dispersion against the propagated sigma
     CHECK(std::stod(cell["std_over_sigma"]) < 1.25);
   }
-  const std::string md = readText(report / "report.md");
+  const std::string md = readFile(report / "report.md");
   CHECK(md.find("Monte Carlo") != std::string::npos);
   CHECK(md.find("LongZ") != std::string::npos);
   CHECK(r.out.find("Monte Carlo") != std::string::npos);
@@ -239,7 +229,7 @@ TEST_CASE("bad scene files and mismatched truth and pose files give clear errors
   SECTION("a scene file with a wrong value names its line and key") {
     std::string bad = kMockup;
     bad.replace(bad.find("side_m: 0.08"), 12, "side_m: -0.08");
-    writeText(dir / "bad.yaml", bad);
+    writeFile(dir / "bad.yaml", bad);
     const auto r = runFidpose({"sim", (dir / "bad.yaml").string(), "--out", (dir / "out").string()});
     CHECK(r.exit_code == 1);
     CHECK(r.err.find("(line 18, column ") != std::string::npos);
@@ -252,7 +242,7 @@ TEST_CASE("bad scene files and mismatched truth and pose files give clear errors
     CHECK(r.err.find("none.yaml") != std::string::npos);
   }
   SECTION("poses of another sequence") {
-    writeText(dir / "other.jsonl",
+    writeFile(dir / "other.jsonl",
               "{\"image\": \"elsewhere/photo_1.png\", \"markers\": [], \"target\": null}\n");
     const auto r = runFidpose({"eval", "--truth", (b.dir / "frames/truth.jsonl").string(), "--poses",
                                (dir / "other.jsonl").string(), "--out", (dir / "rep").string()});
@@ -261,15 +251,15 @@ TEST_CASE("bad scene files and mismatched truth and pose files give clear errors
           std::string::npos);
   }
   SECTION("poses without a target (detect run without --map)") {
-    writeText(dir / "nomap.jsonl", "{\"image\": \"frame_000000.png\", \"markers\": []}\n");
+    writeFile(dir / "nomap.jsonl", "{\"image\": \"frame_000000.png\", \"markers\": []}\n");
     const auto r = runFidpose({"eval", "--truth", (b.dir / "frames/truth.jsonl").string(), "--poses",
                                (dir / "nomap.jsonl").string(), "--out", (dir / "rep").string()});
     CHECK(r.exit_code == 1);
     CHECK(r.err.find("--map") != std::string::npos);
   }
   SECTION("a truncated truth file") {
-    const std::string truth = readText(b.dir / "frames/truth.jsonl");
-    writeText(dir / "truth.jsonl", truth.substr(0, truth.find('\n', truth.find('\n') + 1) + 1));
+    const std::string truth = readFile(b.dir / "frames/truth.jsonl");
+    writeFile(dir / "truth.jsonl", truth.substr(0, truth.find('\n', truth.find('\n') + 1) + 1));
     const auto r = runFidpose({"eval", "--truth", (dir / "truth.jsonl").string(), "--poses",
                                (b.dir / "poses.jsonl").string(), "--out", (dir / "rep").string()});
     CHECK(r.exit_code == 1);

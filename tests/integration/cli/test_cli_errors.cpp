@@ -11,13 +11,9 @@ using fidpose::test::jsonLines;
 using fidpose::test::lines;
 using fidpose::test::realDir;
 using fidpose::test::runFidpose;
+using fidpose::test::writeFile;
 
 namespace {
-
-void writeBytes(const std::filesystem::path& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out << bytes;
-}
 
 /// The one line of `err_lines` that mentions `needle`; fails when there is not exactly one.
 void requireOneLineNaming(const std::vector<std::string>& err_lines, const std::string& needle) {
@@ -34,11 +30,11 @@ void requireOneLineNaming(const std::vector<std::string>& err_lines, const std::
 TEST_CASE("bad inputs give one error line each while the good ones are reported", "[cli]") {
   const auto dir = fidpose::test::scratchDir("bad_inputs");
   const auto corrupt = dir / "corrupt.png";
-  writeBytes(corrupt, std::string("\x89PNG\r\n\x1a\n") + std::string(200, '\x5a'));
+  writeFile(corrupt, std::string("\x89PNG\r\n\x1a\n") + std::string(200, '\x5a'));
   const auto garbage = dir / "garbage.jpg";
-  writeBytes(garbage, std::string(500, '\x13'));
+  writeFile(garbage, std::string(500, '\x13'));
   const auto unsupported = dir / "notes.txt";
-  writeBytes(unsupported, "not an image\n");
+  writeFile(unsupported, "not an image\n");
   const auto missing = dir / "missing.png";
   const auto good = realDir() / "singlemarkersoriginal.jpg";
 
@@ -63,8 +59,8 @@ TEST_CASE("bad inputs give one error line each while the good ones are reported"
 TEST_CASE("a bad file inside a folder is reported and the folder's other images processed", "[cli]") {
   const auto dir = fidpose::test::scratchDir("folder_with_bad_file");
   std::filesystem::copy_file(realDir() / "singlemarkersoriginal.jpg", dir / "b_good.jpg");
-  writeBytes(dir / "a_corrupt.png", "garbage bytes");
-  writeBytes(dir / "c_readme.txt", "skipped: not an image");
+  writeFile(dir / "a_corrupt.png", "garbage bytes");
+  writeFile(dir / "c_readme.txt", "skipped: not an image");
   const auto result = runFidpose({"detect", "--json", dir.string()});
   CHECK(result.exit_code == 1);
   const auto err = lines(result.err);

@@ -8,13 +8,11 @@
 #include <catch2/catch.hpp>
 
 #include <sys/stat.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -28,34 +26,8 @@ using fidpose::test::scratchDir;
 
 namespace {
 
+/// Seconds a run may take before it is killed (exit 137): far above a refusal's milliseconds.
 constexpr int kTimeoutS = 60;
-
-std::string shellQuote(const std::string& arg) {
-  std::string quoted = "'";
-  for (const char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-/// Runs `program` with `args` under timeout(1); exit code 124 is a hang, 128 + N a signal.
-CliResult runBounded(const std::string& program, const std::vector<std::string>& args, const fs::path& io) {
-  std::string command = "timeout -k 5 " + std::to_string(kTimeoutS) + " " + shellQuote(program);
-  for (const std::string& arg : args) command += " " + shellQuote(arg);
-  command +=
-      " </dev/null >" + shellQuote((io / "stdout").string()) + " 2>" + shellQuote((io / "stderr").string());
-  const int status = std::system(command.c_str());
-  CliResult result;
-  result.exit_code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
-  result.out = slurp(io / "stdout");
-  result.err = slurp(io / "stderr");
-  return result;
-}
 
 std::vector<fs::path> corpus() {
   std::vector<fs::path> files;
@@ -133,7 +105,7 @@ std::vector<Special> specials(const fs::path& dir, bool folder_is_input) {
 void checkRun(const std::string& reader, const fs::path& file, const std::string& cause, const CliResult& r) {
   const std::string name = file.filename().string();
   INFO(reader << " on " << name << ": exit " << r.exit_code << "\nstderr: " << r.err);
-  CHECK(r.exit_code != 124);  // a hang
+  CHECK(r.exit_code != 137);  // a hang (killed at the time limit)
   CHECK(r.exit_code >= 0);
   CHECK(r.exit_code < 124);  // a signal (a crash, an abort)
   CHECK(r.err.find(name) != std::string::npos);
@@ -151,8 +123,8 @@ void runOverCorpus(const std::string& reader, const std::string& program, Reader
   int run = 0;
   const auto runOne = [&](const fs::path& file, const std::string& cause) {
     const fs::path io = work / ("run" + std::to_string(run++));
-    fs::create_directories(io);
-    checkRun(reader, file, cause, runBounded(program, make_args(f, file, io / "out"), io));
+    checkRun(reader, file, cause,
+             fidpose::test::runProgram(program, make_args(f, file, io / "out"), kTimeoutS));
   };
   for (const fs::path& file : corpus()) runOne(file, "");
   for (const Special& special : specials(work, folder_is_input)) runOne(special.path, special.cause);

@@ -21,27 +21,16 @@
 
 using fidpose::test::jsonLines;
 using fidpose::test::lines;
+using fidpose::test::readFile;
 using fidpose::test::realDir;
 using fidpose::test::runFidpose;
 using fidpose::test::scratchDir;
+using fidpose::test::writeFile;
 using fidpose::tools::JsonValue;
 
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string readBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void writeBytes(const fs::path& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out << bytes;
-  REQUIRE(out.good());
-}
 
 fs::path photo17() { return realDir() / "choriginal.jpg"; }  // 17 DICT_6X6_250 markers
 fs::path photo6() { return realDir() / "singlemarkersoriginal.jpg"; }
@@ -109,8 +98,8 @@ TEST_CASE("detect --draw refuses a folder holding the inputs (the overlays overw
   fs::create_directories(in);
   fs::copy_file(photo17(), in / "x.jpg");
   fs::copy_file(photo6(), in / "y.png");
-  const std::string x_before = readBytes(in / "x.jpg");
-  const std::string y_before = readBytes(in / "y.png");
+  const std::string x_before = readFile(in / "x.jpg");
+  const std::string y_before = readFile(in / "y.png");
 
   for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
            {"detect", in.string(), "--draw", in.string()},
@@ -127,8 +116,8 @@ TEST_CASE("detect --draw refuses a folder holding the inputs (the overlays overw
     CHECK(contains(err[0], "input"));
     CHECK(result.out.empty());  // refused before any image was read
   }
-  CHECK(readBytes(in / "x.jpg") == x_before);
-  CHECK(readBytes(in / "y.png") == y_before);
+  CHECK(readFile(in / "x.jpg") == x_before);
+  CHECK(readFile(in / "y.png") == y_before);
   CHECK(filesUnder(in) == std::vector<std::string>{"x.jpg", "y.png"});  // no overlay, no "sub" folder
 
   // A folder beside the inputs is fine.
@@ -176,12 +165,12 @@ TEST_CASE("detect refuses a 30000 x 30000 PNG from its header, undecoded (too la
           "[cli][hostile]") {
   const fs::path dir = scratchDir("hostile_huge");
   const fs::path huge = dir / "huge.png";
-  writeBytes(huge, forgedHugePng(30000, 30000));
+  writeFile(huge, forgedHugePng(30000, 30000));
   CHECK(fs::file_size(huge) < 100);
   const fs::path huger = dir / "huger.png";
-  writeBytes(huger, forgedHugePng(100000, 100000));
+  writeFile(huger, forgedHugePng(100000, 100000));
   const fs::path wide = dir / "wide.png";
-  writeBytes(wide, forgedHugePng(20000, 10));
+  writeFile(wide, forgedHugePng(20000, 10));
 
   for (const fs::path& path : {huge, huger, wide}) {
     const auto result = runFidpose({"detect", "--json", path.string()});
@@ -202,9 +191,9 @@ TEST_CASE("detect refuses a 30000 x 30000 PNG from its header, undecoded (too la
 TEST_CASE("detect reports a truncated JPEG or PNG (premature end was suppressed, half the markers, exit 0)",
           "[cli][hostile]") {
   const fs::path dir = scratchDir("hostile_truncated");
-  const std::string whole = readBytes(photo17());
+  const std::string whole = readFile(photo17());
   const fs::path cut = dir / "cut45.jpg";
-  writeBytes(cut, whole.substr(0, whole.size() * 45 / 100));
+  writeFile(cut, whole.substr(0, whole.size() * 45 / 100));
 
   SECTION("text: a warning line naming the file; the partial image is still detected in") {
     const auto result = runFidpose({"detect", cut.string()});
@@ -228,7 +217,7 @@ TEST_CASE("detect reports a truncated JPEG or PNG (premature end was suppressed,
   }
   SECTION("a JPEG whose last bytes are cut, and a PNG without its IEND chunk") {
     const fs::path tail = dir / "tail.jpg";
-    writeBytes(tail, whole.substr(0, whole.size() - 2));  // only the end-of-image marker gone
+    writeFile(tail, whole.substr(0, whole.size() - 2));  // only the end-of-image marker gone
     const JsonValue line = detectJson({}, tail.string());
     REQUIRE(line.has("warnings"));
     CHECK(contains(line["warnings"][0].asString(), "end-of-image"));
@@ -237,13 +226,13 @@ TEST_CASE("detect reports a truncated JPEG or PNG (premature end was suppressed,
     REQUIRE(cv::imencode(".png", cv::imread(photo6().string(), cv::IMREAD_GRAYSCALE), png));
     const std::string png_bytes(png.begin(), png.end());
     const fs::path no_end = dir / "no_iend.png";
-    writeBytes(no_end, png_bytes.substr(0, png_bytes.size() - 12));  // the 12-byte IEND chunk removed
+    writeFile(no_end, png_bytes.substr(0, png_bytes.size() - 12));  // the 12-byte IEND chunk removed
     const JsonValue png_line = detectJson({}, no_end.string());
     REQUIRE(png_line.has("warnings"));
     CHECK(contains(png_line["warnings"][0].asString(), "IEND"));
 
     const fs::path half = dir / "half.png";
-    writeBytes(half, png_bytes.substr(0, png_bytes.size() / 2));
+    writeFile(half, png_bytes.substr(0, png_bytes.size() / 2));
     const auto r = runFidpose({"detect", "--json", half.string()});
     CHECK(r.exit_code == 1);
     CHECK(contains(r.err, half.string()));
@@ -284,12 +273,12 @@ TEST_CASE(
     }
   }
   SECTION("a PNG's sBIT chunk gives the count") {
-    const std::string bytes = readBytes(path);
+    const std::string bytes = readFile(path);
     const std::size_t after_ihdr = 8 + 12 + 13;
     const std::string with_sbit =
         bytes.substr(0, after_ihdr) + pngChunk("sBIT", "\x0c") + bytes.substr(after_ihdr);
     const fs::path sbit = dir / "sbit.png";
-    writeBytes(sbit, with_sbit);
+    writeFile(sbit, with_sbit);
     const JsonValue line = detectJson({}, sbit.string());
     CHECK(line["significant_bits"].asInt() == 12);
     CHECK(line["significant_bits_source"].asString() == "png sBIT");
@@ -376,18 +365,18 @@ TEST_CASE("detect gives a reason with every null pose (pose null without a reaso
   const fs::path dir = scratchDir("hostile_null_pose");
   // The camera of the report, k1 = -50, folds inside the image: it is now refused when read.
   const fs::path folding = dir / "k1_minus_50.yml";
-  writeBytes(folding,
-             "%YAML:1.0\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
-             "   data: [ 628.158, 0., 324.099, 0., 628.156, 260.908, 0., 0., 1. ]\n"
-             "distortion_coefficients: !!opencv-matrix\n   rows: 5\n   cols: 1\n   dt: d\n"
-             "   data: [ -50., 0., 0., 0., 0. ]\n");
+  writeFile(folding,
+            "%YAML:1.0\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+            "   data: [ 628.158, 0., 324.099, 0., 628.156, 260.908, 0., 0., 1. ]\n"
+            "distortion_coefficients: !!opencv-matrix\n   rows: 5\n   cols: 1\n   dt: d\n"
+            "   data: [ -50., 0., 0., 0., 0. ]\n");
   const auto refused = runFidpose(
       {"detect", "--json", "--camera", folding.string(), "--marker-length", "0.05", photo17().string()});
   CHECK(refused.exit_code != 0);
   CHECK(contains(refused.err, "not invertible over the image"));
   // A pose that fails for a reason of its own: a map of markers the photograph does not hold.
   const fs::path map = dir / "absent.map.yaml";
-  writeBytes(
+  writeFile(
       map,
       "fidpose_map: 1\nname: absent\nversion: 1\nmarkers:\n"
       "  - {id: 200, dictionary: DICT_6X6_250, side_m: 0.05, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]}\n"

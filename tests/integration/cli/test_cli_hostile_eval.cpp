@@ -16,24 +16,14 @@
 #include "tools/common/io/json_value.hpp"
 
 using fidpose::test::lines;
+using fidpose::test::readFile;
 using fidpose::test::runFidpose;
+using fidpose::test::writeFile;
 using fidpose::tools::JsonValue;
 
 namespace {
 
 namespace fs = std::filesystem;
-
-void writeText(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
-
-std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
@@ -64,7 +54,7 @@ struct Rendered {
 // fidpose sim of `scene` into root/name, then fidpose detect --json of its frames into root/name.jsonl.
 Rendered render(const fs::path& root, const std::string& name, const std::string& scene) {
   const fs::path dir = root / name;
-  writeText(root / (name + ".yaml"), scene);
+  writeFile(root / (name + ".yaml"), scene);
   const auto sim =
       runFidpose({"sim", (root / (name + ".yaml")).string(), "--out", dir.string(), "--frames", "2"});
   INFO(sim.err);
@@ -74,7 +64,7 @@ Rendered render(const fs::path& root, const std::string& name, const std::string
   INFO(detect.err);
   REQUIRE(detect.exit_code == 0);
   REQUIRE(lines(detect.out).size() == 2);
-  writeText(root / (name + ".jsonl"), detect.out);
+  writeFile(root / (name + ".jsonl"), detect.out);
   return {dir / "truth.jsonl", root / (name + ".jsonl")};
 }
 
@@ -150,7 +140,7 @@ TEST_CASE("fidpose eval flags covariances that are not positive definite, finite
           "[cli][eval][hostile]") {
   const fs::path root = fidpose::test::scratchDir("hostile_eval_covariance");
   const Rendered a = render(root, "a", tinyScene("tiny-a", 640, 480, 3, 0.4));
-  std::vector<std::string> log = lines(readText(a.poses));
+  std::vector<std::string> log = lines(readFile(a.poses));
   REQUIRE(log.size() == 2);
   for (const std::string& line : log) REQUIRE(!JsonValue::parse(line)["target"].isNull());
 
@@ -158,7 +148,7 @@ TEST_CASE("fidpose eval flags covariances that are not positive definite, finite
   log[0] = forgeCovariance(log[0],
                            [](int i) { return std::string(i % 7 == 0 ? (i == 0 ? "-1e-6" : "1e-6") : "0"); });
   log[1] = forgeCovariance(log[1], [](int i) { return std::string(i % 7 == 0 ? "1e300" : "0"); });
-  writeText(root / "forged.jsonl", log[0] + "\n" + log[1] + "\n");
+  writeFile(root / "forged.jsonl", log[0] + "\n" + log[1] + "\n");
 
   const auto r = eval(a.truth, root / "forged.jsonl", root / "rep");
   INFO(r.err);
@@ -169,11 +159,11 @@ TEST_CASE("fidpose eval flags covariances that are not positive definite, finite
   CHECK(contains(r.err, "frame 1 (absurdly large (variance 1e+300))"));
   // The terminal summary and the report count and name them.
   CHECK(contains(r.out, "2 pose(s) with an unusable covariance"));
-  const std::string md = readText(root / "rep" / "report.md");
+  const std::string md = readFile(root / "rep" / "report.md");
   CHECK(contains(md, "**Unusable covariances**: 2 pose(s)"));
   CHECK(contains(md, "frame 1 (absurdly large"));
   // frames.csv: a cov_problem column; no sigma or NEES from such a covariance (no 1e153).
-  const std::vector<std::string> rows = lines(readText(root / "rep" / "frames.csv"));
+  const std::vector<std::string> rows = lines(readFile(root / "rep" / "frames.csv"));
   REQUIRE(rows.size() == 3);
   const std::vector<std::string> header = splitCsv(rows[0]);
   auto column = [&header](const std::string& name) {
@@ -199,7 +189,7 @@ TEST_CASE("fidpose eval flags covariances that are not positive definite, finite
     const auto honest = eval(a.truth, a.poses, root / "rep_honest");
     REQUIRE(honest.exit_code == 0);
     CHECK_FALSE(contains(honest.err, "unusable covariance"));
-    const std::vector<std::string> honest_rows = lines(readText(root / "rep_honest" / "frames.csv"));
+    const std::vector<std::string> honest_rows = lines(readFile(root / "rep_honest" / "frames.csv"));
     REQUIRE(honest_rows.size() == 3);
     CHECK(splitCsv(honest_rows[1])[column("cov_problem")].empty());
     CHECK_FALSE(splitCsv(honest_rows[1])[column("sigma_x_mm")].empty());
@@ -246,21 +236,21 @@ TEST_CASE("fidpose eval checks Monte Carlo counts and jobs against their limits 
     // The same frames claimed by an 8192 x 8192 scene at supersample 1 with motion blur (the largest frame
     // a scene may have is 2^26 supersampled pixels): over 2 GB a job, over 500 GB for 256 jobs.
     const fs::path dir = a.truth.parent_path();
-    std::string scene = readText(dir / "scene.yaml");
+    std::string scene = readFile(dir / "scene.yaml");
     const std::string resolution = "resolution: [640, 480]";
     REQUIRE(contains(scene, resolution));
     scene.replace(scene.find(resolution), resolution.size(), "resolution: [8192, 8192]");
     scene.replace(scene.find("  sensor:"), 0, "  supersample: 1\n  motion_samples: 3\n  exposure_s: 0.01\n");
-    writeText(dir / "scene.yaml", scene);
+    writeFile(dir / "scene.yaml", scene);
     const std::string size = "\"width\": 640, \"height\": 480";
     const std::string big = "\"width\": 8192, \"height\": 8192";
-    std::string truth = readText(a.truth);
+    std::string truth = readFile(a.truth);
     REQUIRE(contains(truth, size));
     truth.replace(truth.find(size), size.size(), big);
-    writeText(dir / "truth_big.jsonl", truth);
-    std::string poses = readText(a.poses);
+    writeFile(dir / "truth_big.jsonl", truth);
+    std::string poses = readFile(a.poses);
     for (std::size_t at; (at = poses.find(size)) != std::string::npos;) poses.replace(at, size.size(), big);
-    writeText(root / "big.jsonl", poses);
+    writeFile(root / "big.jsonl", poses);
     const auto r = eval(dir / "truth_big.jsonl", root / "big.jsonl", root / "rep_big",
                         {"--monte-carlo", "256", "--mc-frames", "1", "--jobs", "256"});
     INFO(r.err);
@@ -316,7 +306,7 @@ TEST_CASE("fidpose eval opens only regular files and names the real cause", "[cl
                               "': No such file or directory"));
   }
   SECTION("an empty truth file is called empty") {
-    writeText(root / "empty.jsonl", "");
+    writeFile(root / "empty.jsonl", "");
     const auto r = eval(root / "empty.jsonl", a.poses, root / "rep");
     CHECK(r.exit_code == 1);
     CHECK(contains(r.err, "the truth file is empty"));

@@ -3,13 +3,10 @@
 // given where a file is read (--camera, --map, map upload's MAP and --key). Each run has a time limit: a
 // FIFO that is waited on ends in SIGKILL, not in a hung test.
 #include <sys/stat.h>
-#include <sys/wait.h>
 
 #include <catch2/catch.hpp>
 
-#include <cstdlib>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -29,38 +26,6 @@ constexpr int kTimeLimitS = 30;
 /// The exit status of a run `timeout -s KILL` ended.
 constexpr int kKilled = 137;
 
-std::string shellQuote(const std::string& arg) {
-  std::string quoted = "'";
-  for (const char c : arg) {
-    if (c == '\'')
-      quoted += "'\\''";
-    else
-      quoted += c;
-  }
-  return quoted + "'";
-}
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-/// Runs fidpose with `args` under `timeout -s KILL kTimeLimitS`, its streams in `dir`.
-CliResult runLimited(const fs::path& dir, const std::vector<std::string>& args) {
-  std::string command =
-      "timeout -s KILL " + std::to_string(kTimeLimitS) + " " + shellQuote(FIDPOSE_CLI_BINARY);
-  for (const std::string& arg : args) command += " " + shellQuote(arg);
-  command += " >" + shellQuote((dir / "stdout").string()) + " 2>" + shellQuote((dir / "stderr").string());
-  const int status = std::system(command.c_str());
-  CliResult result;
-  result.exit_code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
-  result.out = slurp(dir / "stdout");
-  result.err = slurp(dir / "stderr");
-  return result;
-}
-
 /// `text` with `from` replaced by `to` (which must be there).
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
   const std::size_t at = text.find(from);
@@ -70,7 +35,7 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 
 /// A valid 1280x960 calibration (the node's example) with `k1` as its first coefficient.
 fs::path calibrationWithK1(const fs::path& dir, const std::string& k1) {
-  const std::string text = slurp(sourceDir() / "firmware/config/camera.yaml");
+  const std::string text = readFile(sourceDir() / "firmware/config/camera.yaml");
   const fs::path path = dir / ("cam_k1_" + k1 + ".yaml");
   std::ofstream(path) << replaced(text, "data: [0, 0, 0, 0, 0]", "data: [" + k1 + ", 0, 0, 0, 0]");
   return path;
@@ -84,8 +49,9 @@ TEST_CASE("distortion not invertible over the image: fidpose detect --camera ref
   const fs::path image = realDir() / "singlemarkersoriginal.jpg";
   SECTION("k1 = -50: the radial map folds inside the image") {
     const fs::path cam = calibrationWithK1(dir, "-50");
-    const CliResult r =
-        runLimited(dir, {"detect", "--camera", cam.string(), "--marker-length", "0.05", image.string()});
+    const CliResult r = runProgram(
+        FIDPOSE_CLI_BINARY, {"detect", "--camera", cam.string(), "--marker-length", "0.05", image.string()},
+        kTimeLimitS);
     INFO(r.err);
     CHECK(r.exit_code == 1);
     CHECK(r.err.find("'" + cam.string() +
@@ -95,8 +61,9 @@ TEST_CASE("distortion not invertible over the image: fidpose detect --camera ref
   }
   SECTION("k1 = 1e300: refused as absurd, with the key path") {
     const fs::path cam = calibrationWithK1(dir, "1e300");
-    const CliResult r =
-        runLimited(dir, {"detect", "--camera", cam.string(), "--marker-length", "0.05", image.string()});
+    const CliResult r = runProgram(
+        FIDPOSE_CLI_BINARY, {"detect", "--camera", cam.string(), "--marker-length", "0.05", image.string()},
+        kTimeLimitS);
     INFO(r.err);
     CHECK(r.exit_code == 1);
     CHECK(r.err.find(
@@ -113,8 +80,10 @@ TEST_CASE("distortion not invertible over the image: fidpose detect --camera ref
     const fs::path large = dir / "large.png";
     REQUIRE(cv::imwrite(small.string(), cv::Mat(480, 640, CV_8UC1, cv::Scalar(128))));
     REQUIRE(cv::imwrite(large.string(), cv::Mat(960, 1280, CV_8UC1, cv::Scalar(128))));
-    const CliResult r = runLimited(
-        dir, {"detect", "--camera", cam.string(), "--marker-length", "0.05", small.string(), large.string()});
+    const CliResult r = runProgram(
+        FIDPOSE_CLI_BINARY,
+        {"detect", "--camera", cam.string(), "--marker-length", "0.05", small.string(), large.string()},
+        kTimeLimitS);
     INFO(r.err);
     CHECK(r.exit_code == 1);
     CHECK(r.err.find("'" + cam.string() +
@@ -122,8 +91,9 @@ TEST_CASE("distortion not invertible over the image: fidpose detect --camera ref
                      "map folds at r = 1.29") != std::string::npos);
     CHECK(r.err.find("for 1280x960 images") != std::string::npos);
     CHECK(r.err.find("640x480") == std::string::npos);
-    const CliResult good =
-        runLimited(dir, {"detect", "--camera", cam.string(), "--marker-length", "0.05", small.string()});
+    const CliResult good = runProgram(
+        FIDPOSE_CLI_BINARY, {"detect", "--camera", cam.string(), "--marker-length", "0.05", small.string()},
+        kTimeLimitS);
     INFO(good.err);
     CHECK(good.exit_code == 0);
   }
@@ -152,7 +122,7 @@ TEST_CASE("FIFOs given as --camera, --map, the map and --key are refused at once
   };
   for (const Case& c : cases) {
     INFO(c.what);
-    const CliResult r = runLimited(dir, c.args);
+    const CliResult r = runProgram(FIDPOSE_CLI_BINARY, c.args, kTimeLimitS);
     INFO(r.err);
     CHECK(r.exit_code != kKilled);
     CHECK(r.exit_code == 1);

@@ -12,7 +12,9 @@
 #include "cli_runner.hpp"
 
 using fidpose::test::lines;
+using fidpose::test::readFile;
 using fidpose::test::runFidpose;
+using fidpose::test::writeFile;
 namespace fs = std::filesystem;
 
 namespace {
@@ -32,19 +34,6 @@ targets:
 
 const std::string kMapHeader = "fidpose_map: 1\nname: board\nversion: 1\nmarkers:\n";
 
-void writeBytes(const fs::path& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << bytes;
-  REQUIRE(out.good());
-}
-
-std::string readBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 /// kTiny with `from` replaced by `to` (it must occur).
 std::string tinyWith(const std::string& from, const std::string& to) {
   std::string s = kTiny;
@@ -56,7 +45,7 @@ std::string tinyWith(const std::string& from, const std::string& to) {
 /// Runs fidpose sim on `scene` (written to dir/scene.yaml) into `out`, one frame.
 fidpose::test::CliResult sim(const fs::path& dir, const std::string& scene, const fs::path& out,
                              const std::vector<std::string>& more = {"--frames", "1"}) {
-  writeBytes(dir / "scene.yaml", scene);
+  writeFile(dir / "scene.yaml", scene);
   std::vector<std::string> args = {"sim", (dir / "scene.yaml").string(), "--out", out.string(), "--quiet"};
   args.insert(args.end(), more.begin(), more.end());
   return runFidpose(args);
@@ -111,7 +100,7 @@ TEST_CASE("fidpose sim writes every file atomically and only inside --out", "[cl
   // files outside; an atomic write replaces the link itself.
   const char* names[] = {"frame_000000.png", "truth.jsonl", "camera.yaml", "board.map.yaml", "scene.yaml"};
   for (const char* name : names) {
-    writeBytes(dir / (std::string(name) + ".outside"), "keep me\n");
+    writeFile(dir / (std::string(name) + ".outside"), "keep me\n");
     fs::create_symlink(dir / (std::string(name) + ".outside"), out / name);
   }
   const auto r = sim(dir, kTiny, out);
@@ -119,11 +108,11 @@ TEST_CASE("fidpose sim writes every file atomically and only inside --out", "[cl
   REQUIRE(r.exit_code == 0);
   for (const char* name : names) {
     INFO(name);
-    CHECK(readBytes(dir / (std::string(name) + ".outside")) == "keep me\n");
+    CHECK(readFile(dir / (std::string(name) + ".outside")) == "keep me\n");
     CHECK(fs::is_regular_file(fs::symlink_status(out / name)));
   }
-  CHECK(readBytes(out / "scene.yaml") == kTiny);
-  CHECK(lines(readBytes(out / "truth.jsonl")).size() == 2);  // the header and the one frame
+  CHECK(readFile(out / "scene.yaml") == kTiny);
+  CHECK(lines(readFile(out / "truth.jsonl")).size() == 2);  // the header and the one frame
   // No temporary file is left behind, and nothing else was written.
   int files = 0;
   for (const auto& e : fs::directory_iterator(out)) {
@@ -166,7 +155,7 @@ TEST_CASE("fidpose sim refuses a frame too large to render before it allocates i
     const auto all = sim(dir, kTiny, out, {"--frames", "1000", "--jobs", "64"});
     INFO(all.err);
     REQUIRE(all.exit_code == 0);
-    CHECK(lines(readBytes(out / "truth.jsonl")).size() == 3);  // the scene's two frames
+    CHECK(lines(readFile(out / "truth.jsonl")).size() == 3);  // the scene's two frames
   }
   SECTION("the help states the memory per job") {
     const auto r = runFidpose({"sim", "--help"});
@@ -190,7 +179,7 @@ TEST_CASE("fidpose sim and fidpose detect refuse coordinates and sizes beyond a 
     INFO(rendered.err);
     REQUIRE(rendered.exit_code == 0);
     const auto detect = [&](const std::string& map_text) {
-      writeBytes(dir / "hostile.map.yaml", map_text);
+      writeFile(dir / "hostile.map.yaml", map_text);
       return runFidpose({"detect", (out / "frame_000000.png").string(), "--camera",
                          (out / "camera.yaml").string(), "--map", (dir / "hostile.map.yaml").string(),
                          "--json"});
@@ -219,7 +208,7 @@ TEST_CASE("scene and map files share one byte rule: a leading BOM is read, a NUL
     const auto r = sim(dir, bom + kTiny, dir / "out");
     INFO(r.err);
     REQUIRE(r.exit_code == 0);
-    CHECK(readBytes(dir / "out" / "scene.yaml") == bom + kTiny);
+    CHECK(readFile(dir / "out" / "scene.yaml") == bom + kTiny);
     // A wrong value after the mark is placed as without it.
     const auto bad = sim(dir, bom + tinyWith("fx: 60", "fx: -60"), dir / "bad");
     requireRefusal(bad, 1, "camera.fx: must be a number in [1, 1000000], not '-60' (line 5, column 7)");
@@ -234,9 +223,9 @@ TEST_CASE("scene and map files share one byte rule: a leading BOM is read, a NUL
     const auto rendered = sim(dir, kTiny, out);
     INFO(rendered.err);
     REQUIRE(rendered.exit_code == 0);
-    const std::string map = readBytes(out / "board.map.yaml");
+    const std::string map = readFile(out / "board.map.yaml");
     const auto detect = [&](const std::string& map_text) {
-      writeBytes(dir / "bytes.map.yaml", map_text);
+      writeFile(dir / "bytes.map.yaml", map_text);
       return runFidpose({"detect", (out / "frame_000000.png").string(), "--camera",
                          (out / "camera.yaml").string(), "--map", (dir / "bytes.map.yaml").string(),
                          "--json"});

@@ -21,17 +21,13 @@ using fidpose::test::jsonLines;
 using fidpose::test::lines;
 using fidpose::test::realDir;
 using fidpose::test::runFidpose;
+using fidpose::test::writeFile;
 using fidpose::tools::JsonValue;
 
 namespace {
 
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
-
-void writeText(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
 
 std::string tutorialCamera() { return (realDir() / "tutorial_camera_params.yml").string(); }
 std::string tutorialPhoto() { return (realDir() / "singlemarkersoriginal.jpg").string(); }
@@ -122,7 +118,7 @@ BoardScene renderBoard(const std::filesystem::path& dir, double k1 = 0.0, double
   s.image = dir / "board.png";
   REQUIRE(cv::imwrite(s.image.string(), grey));
   s.map = dir / "board_map.yml";
-  writeText(s.map, fidpose::formatMarkerMap(s.board));
+  writeFile(s.map, fidpose::formatMarkerMap(s.board));
   s.camera = dir / "board_camera.yml";
   char text[512];
   std::snprintf(text, sizeof text,
@@ -132,7 +128,7 @@ BoardScene renderBoard(const std::filesystem::path& dir, double k1 = 0.0, double
                 "  data: [%.17g, %.17g, 0, 0, 0]\n",
                 camera.width, camera.height, camera.fx, camera.cx, camera.fy, camera.cy, camera.dist[0],
                 camera.dist[1]);
-  writeText(s.camera, text);
+  writeFile(s.camera, text);
   return s;
 }
 
@@ -283,7 +279,7 @@ TEST_CASE("bad calibration files, image sizes and maps give one clear error and 
   }
   SECTION("a malformed calibration file: the line and the field") {
     const auto bad = dir / "bad_camera.yml";
-    writeText(bad,
+    writeFile(bad,
               "%YAML:1.0\ncamera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n"
               "  data: [600, 0, 320, 0, -600, 240, 0, 0, 1]\n");
     const auto result = runFidpose({"detect", "--camera", bad.string(), tutorialPhoto()});
@@ -299,7 +295,7 @@ TEST_CASE("bad calibration files, image sizes and maps give one clear error and 
     std::ifstream in(tutorialCamera());
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const auto sized = dir / "camera_640x480.yml";
-    writeText(sized, text + "image_width: 640\nimage_height: 480\n");
+    writeFile(sized, text + "image_width: 640\nimage_height: 480\n");
     const auto large = dir / "large.png";
     REQUIRE(cv::imwrite(large.string(), cv::Mat(960, 1280, CV_8UC1, cv::Scalar(128))));
     const auto result = runFidpose({"detect", "--json", "--camera", sized.string(), "--marker-length", "0.05",
@@ -317,7 +313,7 @@ TEST_CASE("bad calibration files, image sizes and maps give one clear error and 
   }
   SECTION("a malformed map: the parser's line and field") {
     const auto bad_map = dir / "bad_map.yml";
-    writeText(
+    writeFile(
         bad_map,
         "fidpose_map: 1\nname: board\nversion: 0\nmarkers:\n"
         "  - {id: 3, dictionary: DICT_6X6_250, side_m: 0.05, t_m: [0, 0, 0], q_wxyz: [1, 0, 0, 0]}\n"
