@@ -6,6 +6,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
+#include <numbers>
 
 #include "camera/fisheye_distortion.hpp"
 
@@ -13,7 +14,7 @@ namespace fidpose {
 
 namespace {
 
-constexpr double kHalfPi = 1.57079632679489661923;
+constexpr double kHalfPi = std::numbers::pi / 2.0;
 /// Fine steps of the radial scan, from the centre to twice the corner's radius.
 constexpr int kRadialSteps = 4000;
 /// How far the radial scan looks for the corner's distorted radius, in corner radii (radtan).

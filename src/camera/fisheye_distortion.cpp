@@ -3,12 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace fidpose {
 
 namespace {
 
-constexpr double kHalfPi = 1.57079632679489661923;
+constexpr double kHalfPi = std::numbers::pi / 2.0;
 /// Below this normalised radius theta_d / r and its derivative use their Taylor series about r = 0: the
 /// direct quotients lose all precision there, the series' first neglected term is O(r^4) < 1e-32.
 constexpr double kSeriesRadius = 1e-8;

@@ -7,6 +7,7 @@
 #include <cstdarg>
 #include <cstdint>
 #include <cstdio>
+#include <numbers>
 #include <string>
 #include <string_view>
 
@@ -22,7 +23,7 @@ constexpr std::size_t kMaxTextBytes = std::size_t{64} << 20;
 // rows); with room, this bounds the tree a text may build for the map's capacity.
 constexpr std::size_t kValuesPerMarker = 80;
 constexpr std::size_t kValuesOutsideMarkers = 64;
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 std::string printed(const char* format, ...) __attribute__((format(printf, 1, 2)));
 std::string printed(const char* format, ...) {

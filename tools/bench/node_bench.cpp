@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <numbers>
 #include <sstream>
 
 #include "tools/bench/node_bench_baselines.hpp"
@@ -17,7 +18,7 @@ namespace fidpose::tools {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 /// The resolutions of the issue; the focal length scales with the width (1000 px at 1280).
 struct Resolution {
