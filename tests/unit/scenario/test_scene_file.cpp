@@ -9,6 +9,7 @@
 #include <string>
 
 #include "geometry/so3.hpp"
+#include "minimal_scene.hpp"
 #include "scenario/scene_file.hpp"
 #include "support/test_paths.hpp"
 
@@ -33,17 +34,7 @@ SceneSpec parseOk(const std::string& text) {
   return spec;
 }
 
-const char* kMinimal = R"(fidpose_scene: 1
-name: minimal
-camera:
-  resolution: [640, 480]
-  fx: 500
-targets:
-  - name: board
-    kind: board
-    grid: {rows: 2, cols: 2, side_m: 0.05}
-    trajectory: {kind: static, pose: {t_m: [0, 0, 0.5], rpy_deg: [180, 0, 0]}, frames: 2}
-)";
+const char* const kMinimal = fidpose::test::kMinimalScene;
 
 // The minimal scene with `from` replaced by `to` (once; it must occur).
 std::string edited(const std::string& from, const std::string& to) {

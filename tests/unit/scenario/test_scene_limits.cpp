@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "minimal_scene.hpp"
 #include "scenario/scenario_renderer.hpp"
 #include "scenario/scene_file.hpp"
 
@@ -15,17 +16,7 @@ using namespace fidpose;
 
 namespace {
 
-const char* kMinimal = R"(fidpose_scene: 1
-name: minimal
-camera:
-  resolution: [640, 480]
-  fx: 500
-targets:
-  - name: board
-    kind: board
-    grid: {rows: 2, cols: 2, side_m: 0.05}
-    trajectory: {kind: static, pose: {t_m: [0, 0, 0.5], rpy_deg: [180, 0, 0]}, frames: 2}
-)";
+const char* const kMinimal = fidpose::test::kMinimalScene;
 
 // The minimal scene with `from` replaced by `to` (once; it must occur).
 std::string edited(const std::string& from, const std::string& to, std::string s = kMinimal) {
