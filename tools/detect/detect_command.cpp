@@ -130,16 +130,9 @@ bool searches(const DetectorParams& params, DictionaryId id) {
 /// choice stays, and a warning names what the map uses but is not searched.
 void fitParamsToMap(const MarkerMap& map, const std::string& map_path, bool user_chose,
                     DetectorParams* params) {
-  std::vector<DictionaryId> used;
-  bool dots = false;
-  for (std::size_t i = 0; i < map.size(); ++i) {
-    const MapMarker& m = map.marker(i);
-    if (m.kind == MarkerKind::kDots) {
-      dots = true;
-    } else if (std::find(used.begin(), used.end(), m.dictionary) == used.end()) {
-      used.push_back(m.dictionary);
-    }
-  }
+  const MapMarkerKinds kinds = mapMarkerKinds(map);
+  const std::vector<DictionaryId>& used = kinds.dictionaries;
+  const bool dots = kinds.dots;
   if (!user_chose && (dots || !used.empty())) {
     params->detect_dots = dots;
     params->dictionary_count = 0;

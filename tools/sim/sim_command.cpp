@@ -18,6 +18,7 @@
 #include "tools/common/cli/args.hpp"
 #include "tools/common/cli/tool_error.hpp"
 #include "tools/common/io/output_dir.hpp"
+#include "tools/common/pipeline/monte_carlo.hpp"
 #include "tools/common/pipeline/scene_output.hpp"
 
 namespace fidpose::tools {
@@ -63,12 +64,7 @@ std::size_t bytesPerJob(const SceneSpec& spec) {
 }
 
 /// Half of the machine's memory: what the jobs together may hold (0 when unknown: no bound).
-std::size_t memoryForJobs() {
-  const long pages = ::sysconf(_SC_PHYS_PAGES);
-  const long page = ::sysconf(_SC_PAGESIZE);
-  if (pages <= 0 || page <= 0) return 0;
-  return static_cast<std::size_t>(pages) / 2 * static_cast<std::size_t>(page);
-}
+std::size_t memoryForJobs() { return physicalMemoryBytes() / 2; }
 
 std::string mib(std::size_t bytes) { return std::to_string((bytes + (std::size_t{1} << 19)) >> 20) + " MiB"; }
 

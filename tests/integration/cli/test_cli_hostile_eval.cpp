@@ -229,7 +229,7 @@ TEST_CASE("fidpose eval checks Monte Carlo counts and jobs against their limits 
         eval(a.truth, a.poses, root / "rep", {"--monte-carlo", "2", "--mc-frames", "1", "--jobs", "2"});
     INFO(r.err);
     CHECK(r.exit_code == 0);
-    // 640 x 480 at supersample 1: (28 + 9) bytes per pixel, 10.8 MB (rounded up).
+    // 640 x 480 at supersample 1: the renderer's ~28 bytes per pixel and 9 more, 10.9 MB (rounded up).
     CHECK(contains(r.err, "Monte Carlo: 2 job(s) of ~11 MB each (640x480, supersample 1)"));
   }
   SECTION("jobs whose memory exceeds the machine's are refused before any render") {

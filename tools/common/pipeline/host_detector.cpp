@@ -77,4 +77,18 @@ DetectionRun HostDetector::detect(const cv::Mat& grey) {
   return run;
 }
 
+MapMarkerKinds mapMarkerKinds(const MarkerMap& map) {
+  MapMarkerKinds kinds;
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    const MapMarker& m = map.marker(i);
+    if (m.kind == MarkerKind::kDots) {
+      kinds.dots = true;
+    } else if (std::find(kinds.dictionaries.begin(), kinds.dictionaries.end(), m.dictionary) ==
+               kinds.dictionaries.end()) {
+      kinds.dictionaries.push_back(m.dictionary);
+    }
+  }
+  return kinds;
+}
+
 }  // namespace fidpose::tools

@@ -8,6 +8,7 @@
 
 #include "camera/camera_model.hpp"
 #include "detect/detector.hpp"
+#include "map/marker_map.hpp"
 
 namespace fidpose::tools {
 
@@ -52,5 +53,13 @@ class HostDetector {
   std::optional<CameraModel> camera_;
   bool camera_applied_ = false;  ///< camera_ has been given to the current detector
 };
+
+/// The marker kinds a map's markers use: its dictionaries, in the order they first appear, and whether
+/// it holds dot markers. What a detector must search to find the map's markers.
+struct MapMarkerKinds {
+  std::vector<DictionaryId> dictionaries;
+  bool dots = false;
+};
+MapMarkerKinds mapMarkerKinds(const MarkerMap& map);
 
 }  // namespace fidpose::tools

@@ -21,34 +21,23 @@
 namespace fidpose::tools {
 
 DetectorParams detectorParamsForMap(const MarkerMap& map) {
-  DetectorParams params;
-  params.dictionary_count = 0;
-  params.detect_dots = false;
-  for (std::size_t i = 0; i < map.size(); ++i) {
-    const MapMarker& m = map.marker(i);
-    if (m.kind == MarkerKind::kDots) {
-      params.detect_dots = true;
-      continue;
-    }
-    bool known = false;
-    for (int k = 0; k < params.dictionary_count; ++k) known = known || params.dictionaries[k] == m.dictionary;
-    if (known) continue;
-    if (params.dictionary_count == kMaxDictionariesPerPass) {
-      throw ToolError("the map uses more than " + std::to_string(kMaxDictionariesPerPass) + " dictionaries");
-    }
-    params.dictionaries[params.dictionary_count++] = m.dictionary;
+  const MapMarkerKinds kinds = mapMarkerKinds(map);
+  if (kinds.dictionaries.size() > static_cast<std::size_t>(kMaxDictionariesPerPass)) {
+    throw ToolError("the map uses more than " + std::to_string(kMaxDictionariesPerPass) + " dictionaries");
   }
+  DetectorParams params;
+  params.detect_dots = kinds.dots;
+  params.dictionary_count = 0;
+  for (const DictionaryId id : kinds.dictionaries) params.dictionaries[params.dictionary_count++] = id;
   return params;
 }
 
 std::size_t monteCarloJobBytes(const SceneSpec& spec) {
+  // The renderer's own count of its buffers (scenarioRendererBytes, measured against mallinfo2 in
+  // test_scene_limits), then the 8-bit image and the detector's.
   const auto pixels = static_cast<std::size_t>(std::max(0, spec.camera.camera.width)) *
                       static_cast<std::size_t>(std::max(0, spec.camera.camera.height));
-  const auto k = static_cast<std::size_t>(std::max(1, spec.camera.supersample));
-  std::size_t per_pixel = k == 1 ? 28 : 20 * k * k + 4 * k + 8;  // renderer.hpp, RendererLimits
-  if (spec.camera.motion_samples > 1) per_pixel += 4 * k * k;    // the sub-exposures' sum
-  per_pixel += 1 + kDetectorBytesPerPixel;                       // the 8-bit image, the detector
-  return pixels * per_pixel;
+  return scenarioRendererBytes(spec) + pixels * (1 + kDetectorBytesPerPixel);
 }
 
 std::size_t physicalMemoryBytes() {

@@ -25,10 +25,10 @@ inline constexpr int kMaxMonteCarloRealisations = 100000;
 /// (checkMonteCarloMemory).
 inline constexpr int kMaxMonteCarloJobs = 256;
 
-/// What one Monte Carlo thread allocates for `spec`, bytes: the renderer's buffers for the scene's
-/// resolution, supersample K and motion samples (RendererLimits: 28 bytes per pixel at K = 1, 20 K^2 +
-/// 4 K + 8 above, 4 K^2 more with motion blur), the 8-bit image, and the detector's buffers
-/// (kDetectorBytesPerPixel). 1280 x 960 at K = 4 with motion blur is ~0.5 GB.
+/// What one Monte Carlo thread allocates for `spec`, bytes: the renderer's buffers
+/// (scenarioRendererBytes: about 28 bytes per pixel at supersample K = 1, 20 K^2 + 4 K + 8 above, 4 K^2
+/// more with motion blur), the 8-bit image, and the detector's buffers (kDetectorBytesPerPixel).
+/// 1280 x 960 at K = 4 with motion blur is ~0.5 GB.
 std::size_t monteCarloJobBytes(const SceneSpec& spec);
 
 /// The detector's and pose stage's buffers of one Monte Carlo thread per image pixel, bytes, with a margin:
