@@ -202,6 +202,30 @@ int fitSides(const ImageView& image, const Point2 q[4], int grid, const std::uin
   return fitted;
 }
 
+// The sides' covariances scaled by their cluster-robust ratios (EdgeLine::robust_ratio), pooled over the
+// marker's fitted sides (weighted by their stretches) because one side has too few stretches to estimate
+// a variance well, and never below the white-noise covariance.
+void inflateForCorrelation(EdgeLine lines[4], const bool ok[4]) {
+  double sum[2] = {0.0, 0.0};
+  double weight = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    if (!ok[k] || lines[k].clusters < 2) continue;
+    sum[0] += lines[k].clusters * lines[k].robust_ratio[0];
+    sum[1] += lines[k].clusters * lines[k].robust_ratio[1];
+    weight += lines[k].clusters;
+  }
+  if (weight <= 0.0) return;
+  const double angle = std::max(1.0, sum[0] / weight);
+  const double offset = std::max(1.0, sum[1] / weight);
+  for (int k = 0; k < 4; ++k) {
+    if (!ok[k]) continue;
+    lines[k].cov[0][0] *= angle;
+    lines[k].cov[1][1] *= offset;
+    lines[k].cov[0][1] *= std::sqrt(angle * offset);
+    lines[k].cov[1][0] = lines[k].cov[0][1];
+  }
+}
+
 // The joint covariance of the 8 corner coordinates: corner c is the intersection of side c-1 and side c,
 // so corners c and c+1 share side c. Cov(p_c, p_d) = sum over shared sides k of J_c,k C_k J_d,k^T.
 void jointCovariance(const EdgeLine lines[4], const bool have[4], const double jac[4][2][2][2],
@@ -285,6 +309,7 @@ void refineCorners(const ImageView& image, int grid, MarkerDetection* det,
     if (fitSides(image, q, grid, have_cells ? cells : nullptr, white_level, 32, 6, undistortion, frames,
                  lines, ok) == 0)
       break;
+    inflateForCorrelation(lines, ok);
     for (int c = 0; c < 4; ++c) {
       const int prev = (c + 3) % 4;
       Point2 p;

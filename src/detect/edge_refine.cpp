@@ -257,6 +257,39 @@ struct FrameBand {
   }
 };
 
+// The residual of one pixel under the model and its derivatives by (theta, rho, dark, contrast, s).
+inline double pixelTerms(Point2 q, double value, Point2 n, Point2 dir, const InnerEdge& inner,
+                         const Model& model, double inv_s, double j[5]) {
+  const double u = dot(n, q) - model.rho;
+  const double z = u * inv_s;
+  double cdf, pdf;
+  normal(z, &cdf, &pdf);
+  // The step's shape (in units of the contrast), its derivatives by u and by s.
+  double shape = cdf;
+  double d_u = pdf * inv_s;
+  double d_s = -pdf * z * inv_s;
+  if (inner.active()) {
+    const double b = inner.level * inner.brightness(q, dir, model.s);
+    if (b > 0.0) {
+      // The step back up at u = -w: b Phi(-z2), z2 = (u + w) / s.
+      const double z2 = (u + inner.w) * inv_s;
+      double cdf2, pdf2;
+      normal(-z2, &cdf2, &pdf2);
+      shape += b * cdf2;
+      d_u -= b * pdf2 * inv_s;
+      d_s += b * pdf2 * z2 * inv_s;
+    }
+  }
+  const double g = model.contrast * d_u;  // d(prediction)/du
+  // du/dtheta = dir . q (rotating n by +theta moves it towards dir); du/drho = -1.
+  j[0] = g * dot(dir, q);
+  j[1] = -g;
+  j[2] = 1.0;
+  j[3] = shape;
+  j[4] = model.contrast * d_s;
+  return value - (model.dark + model.contrast * shape);
+}
+
 // Normal equations of the model at the current parameters. Returns the number of pixels.
 template <typename Band>
 int accumulate(const Band& band, const InnerEdge& inner, const Model& model, Mat5* jtj, Vec5* jtr,
@@ -268,30 +301,8 @@ int accumulate(const Band& band, const InnerEdge& inner, const Model& model, Mat
   int count = 0;
   const double inv_s = 1.0 / model.s;
   band(model, [&](Point2 q, double value, Point2 n, Point2 dir) {
-    const double u = dot(n, q) - model.rho;
-    const double z = u * inv_s;
-    double cdf, pdf;
-    normal(z, &cdf, &pdf);
-    // The step's shape (in units of the contrast), its derivatives by u and by s.
-    double shape = cdf;
-    double d_u = pdf * inv_s;
-    double d_s = -pdf * z * inv_s;
-    if (inner.active()) {
-      const double b = inner.level * inner.brightness(q, dir, model.s);
-      if (b > 0.0) {
-        // The step back up at u = -w: b Phi(-z2), z2 = (u + w) / s.
-        const double z2 = (u + inner.w) * inv_s;
-        double cdf2, pdf2;
-        normal(-z2, &cdf2, &pdf2);
-        shape += b * cdf2;
-        d_u -= b * pdf2 * inv_s;
-        d_s += b * pdf2 * z2 * inv_s;
-      }
-    }
-    const double r = value - (model.dark + model.contrast * shape);
-    const double g = model.contrast * d_u;  // d(prediction)/du
-    // du/dtheta = dir . q (rotating n by +theta moves it towards dir); du/drho = -1.
-    const double j[5] = {g * dot(dir, q), -g, 1.0, shape, model.contrast * d_s};
+    double j[5];
+    const double r = pixelTerms(q, value, n, dir, inner, model, inv_s, j);
     int k = 0;
     for (int row = 0; row < 5; ++row) {
       for (int col = row; col < 5; ++col) h[k++] += j[row] * j[col];
@@ -310,6 +321,42 @@ int accumulate(const Band& band, const InnerEdge& inner, const Model& model, Mat
   }
   *ssr = sum_r2;
   return count;
+}
+
+// Stretches of the edge whose pixels are pooled into one score for the cluster-robust covariance: long
+// enough to hold the correlation of neighbouring pixels' errors (a blur after the noise, a demosaic, a
+// JPEG block of 8), at most kMaxClusters along an edge.
+constexpr double kClusterPx = 8.0;
+constexpr int kMaxClusters = 64;
+
+// The cluster-robust ("sandwich") estimate of the score's covariance at the solution: the sum over
+// stretches of the edge of g g^T, g the stretch's sum of J^T r. Unlike the residual variance times J^T J,
+// it holds when the errors of neighbouring pixels are correlated or of unequal variance. Returns the
+// number of stretches with pixels.
+template <typename Band>
+int clusterMeat(const Band& band, const InnerEdge& inner, const Model& model, double t0, double t1,
+                double length, Mat5* meat) {
+  double g[kMaxClusters][5] = {};
+  bool used[kMaxClusters] = {};
+  const double cluster = std::max(kClusterPx, (t1 - t0) / kMaxClusters);
+  const double inv_s = 1.0 / model.s;
+  band(model, [&](Point2 q, double value, Point2 n, Point2 dir) {
+    double j[5];
+    const double r = pixelTerms(q, value, n, dir, inner, model, inv_s, j);
+    const double along = dot(dir, q) + 0.5 * length;
+    const int c = std::clamp(static_cast<int>((along - t0) / cluster), 0, kMaxClusters - 1);
+    used[c] = true;
+    for (int k = 0; k < 5; ++k) g[c][k] += j[k] * r;
+  });
+  meat->setZero();
+  int clusters = 0;
+  for (int c = 0; c < kMaxClusters; ++c) {
+    if (!used[c]) continue;
+    ++clusters;
+    const Eigen::Map<const Vec5> gc(g[c]);
+    *meat += gc * gc.transpose();
+  }
+  return clusters;
 }
 
 // The fit of the edge model to the pixels of `band`, its initial line through m with normal n0.
@@ -381,15 +428,32 @@ bool fitLine(const Band& band, Point2 n0, Point2 m, double length, const EdgeFit
 
   const double dof = count - 5;
   const double var = ssr / dof;
-  Eigen::Matrix2d cov;
-  if (model.s <= kMinSpread * (1.0 + 1e-9)) {
-    // s pinned at its bound: a four-parameter fit.
-    const Eigen::Matrix4d c4 = jtj.topLeftCorner<4, 4>().inverse() * var;
-    cov = c4.topLeftCorner<2, 2>();
+  // With s pinned at its bound, a four-parameter fit.
+  const bool pinned = model.s <= kMinSpread * (1.0 + 1e-9);
+  const int params_used = pinned ? 4 : 5;
+  Mat5 inv = Mat5::Zero();
+  if (pinned) {
+    inv.topLeftCorner<4, 4>() = jtj.topLeftCorner<4, 4>().inverse();
   } else {
-    cov = (jtj.inverse() * var).topLeftCorner<2, 2>();
+    inv = jtj.inverse();
   }
+  const Eigen::Matrix2d cov = (inv * var).topLeftCorner<2, 2>();
   if (!cov.allFinite() || cov(0, 0) <= 0.0 || cov(1, 1) <= 0.0) return false;
+  // The sandwich inv M inv over stretches of the edge, with the small-sample factor of the cluster-robust
+  // estimator; its ratio to the white-noise covariance, per parameter.
+  Mat5 meat;
+  const double t0 = p.corner_gap_px, t1 = length - p.corner_gap_px;
+  const int clusters = clusterMeat(band, inner, model, t0, t1, length, &meat);
+  line->clusters = clusters;
+  line->robust_ratio[0] = line->robust_ratio[1] = 1.0;
+  if (clusters >= 2) {
+    const double small_sample = clusters / (clusters - 1.0) * (count - 1.0) / (count - params_used);
+    const Eigen::Matrix2d robust = (inv * meat * inv).topLeftCorner<2, 2>() * small_sample;
+    if (robust.allFinite() && robust(0, 0) > 0.0 && robust(1, 1) > 0.0) {
+      line->robust_ratio[0] = robust(0, 0) / cov(0, 0);
+      line->robust_ratio[1] = robust(1, 1) / cov(1, 1);
+    }
+  }
   const double ct = std::cos(model.theta), st = std::sin(model.theta);
   line->n = {ct * n0.x - st * n0.y, st * n0.x + ct * n0.y};
   line->m = m + model.rho * line->n;

@@ -25,6 +25,11 @@ struct EdgeLine {
   /// The offset's variance over what it would be with the other four parameters known (>= 1): how much
   /// the levels and the spread, poorly seen in a narrow band, leave the offset undetermined.
   double offset_inflation = 1.0;
+  /// The cluster-robust (sandwich) variance of (angle, offset) over `cov`'s, from the fit's scores summed
+  /// over stretches of the edge: above 1 when neighbouring pixels' errors are correlated (a blur after the
+  /// noise, a demosaic, JPEG) or of unequal variance. 1 when there are fewer than two stretches.
+  double robust_ratio[2] = {1.0, 1.0};
+  int clusters = 0;  ///< stretches of the edge behind robust_ratio
 };
 
 /// How the edge fit samples the image.

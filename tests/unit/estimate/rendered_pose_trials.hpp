@@ -29,6 +29,7 @@
 #include "geometry/so3.hpp"
 #include "image/image_buffer.hpp"
 #include "map/grid_board.hpp"
+#include "pose_score.hpp"
 #include "support/render_fixture.hpp"
 
 namespace fidpose::test {
@@ -61,9 +62,6 @@ struct HonestyStats {
   /// The largest ratio RMS error / Cramer-Rao sigma over the six axes.
   [[nodiscard]] double worstRmsOverCrb() const { return (rms_error.array() / crb_sigma.array()).maxCoeff(); }
 };
-
-inline constexpr double kChi2Dof6Q95 = 12.592;
-inline constexpr double kChi2Dof6Q999 = 22.458;
 
 /// The camera of the honesty tests: 1024 x 768, f = 1000 px, no distortion (a 54 x 42 degree field; the
 /// board fills most of it at 0.5 m and its markers are 40 px at 2 m), the standard sensor (standardSensor:
@@ -151,9 +149,9 @@ inline HonestyStats runHonestyCase(const HonestyCase& c, int trials, std::uint64
   (void)estimator.init(16);
   const ImageBuffer& image = fx.image;
 
-  Eigen::Matrix<double, 6, 1> sq = Eigen::Matrix<double, 6, 1>::Zero();
-  double nees = 0, reported_sigma2 = 0;
-  int inside95 = 0, reported_n = 0;
+  PoseScore score;
+  double reported_sigma2 = 0;
+  int reported_n = 0;
   for (int trial = 0; trial < trials; ++trial) {
     (void)fx.applySensor(seed + static_cast<std::uint64_t>(trial));
     if (!detector.detect(image.view()).ok()) continue;
@@ -173,44 +171,26 @@ inline HonestyStats runHonestyCase(const HonestyCase& c, int trials, std::uint64
       ++found[static_cast<std::size_t>(i)];
     }
 
-    Pose estimate;
-    PoseCovariance cov;
-    bool ambiguous = false;
-    bool flipped = false;
     if (c.board) {
       TargetPose tp;
       if (!estimator.estimate(camera, map, dets.data(), static_cast<int>(dets.size()), &tp).ok()) continue;
-      estimate = tp.refined.T_C_T;
-      cov = tp.refined.cov;
+      score.add(truth, tp.refined.T_C_T, tp.refined.cov);
     } else {
       if (dets.size() != 1 || dets[0].id != 7) continue;
       MarkerPose mp;
       if (!estimateMarkerPose(camera, dets[0], kSingleSide, &mp).ok()) continue;
-      estimate = mp.best.T_C_T;
-      cov = mp.best.cov;
-      ambiguous = mp.ambiguous;
-      if (mp.has_alternative) {
-        const Eigen::Matrix<double, 6, 1> e_alt = poseError(truth, mp.alternative.T_C_T);
-        const Eigen::Matrix<double, 6, 1> e_best = poseError(truth, estimate);
-        flipped = e_alt.dot(mp.alternative.cov.ldlt().solve(e_alt)) < e_best.dot(cov.ldlt().solve(e_best));
-      }
+      score.add(truth, mp);
     }
-    ++s.estimated;
-    s.ambiguous += ambiguous ? 1 : 0;
-    const Eigen::Matrix<double, 6, 1> e = poseError(truth, estimate);
-    const double q = e.dot(cov.ldlt().solve(e));
-    nees += q;
-    inside95 += q < kChi2Dof6Q95 ? 1 : 0;
-    if (q > kChi2Dof6Q999) (ambiguous ? s.ambiguous_wrong : s.confidently_wrong) += 1;
-    s.flips += flipped ? 1 : 0;
-    s.confident_flips += flipped && !ambiguous && q > kChi2Dof6Q999 ? 1 : 0;
-    sq += e.cwiseAbs2();
   }
-  if (s.estimated > 0) {
-    s.mean_nees = nees / s.estimated;
-    s.coverage95 = static_cast<double>(inside95) / s.estimated;
-    s.rms_error = (sq / s.estimated).cwiseSqrt();
-  }
+  s.estimated = score.estimated;
+  s.ambiguous = score.ambiguous;
+  s.confidently_wrong = score.confidently_wrong;
+  s.ambiguous_wrong = score.ambiguous_wrong;
+  s.flips = score.flips;
+  s.confident_flips = score.confident_flips;
+  s.mean_nees = score.meanNees();
+  s.coverage95 = score.coverage95();
+  s.rms_error = score.rmsError();
   if (reported_n > 0) s.mean_reported_corner_sigma_px = std::sqrt(reported_sigma2 / reported_n);
 
   // Fisher information of the pose from the actual corner scatter of each marker.

@@ -1,0 +1,227 @@
+// SPDX-License-Identifier: Apache-2.0
+// The reported uncertainty on images formed independently of src/sim (chain_trials.hpp): a matrix of
+// imaging conditions, each over single markers and boards at a fresh random pose per trial.
+#include <cmath>
+#include <cstdio>
+
+#include <opencv2/imgproc.hpp>
+
+#include <catch2/catch.hpp>
+
+#include "chain_trials.hpp"
+#include "detect/corner_refine.hpp"
+#include "support/render_fixture.hpp"
+
+using namespace fidpose;
+
+namespace {
+
+std::vector<test::ChainCondition> conditions() {
+  std::vector<test::ChainCondition> out;
+  out.push_back(test::baseCondition("gaussian psf 0.6 px before sampling"));
+  {
+    auto c = test::baseCondition("gaussian blur 0.8 px after sampling");
+    c.optics.gauss_sigma_px = 0.25;
+    c.dev.digital_blur_sigma_px = 0.8;
+    out.push_back(c);
+  }
+  {
+    auto c = test::baseCondition("defocus disc radius 1.2 px");
+    c.optics.gauss_sigma_px = 0.3;
+    c.optics.defocus_radius_px = 1.2;
+    out.push_back(c);
+  }
+  {
+    auto c = test::baseCondition("core 0.5 px + 15 % halo of 4 px");
+    c.optics.gauss_sigma_px = 0.5;
+    c.optics.halo_fraction = 0.15;
+    c.optics.halo_sigma_px = 4.0;
+    out.push_back(c);
+  }
+  {
+    auto c = test::baseCondition("motion blur 2.5 px");
+    c.optics.gauss_sigma_px = 0.4;
+    c.optics.motion_px = 2.5;
+    out.push_back(c);
+  }
+  {
+    auto c = test::baseCondition("unsharp mask 1.0 at 1 px");
+    c.dev.sharpen_amount = 1.0;
+    out.push_back(c);
+  }
+  {
+    auto c = test::baseCondition("bilateral denoise, noise 4");
+    c.dev.read_noise_grey = 4.0;
+    c.dev.denoise_strength = 12.0;
+    out.push_back(c);
+  }
+  {
+    auto c = test::baseCondition("bayer mosaic + demosaic");
+    c.dev.bayer = true;
+    out.push_back(c);
+  }
+  for (int q : {95, 90, 75}) {
+    auto c = test::baseCondition("jpeg quality " + std::to_string(q));
+    c.dev.jpeg_quality = q;
+    out.push_back(c);
+  }
+  {
+    auto c = test::baseCondition("tone curve gamma 2.2");
+    c.dev.gamma = 2.2;
+    out.push_back(c);
+  }
+  {
+    auto c = test::baseCondition("low light, contrast 30, photon noise");
+    c.dev.white_grey = 34.0;
+    c.dev.black_grey = 4.0;
+    c.dev.read_noise_grey = 1.0;
+    c.dev.electrons_per_grey = 2.0;
+    out.push_back(c);
+  }
+  {
+    auto c = test::baseCondition("vignetting 50 % at the corners");
+    c.dev.vignetting = 0.5;
+    out.push_back(c);
+  }
+  {
+    auto c = test::baseCondition("lens distortion k1 -0.22");
+    c.distorted = true;
+    out.push_back(c);
+  }
+  {
+    auto c = test::baseCondition("camera isp: bayer, denoise, sharpen, gamma, jpeg 85");
+    c.dev.bayer = true;
+    c.dev.read_noise_grey = 3.0;
+    c.dev.gamma = 2.2;
+    c.dev.denoise_strength = 10.0;
+    c.dev.sharpen_amount = 0.7;
+    c.dev.jpeg_quality = 85;
+    out.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("imaging chain matrix: the table", "[.chain-table]") {
+  const int poses = 60, realisations = 3;
+  std::printf("%-52s %-6s %5s %5s %6s %6s %6s %8s %8s\n", "condition", "target", "trial", "est", "NEES",
+              "cov95", "flips", "sig_rep", "err_act");
+  std::uint64_t seed = 1;
+  for (const test::ChainCondition& c : conditions()) {
+    for (bool board : {false, true}) {
+      const test::ChainStats s = test::runChainCase(board, c, poses, realisations, seed++);
+      std::printf("%-52s %-6s %5d %5d %6.2f %6.3f %6d %8.4f %8.4f\n", c.name.c_str(),
+                  board ? "board" : "single", s.trials, s.score.estimated, s.score.meanNees(),
+                  s.score.coverage95(), s.score.confident_flips, s.reported_sigma_px, s.actual_error_px);
+      // The mean NEES by distance (near: < 1 m) and tilt (steep: > 35 degrees).
+      double sum[4] = {0, 0, 0, 0};
+      int n[4] = {0, 0, 0, 0};
+      for (const auto& t : s.per_trial) {
+        const int bin = (t[0] < 1.0 ? 0 : 2) + (t[1] > 35.0 ? 1 : 0);
+        sum[bin] += t[2];
+        ++n[bin];
+      }
+      std::printf(
+          "    near flat %6.2f (%3d)  near steep %6.2f (%3d)  far flat %6.2f (%3d)  far steep %6.2f (%3d)\n",
+          n[0] ? sum[0] / n[0] : 0.0, n[0], n[1] ? sum[1] / n[1] : 0.0, n[1], n[2] ? sum[2] / n[2] : 0.0,
+          n[2], n[3] ? sum[3] / n[3] : 0.0, n[3]);
+      std::fflush(stdout);
+    }
+  }
+}
+
+TEST_CASE("imaging chain: noise-free corners agree with src/sim's", "[estimate][chain]") {
+  // Two renderers that share no code, the same pose, PSF and camera, no noise: the detector must find the
+  // same corners in both (to the few thousandths of a pixel that 8-bit rounding and the supersampling
+  // leave), or one of them forms images wrongly.
+  std::mt19937_64 rng(5);
+  const test::chain::Camera cam = test::chainCamera(false);
+  MarkerMap map;
+  test::chain::Target target;
+  test::chainTarget(false, &map, &target);
+  test::chain::Renderer r(cam, target);
+  test::RenderFixture fx;
+  RendererLimits limits;
+  limits.max_width = cam.width;
+  limits.max_height = cam.height;
+  limits.max_markers = 4;
+  limits.max_supersample = test::chain::kSupersample;
+  REQUIRE(fx.init(test::renderCamera(cam.width, cam.height, cam.K(0, 0)), limits).ok());
+  fx.sensor.noise_sigma = 0.0;
+  fx.scene.background.a = 0.45;
+  Detector det;
+  DetectorParams params;
+  params.dictionaries[0] = DictionaryId::DICT_6X6_250;
+  REQUIRE(det.init(DetectorLimits{}, params).ok());
+  double diff2 = 0.0;
+  int compared = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::Isometry3d T;
+    REQUIRE(test::randomChainPose(rng, cam, target, &T));
+    test::chain::Optics optics;
+    optics.gauss_sigma_px = 0.6;
+    REQUIRE(test::formAt(r, T, optics));
+    test::chain::Development dev;
+    dev.read_noise_grey = 0;
+    const cv::Mat grey = r.develop(dev, 1);
+    fx.scene.clear();
+    test::addMapMarkers(map, T, 1.0, &fx.scene);
+    RenderParams rp;
+    rp.supersample = test::chain::kSupersample;
+    REQUIRE(fx.render(1, rp).ok());
+
+    REQUIRE(det.detect(test::toView(grey)).ok());
+    REQUIRE(det.markers().size() == 1);
+    const MarkerDetection a = det.markers()[0];
+    REQUIRE(det.detect(fx.image.view()).ok());
+    REQUIRE(det.markers().size() == 1);
+    const MarkerDetection b = det.markers()[0];
+    for (int k = 0; k < 4; ++k) {
+      // Corners left at the pixel level (a side fit refused) say nothing about the image formation.
+      if (a.corner_sigma_px[k] >= kCoarseCornerSigmaPx || b.corner_sigma_px[k] >= kCoarseCornerSigmaPx)
+        continue;
+      diff2 +=
+          0.5 * (std::pow(a.corners[k].x - b.corners[k].x, 2) + std::pow(a.corners[k].y - b.corners[k].y, 2));
+      ++compared;
+    }
+  }
+  const double rms = std::sqrt(diff2 / compared);
+  CAPTURE(compared, rms);
+  CHECK(compared >= 60);
+  CHECK(rms <= 0.01);
+}
+
+TEST_CASE("imaging chain: the demosaic and white balance give back a grey scene", "[estimate][chain]") {
+  // A mosaic decoded under the wrong pattern name, or white balance with the wrong channels, leaves a
+  // chequer of the channels' sensitivities on a uniform surface.
+  const test::chain::Camera cam = test::chainCamera(false);
+  MarkerMap map;
+  test::chain::Target target;
+  test::chainTarget(false, &map, &target);
+  test::chain::Renderer r(cam, target);
+  std::mt19937_64 rng(9);
+  Eigen::Isometry3d T;
+  REQUIRE(test::randomChainPose(rng, cam, target, &T));
+  REQUIRE(test::formAt(r, T, test::chain::Optics{}));
+  test::chain::Development dev;
+  dev.read_noise_grey = 0;
+  const cv::Mat plain = r.develop(dev, 1);
+  dev.bayer = true;
+  const cv::Mat mosaic = r.develop(dev, 1);
+  // Away from the target's edges (3 px), the two agree within a grey level.
+  cv::Mat edges;
+  cv::Canny(plain, edges, 20, 40);
+  cv::dilate(edges, edges, cv::Mat(), cv::Point(-1, -1), 3);
+  int far = 0, off = 0;
+  for (int y = 2; y < plain.rows - 2; ++y) {
+    for (int x = 2; x < plain.cols - 2; ++x) {
+      if (edges.at<std::uint8_t>(y, x) != 0) continue;
+      ++far;
+      off += std::abs(plain.at<std::uint8_t>(y, x) - mosaic.at<std::uint8_t>(y, x)) > 1 ? 1 : 0;
+    }
+  }
+  CAPTURE(far, off);
+  CHECK(far > 100000);
+  CHECK(off == 0);
+}
