@@ -16,6 +16,7 @@ calibration: camera.yaml    # OpenCV FileStorage or ROS camera_info YAML; requir
 detector:
   dictionaries: [DICT_6X6_250]
   dots: false
+  tone_gamma: 2.2                      # UVC webcams deliver sRGB-like grey levels; 1 for a linear (raw) sensor
   max_candidates: 1024
   max_markers: 64
 map:

@@ -81,7 +81,7 @@ void readCamera(Fields f, const std::string& base_dir, CameraSection* c) {
 }
 
 void readDetector(Fields f, DetectorSection* d) {
-  f.allowKeys({"dictionaries", "dots", "max_candidates", "max_markers"});
+  f.allowKeys({"dictionaries", "dots", "tone_gamma", "max_candidates", "max_markers"});
   if (const YamlNode* list = f.value("dictionaries"); list != nullptr && f.ok()) {
     if (!list->isSequence() || list->items.empty() || list->items.size() > kMaxDictionariesPerPass) {
       f.failAt(*list, f.pathOf("dictionaries"),
@@ -108,6 +108,7 @@ void readDetector(Fields f, DetectorSection* d) {
     d->params.dictionary_count = count;
   }
   f.boolean("dots", &d->params.detect_dots);
+  f.number("tone_gamma", 0.2, 5.0, &d->params.tone_gamma);
   f.integer("max_candidates", 1, 65'536, &d->max_candidates);
   f.integer("max_markers", 1, 1024, &d->max_markers);
 }

@@ -68,8 +68,10 @@ void innerRow(const std::uint8_t* cells, int grid, int i, std::uint8_t* out) {
 }
 
 // The sampling of side i of quad q with a band reaching `band` pixels either side (held to 1..3).
-EdgeFitParams sideParams(const Point2 q[4], int i, double band, int max_columns, int iterations) {
+EdgeFitParams sideParams(const Point2 q[4], int i, double band, int max_columns, int iterations,
+                         const float* tone) {
   EdgeFitParams params;
+  params.tone = tone;
   params.max_columns = max_columns;
   params.iterations = iterations;
   params.band_px = std::clamp(band, 1.0, 3.0);
@@ -90,8 +92,8 @@ EdgeFitParams sideParams(const Point2 q[4], int i, double band, int max_columns,
 // blurred rise towards them, `white_level` times the outer edge's, is predicted rather than read as the
 // outer edge). Returns the number of sides fitted.
 int fitSides(const ImageView& image, const Point2 q[4], int grid, const std::uint8_t* cells,
-             double white_level, int max_columns, int iterations, const UndistortionMap* undistortion,
-             SideFrame frames[4], EdgeLine lines[4], bool ok[4]) {
+             double white_level, const float* tone, int max_columns, int iterations,
+             const UndistortionMap* undistortion, SideFrame frames[4], EdgeLine lines[4], bool ok[4]) {
   bool framed[4] = {false, false, false, false};
   if (undistortion != nullptr) {
     for (int i = 0; i < 4; ++i)
@@ -127,7 +129,7 @@ int fitSides(const ImageView& image, const Point2 q[4], int grid, const std::uin
     const bool modelled = held_short && know_cells;
     if (modelled) innerRow(cells, grid, i, inner[i]);
     const auto sampling = [&](double band) {
-      EdgeFitParams p = sideParams(q, i, band, max_columns, iterations);
+      EdgeFitParams p = sideParams(q, i, band, max_columns, iterations, tone);
       if (modelled) {
         p.inner_edge_px = cell;
         p.inner_cells = inner[i];
@@ -180,7 +182,7 @@ int fitSides(const ImageView& image, const Point2 q[4], int grid, const std::uin
     // A band held short that fitted suspectly is widened to the border cell less a pixel.
     if ((!ok[i] || suspect(lines[i], typical)) && wide_band[i] > params.band_px) {
       EdgeLine line;
-      EdgeFitParams wider = sideParams(q, i, wide_band[i], max_columns, iterations);
+      EdgeFitParams wider = sideParams(q, i, wide_band[i], max_columns, iterations, tone);
       wider.inner_edge_px = params.inner_edge_px;
       wider.inner_cells = params.inner_cells;
       wider.inner_cell_count = params.inner_cell_count;
@@ -285,7 +287,7 @@ void setCoarseCornerSigma(MarkerDetection* det, int c) {
 }
 
 void refineCorners(const ImageView& image, int grid, MarkerDetection* det,
-                   const UndistortionMap* undistortion, double white_level) {
+                   const UndistortionMap* undistortion, double white_level, const float* tone) {
   // The detection's corners are in printed order, which keeps the quad's clockwise cyclic order.
   Point2 q[4];
   for (int i = 0; i < 4; ++i) q[i] = det->corners[i];
@@ -306,7 +308,7 @@ void refineCorners(const ImageView& image, int grid, MarkerDetection* det,
   // than kReplaceShiftPx they were placed from a poor estimate (pixels near a corner in the band, the band
   // off the edge): the sides are fitted again from the refined corners.
   for (int pass = 0; pass < 2; ++pass) {
-    if (fitSides(image, q, grid, have_cells ? cells : nullptr, white_level, 32, 6, undistortion, frames,
+    if (fitSides(image, q, grid, have_cells ? cells : nullptr, white_level, tone, 32, 6, undistortion, frames,
                  lines, ok) == 0)
       break;
     inflateForCorrelation(lines, ok);

@@ -26,8 +26,12 @@ inline constexpr double kCoarseCornerSigmaPx = 0.5;
 /// are fitted with that edge in the model (the printed cells beyond it from the dictionary), rising by
 /// `white_level` times the outer edge's contrast where a cell is white (the white cells' level over the
 /// surround's, above the border's: 1 on white paper, more for a marker printed straight onto grey).
+///
+/// With `tone` (256 linear intensities, one per grey level: the camera's tone curve undone), the sides
+/// are fitted in linear intensity, where a blurred edge is the symmetric step the model assumes.
 void refineCorners(const ImageView& image, int grid, MarkerDetection* det,
-                   const UndistortionMap* undistortion = nullptr, double white_level = 1.0);
+                   const UndistortionMap* undistortion = nullptr, double white_level = 1.0,
+                   const float* tone = nullptr);
 
 /// Sets corner `c` of `det` to the pixel-level uncertainty.
 void setCoarseCornerSigma(MarkerDetection* det, int c);

@@ -46,6 +46,8 @@ class DetectorImpl {
   int camera_width_ = 0;
   int camera_height_ = 0;
   UndistortionMap undistortion_;
+  float tone_[256] = {};  // linear intensity of each grey level under params_.tone_gamma
+  bool tone_active_ = false;
 
  private:
   std::int64_t now() const { return clock_ ? clock_() : 0; }
@@ -131,6 +133,9 @@ Status checkParams(const DetectorLimits& l, const DetectorParams& p) {
   if (p.threshold_tile_px < 2 || p.threshold_tile_px > 32) {
     return Status::failure(StatusCode::kInvalidArgument, "detector params: threshold_tile_px not in 2..32");
   }
+  if (!(p.tone_gamma >= 0.2 && p.tone_gamma <= 5.0)) {
+    return Status::failure(StatusCode::kInvalidArgument, "detector params: tone_gamma not in 0.2..5");
+  }
   if (p.min_contrast < 1 || p.min_contrast > 255) {
     return Status::failure(StatusCode::kInvalidArgument, "detector params: min_contrast not in 1..255");
   }
@@ -194,6 +199,8 @@ Status DetectorImpl::init(const DetectorLimits& limits, const DetectorParams& pa
   markers_.allocate(static_cast<std::size_t>(limits.max_markers));
   for (int i = 0; i < kMaxDictionariesPerPass; ++i) matchers_[i] = std::move(matchers[i]);
   prepareEdgeModel();
+  tone_active_ = params.tone_gamma != 1.0;
+  for (int v = 0; v < 256; ++v) tone_[v] = static_cast<float>(255.0 * std::pow(v / 255.0, params.tone_gamma));
   clearCamera();
   initialized_ = true;
   return Status::success();
@@ -331,7 +338,8 @@ bool DetectorImpl::decodeQuad(const Quad& quad, MarkerDetection* out) {
   if (!ok) return false;
   if (params_.refine_corners) {
     const std::int64_t t0 = now();
-    refineCorners(image_, grid, out, undistortion_.active() ? &undistortion_ : nullptr, white_level);
+    refineCorners(image_, grid, out, undistortion_.active() ? &undistortion_ : nullptr, white_level,
+                  tone_active_ ? tone_ : nullptr);
     timings_.refine_ns += now() - t0;
     // The quad's corners keep min_border_px inside the image; a refined corner beyond that bound was
     // fitted from sides the image cuts off, and its place is not measured: the marker is refused.

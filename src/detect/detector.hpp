@@ -57,6 +57,10 @@ struct DetectorParams {
   int max_dots = 9;
   // Subpixel refinement.
   bool refine_corners = true;
+  /// The camera's tone curve, out = 255 (in / 255)^(1 / tone_gamma) (0.2..5; 1: linear). The sides are
+  /// fitted in linear intensity: under a tone curve the blurred step is lopsided and an edge fitted to the
+  /// grey levels as they are sits most of a blur sigma towards the dark side. sRGB is close to 2.2.
+  double tone_gamma = 1.0;
 };
 
 /// Per-stage timing of the last frame, nanoseconds (0 when the detector has no clock).

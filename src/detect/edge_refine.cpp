@@ -103,6 +103,11 @@ struct InnerEdge {
   }
 };
 
+// A pixel's value as the fit reads it: through the tone curve's inverse when there is one.
+inline double level(const EdgeFitParams& p, std::uint8_t grey) {
+  return p.tone != nullptr ? static_cast<double>(p.tone[grey]) : static_cast<double>(grey);
+}
+
 // The pixel band of an edge: columns (or rows) along the edge's main axis, a range across it.
 struct Band {
   bool horizontal;  // iterate over x columns
@@ -153,7 +158,7 @@ void forEachPixel(const ImageView& img, Point2 a, Point2 d, Point2 n0, Point2 m,
       const Point2 q = {x - m.x, y - m.y};
       const double along = dot(q, d) + 0.5 * length;
       if (along < t0 || along > t1) continue;
-      f(q, static_cast<double>(img.at(x, y)), n, dir);
+      f(q, level(p, img.at(x, y)), n, dir);
     }
   }
 }
@@ -239,7 +244,7 @@ void forEachFramePixel(const ImageView& img, const UndistortionMap& map, const S
       const Point2 q = r - m;
       const double along = dot(q, d) + 0.5 * length;
       if (along < t0 || along > t1) continue;
-      f(q, static_cast<double>(horizontal ? img.at(k, j) : img.at(j, k)), n, dir);
+      f(q, level(p, horizontal ? img.at(k, j) : img.at(j, k)), n, dir);
     }
   }
 }

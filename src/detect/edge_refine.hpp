@@ -51,6 +51,10 @@ struct EdgeFitParams {
   int inner_cell_count = 0;
   /// The bright cells' level over the bright side's, both above the dark (g is scaled by it).
   double inner_level = 1.0;
+  /// The camera's tone curve undone: 256 linear intensities, one per grey level, or null to fit the grey
+  /// levels as they are. A tone curve bends the blurred step asymmetrically, and the fitted line would
+  /// move towards the dark side by most of a blur sigma.
+  const float* tone = nullptr;
 };
 
 /// Fits a blurred step edge I = dark + contrast * Phi(u / s), u the signed distance to the line (with the

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace fidpose {
 namespace {
@@ -13,6 +14,24 @@ constexpr double kMarkerChi2 = 26.12;
 
 bool projectThrough(const void* ctx, const Eigen::Vector3d& p_C, Eigen::Vector2d* px) {
   return static_cast<const CameraModel*>(ctx)->project(p_C, px);
+}
+
+// The median of the chi-square distribution with k degrees of freedom (Wilson and Hilferty).
+double chiSquareMedian(double k) {
+  const double a = 2.0 / (9.0 * k);
+  const double c = 1.0 - a;
+  return k * c * c * c;
+}
+
+// The markers' median chi-square over its expectation (`scratch` holds `count` values). A marker's eight
+// whitened residuals about a pose fitted to `count` markers keep 8 - 6 / count degrees of freedom.
+double varianceFactor(const double* chi2, int count, double* scratch) {
+  if (count < 2) return 1.0;
+  std::copy(chi2, chi2 + count, scratch);
+  std::nth_element(scratch, scratch + count / 2, scratch + count);
+  double median = scratch[count / 2];
+  if (count % 2 == 0) median = 0.5 * (median + *std::max_element(scratch, scratch + count / 2));
+  return median / chiSquareMedian(8.0 - 6.0 / count);
 }
 
 }  // namespace
@@ -37,6 +56,8 @@ Status TargetPoseEstimator::init(int max_markers, const RansacOptions& ransac, c
   blocks_.reset(new ObservationBlock[static_cast<std::size_t>(max_markers)]);
   active_.reset(new ObservationBlock[static_cast<std::size_t>(max_markers)]);
   selected_.reset(new std::uint8_t[static_cast<std::size_t>(max_markers)]);
+  chi2_.reset(new double[static_cast<std::size_t>(max_markers)]);
+  chi2_scratch_.reset(new double[static_cast<std::size_t>(max_markers)]);
   detection_of_group_.allocate(static_cast<std::size_t>(max_markers));
   marker_of_group_.allocate(static_cast<std::size_t>(max_markers));
   return Status::success();
@@ -137,15 +158,51 @@ Status TargetPoseEstimator::estimate(const CameraModel& camera, const MarkerMap&
     bool changed = false;
     for (int i = 0; i < all; ++i) {
       double chi2 = 0.0, rms = 0.0;
-      const bool fits = evaluatePose(camera, &blocks_[static_cast<std::size_t>(i)], 1, T, &chi2, &rms) &&
-                        chi2 <= kMarkerChi2;
+      const bool evaluated = evaluatePose(camera, &blocks_[static_cast<std::size_t>(i)], 1, T, &chi2, &rms);
+      chi2_[static_cast<std::size_t>(i)] = evaluated ? chi2 : std::numeric_limits<double>::infinity();
+    }
+    // After the first refinement: do the corners scatter about the pose as their covariances say? When
+    // the chi-square test of the consensus markers fails at 95 %, the markers' median chi-square (robust to
+    // the few that are wrong) over its expectation is the variance factor, and every block's covariance is
+    // scaled by it before the markers are judged and the pose refined again.
+    if (round == 0) {
+      double total = 0.0;
+      for (int i = 0; i < all; ++i)
+        total += selected_[static_cast<std::size_t>(i)] ? chi2_[static_cast<std::size_t>(i)] : 0.0;
+      const int dof = 8 * used - 6;
+      if (dof > 0 && total > chiSquare95(dof)) {
+        const double factor = varianceFactor(chi2_.get(), all, chi2_scratch_.get());
+        if (factor > 1.0) {
+          pose->variance_factor = factor;
+          for (int i = 0; i < all; ++i) {
+            ObservationBlock& blk = blocks_[static_cast<std::size_t>(i)];
+            blk.cov_px2 *= factor;
+            blk.whitening_ready = false;
+            (void)blk.whiten();  // a positive multiple of a positive covariance
+            chi2_[static_cast<std::size_t>(i)] /= factor;
+          }
+          changed = true;
+        }
+      }
+    }
+    for (int i = 0; i < all; ++i) {
+      const bool fits = chi2_[static_cast<std::size_t>(i)] <= kMarkerChi2;
       changed = changed || fits != static_cast<bool>(selected_[static_cast<std::size_t>(i)]);
       selected_[static_cast<std::size_t>(i)] = fits;
     }
     if (!changed) break;
   }
   pose->markers_used = used;
+  pose->dof = 2 * pose->refined.points - 6;
   return Status::success();
+}
+
+double chiSquare95(int dof) {
+  constexpr double kZ95 = 1.6448536269514722;  // one-sided 95 % quantile of the standard normal
+  const double k = std::max(dof, 1);
+  const double a = 2.0 / (9.0 * k);
+  const double c = 1.0 - a + kZ95 * std::sqrt(a);
+  return k * c * c * c;
 }
 
 }  // namespace fidpose

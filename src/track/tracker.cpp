@@ -99,7 +99,8 @@ bool TrackerImpl::beyondCoast(std::int64_t t_us) const {
   return window_.size() > 0 && secondsBetweenUs(t_us, window_.newestTime()) > config_.max_coast_s;
 }
 
-int TrackerImpl::gatherBlocks(const MarkerDetection* detections, int count, const Pose& T_ref) {
+int TrackerImpl::gatherBlocks(const MarkerDetection* detections, int count, const Pose& T_ref,
+                              double variance_factor) {
   int n = 0;
   for (int i = 0; i < count; ++i) {
     const MarkerDetection& d = detections[i];
@@ -117,7 +118,8 @@ int TrackerImpl::gatherBlocks(const MarkerDetection* detections, int count, cons
       for (int c = 0; c < 8; ++c) {
         // Without the joint covariance, the per-corner sigmas on the diagonal.
         const double sigma = d.corner_sigma_px[r / 2];
-        blk.cov_px2(r, c) = joint ? d.corners_cov_px2[r][c] : (r == c ? sigma * sigma : 0.0);
+        blk.cov_px2(r, c) =
+            variance_factor * (joint ? d.corners_cov_px2[r][c] : (r == c ? sigma * sigma : 0.0));
       }
     }
     if (!blk.whiten()) continue;
@@ -179,7 +181,9 @@ Status TrackerImpl::update(std::int64_t t_us, const MarkerDetection* detections,
   out->searched_full_frame = full_frame;
   TargetPose single;
   const bool single_ok = estimator_.estimate(*camera_, *map_, detections, count, &single).ok();
-  const int blocks = single_ok ? gatherBlocks(detections, count, single.refined.T_C_T) : 0;
+  // The frame's corner covariances as the frame's own fit found them (its a-posteriori variance factor).
+  const int blocks =
+      single_ok ? gatherBlocks(detections, count, single.refined.T_C_T, single.variance_factor) : 0;
   const bool tracking = status_ != TrackStatus::kLost && window_.size() > 0 && !beyondCoast(t_us);
 
   if (!tracking) {

@@ -30,7 +30,7 @@ class TrackerImpl {
   bool beyondCoast(std::int64_t t_us) const;
   // This frame's map markers as whitened blocks in frame_blocks_, each kept only when its corners fit
   // `T_ref` (the frame's own estimate); dot markers take the vertex order that fits best. Returns the count.
-  int gatherBlocks(const MarkerDetection* detections, int count, const Pose& T_ref);
+  int gatherBlocks(const MarkerDetection* detections, int count, const Pose& T_ref, double variance_factor);
   // Starts the window from this frame's own estimate (acquisition, reacquisition, reset); with K = 1 also
   // the frame-by-frame velocity.
   void restart(std::int64_t t_us, const TargetPose& single, int blocks, bool tracking);

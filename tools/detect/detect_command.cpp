@@ -28,7 +28,7 @@ namespace {
 
 constexpr const char* kUsage =
     R"(usage: fidpose detect [--dictionary NAME[,NAME...]] [--dots] [--draw OUTDIR] [--json] [--bits N]
-                     [--camera FILE [--marker-length M] [--map FILE]] INPUT...
+                     [--tone-gamma G] [--camera FILE [--marker-length M] [--map FILE]] INPUT...
 
 Detects fiducial markers in images, folders of images (their image files, sorted by name) and videos
 (every frame).
@@ -53,6 +53,10 @@ Detects fiducial markers in images, folders of images (their image files, sorted
                       Without it, a PNG's sBIT chunk gives the count, else the image's largest value
                       (the fewest bits, 8..16, that hold it: 12-bit data in a 16-bit file gives 12, with a
                       warning). 8-bit images are used as they are
+  --tone-gamma G      the camera's tone curve, out = in^(1/G) (0.2..5; default 1, linear; sRGB and most
+                      webcams' and phones' JPEG are close to 2.2): the corners are fitted in linear
+                      intensity. Under an undeclared tone curve the fitted edges sit towards the dark
+                      side by most of a blur sigma, far outside the reported corner sigma
   --camera FILE       camera calibration (OpenCV FileStorage or ROS camera_info YAML); needed for poses.
                       Each image must have the calibration's size; a file without a size takes the
                       image's. The corner refinement then takes the lens distortion out (sides fitted
@@ -102,6 +106,7 @@ calibration, gives one error line on stderr; the other inputs are still processe
 DetectorParams paramsFromArgs(const ParsedArgs& args) {
   DetectorParams params;
   params.detect_dots = args.has("dots");
+  if (const std::optional<double> gamma = args.number("tone-gamma", 0.2, 5.0)) params.tone_gamma = *gamma;
   std::vector<DictionaryId> ids;
   if (const auto list = args.value("dictionary")) {
     ids = parseDictionaryList(*list);
@@ -235,6 +240,7 @@ int runDetect(const std::vector<std::string>& argv) {
                                {"draw", true},
                                {"json", false},
                                {"bits", true},
+                               {"tone-gamma", true},
                                {"camera", true},
                                {"marker-length", true},
                                {"map", true}});

@@ -3,6 +3,7 @@
 // processed, non-zero exit.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <fstream>
 
 #include "cli_runner.hpp"
@@ -111,4 +112,28 @@ TEST_CASE("usage: help texts and command-line mistakes", "[cli]") {
       CHECK(result.out.empty());
     }
   }
+}
+
+TEST_CASE("detect --tone-gamma: a number in 0.2..5, and the corners it gives on a webcam JPEG", "[cli]") {
+  const std::string photo = (realDir() / "choriginal.jpg").string();
+  for (const char* bad : {"0", "7", "two", "nan", ""}) {
+    const auto result = runFidpose({"detect", "--tone-gamma", bad, photo});
+    INFO(bad);
+    CHECK(result.exit_code == 2);
+    CHECK(result.out.empty());
+    const auto err = lines(result.err);
+    REQUIRE(err.size() == 1);
+    CHECK(err[0].find("--tone-gamma") != std::string::npos);
+    CHECK(err[0].find("0.2..5") != std::string::npos);
+  }
+  // Declared, the tone curve moves the corners of this sRGB photograph: the same 17 markers, found at
+  // slightly different places.
+  const auto linear = runFidpose({"detect", "--json", photo});
+  const auto declared = runFidpose({"detect", "--json", "--tone-gamma", "2.2", photo});
+  CHECK(linear.exit_code == 0);
+  CHECK(declared.exit_code == 0);
+  CHECK(linear.out.find("\"id\"") != std::string::npos);
+  CHECK(std::count(linear.out.begin(), linear.out.end(), '{') ==
+        std::count(declared.out.begin(), declared.out.end(), '{'));
+  CHECK(linear.out != declared.out);
 }

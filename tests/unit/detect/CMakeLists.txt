@@ -3,7 +3,7 @@ fidpose_add_test(NAME test_detect_stages SOURCES test_stages.cpp LIBS fidpose::d
 fidpose_add_test(NAME test_detect_fixed_memory SOURCES test_fixed_memory.cpp
   LIBS fidpose::detect fidpose_render_fixture fidpose_alloc_counter)
 fidpose_add_test(NAME test_detect_synthetic NATIVE SOURCES test_synthetic.cpp LIBS fidpose::detect fidpose_render_fixture)
-fidpose_add_test(NAME test_detect_images HOST SOURCES test_images.cpp LIBS fidpose::detect ${OpenCV_LIBS})
+fidpose_add_test(NAME test_detect_images HOST SOURCES test_images.cpp LIBS fidpose::detect ${OpenCV_LIBS} opencv_calib3d)
 fidpose_add_test(NAME test_detect_distortion NATIVE SOURCES test_distortion.cpp
   LIBS fidpose::detect fidpose::estimate fidpose_render_fixture)
 fidpose_add_test(NAME test_detect_roi SOURCES test_roi.cpp LIBS fidpose::detect fidpose_render_fixture fidpose_alloc_counter)

@@ -3,11 +3,13 @@
 // photographs of OpenCV's ArUco tutorial, against the ids and corners OpenCV's own regression test asserts.
 #include <catch2/catch.hpp>
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -17,6 +19,7 @@
 
 #include "detect/detector.hpp"
 #include "detect/quad_fit.hpp"
+#include "plane_fit.hpp"
 #include "support/test_paths.hpp"
 
 namespace fs = std::filesystem;
@@ -171,6 +174,62 @@ TEST_CASE("the tutorial photographs give exactly the expected markers and corner
       bool known = false;
       for (const ExpectedMarker& em : expected) known = known || em.id == d.id;
       CHECK(known);
+    }
+  }
+}
+
+TEST_CASE("on the ChArUco photograph the reported corner sigma matches a board fit's residuals", "[detect]") {
+  // No truth comes with a photograph; its consistency does. The markers lie on one flat sheet, so their
+  // corners (lens distortion taken out with the tutorial's calibration) are squares under one homography
+  // (plane_fit.hpp, each marker its own place, turn and size). The fit's residual RMS, corrected for the
+  // parameters fitted, holds the corner noise and what the model leaves out (the calibration, the print),
+  // and the reported sigma must cover it: within 30 %. The images are a webcam's JPEG, so the tone curve is
+  // declared (sRGB, about 2.2).
+  //
+  // The other photograph, singlemarkersoriginal.jpg (six markers on a sheet of paper), is not yet honest:
+  // the fit leaves 0.28 px against 0.11 px reported (docs/imaging_chains.md). It is printed here, not
+  // asserted.
+  cv::FileStorage fs((kTestdata / "real" / "tutorial_camera_params.yml").string(), cv::FileStorage::READ);
+  cv::Mat K, D;
+  fs["camera_matrix"] >> K;
+  fs["distortion_coefficients"] >> D;
+  REQUIRE(!K.empty());
+  for (const std::string image : {"choriginal.jpg", "singlemarkersoriginal.jpg"}) {
+    const cv::Mat img = cv::imread((kTestdata / "real" / image).string(), cv::IMREAD_GRAYSCALE);
+    REQUIRE(!img.empty());
+    Detector det;
+    DetectorParams params;
+    params.dictionaries[0] = DictionaryId::DICT_6X6_250;
+    params.tone_gamma = 2.2;
+    REQUIRE(det.init(DetectorLimits{}, params).ok());
+    REQUIRE(det.detect(viewOf(img)).ok());
+    std::vector<Eigen::Matrix<double, 4, 2>> corners;
+    double sigma2 = 0.0;
+    int n = 0;
+    for (const MarkerDetection& d : det.markers()) {
+      std::vector<cv::Point2d> in, out;
+      for (int k = 0; k < 4; ++k) in.emplace_back(d.corners[k].x, d.corners[k].y);
+      cv::undistortPoints(in, out, K, D, cv::noArray(), K);
+      Eigen::Matrix<double, 4, 2> c;
+      for (int k = 0; k < 4; ++k) {
+        c(k, 0) = out[static_cast<std::size_t>(k)].x;
+        c(k, 1) = out[static_cast<std::size_t>(k)].y;
+        sigma2 += d.corner_sigma_px[k] * d.corner_sigma_px[k];
+        ++n;
+      }
+      corners.push_back(c);
+    }
+    const test::PlaneFit fit = test::fitPlanarBoard(corners, true);
+    const double reported = std::sqrt(sigma2 / n);
+    CAPTURE(image, fit.markers, fit.rms_px, reported);
+    REQUIRE(fit.converged);
+    if (image == "choriginal.jpg") {
+      CHECK(fit.markers == 17);
+      CHECK(reported / fit.rms_px >= 0.7);
+      CHECK(reported / fit.rms_px <= 1.3);
+    } else {
+      std::printf("%s: %d markers, board fit residual %.3f px RMS, reported corner sigma %.3f px RMS\n",
+                  image.c_str(), fit.markers, fit.rms_px, reported);
     }
   }
 }

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // Recall, corner accuracy, honesty of the reported corner sigma and false positives, on scenes rendered
 // with exact area sampling (src/sim), fixed seeds.
+#include <cmath>
+#include <string>
+
 #include <catch2/catch.hpp>
 
 #include "detect/detector.hpp"
@@ -130,4 +133,60 @@ TEST_CASE("no detections on 1000 frames of clutter without markers", "[detect]")
   CHECK(detections == 0);
   // The clutter must have offered the decoder real candidates, or the test shows nothing.
   CHECK(quads > 1000);
+}
+
+TEST_CASE("a camera's tone curve: corners fitted in linear intensity once it is declared", "[detect]") {
+  // The same scenes with every grey level put through out = 255 (in / 255)^(1 / 2.2): fitted as they are,
+  // the blurred edges are lopsided and every corner moves towards the dark side by a large fraction of a
+  // pixel; with DetectorParams::tone_gamma the fit undoes the curve and the corners are as accurate, and
+  // the reported sigma as honest, as on a linear image.
+  test::RenderFixture fx;
+  REQUIRE(fx.init(test::renderCamera(1280, 960, 1000.0)).ok());
+  fx.sensor.blur_sigma_px = 0.8;
+  std::uint8_t curve[256];
+  for (int v = 0; v < 256; ++v)
+    curve[v] = static_cast<std::uint8_t>(std::lround(255.0 * std::pow(v / 255.0, 1 / 2.2)));
+  test::Score as_is, declared;
+  for (const bool declare : {false, true}) {
+    Detector det;
+    DetectorParams params;
+    params.tone_gamma = declare ? 2.2 : 1.0;
+    REQUIRE(det.init(DetectorLimits{}, params).ok());
+    for (int f = 0; f < 40; ++f) {
+      RandomMarkerSceneParams sp;
+      sp.count = 8;
+      sp.side_px_min = 40.0;
+      sp.side_px_max = 300.0;
+      sp.max_tilt_rad = 50.0 * M_PI / 180.0;
+      buildRandomMarkerScene(sp, fx.camera, 7000 + static_cast<std::uint64_t>(f), &fx.scene);
+      REQUIRE(fx.render(9000 + static_cast<std::uint64_t>(f)).ok());
+      ImageViewMut img = fx.image.mut();
+      for (int y = 0; y < img.height; ++y) {
+        std::uint8_t* row = img.row(y);
+        for (int x = 0; x < img.width; ++x) row[x] = curve[row[x]];
+      }
+      REQUIRE(det.detect(fx.image.view()).ok());
+      test::scoreFrame(det.markers(), fx.truth(), {}, declare ? &declared : &as_is);
+    }
+  }
+  CAPTURE(as_is.eligible, as_is.recall(), as_is.cornerRms(), as_is.sigmaRatio());
+  CAPTURE(declared.eligible, declared.recall(), declared.cornerRms(), declared.sigmaRatio());
+  CHECK(declared.eligible >= 250);
+  CHECK(declared.recall() >= 0.99);
+  CHECK(as_is.cornerRms() >= 0.15);
+  CHECK(declared.cornerRms() <= 0.05);
+  CHECK(declared.sigmaRatio() >= 0.7);
+  CHECK(declared.sigmaRatio() <= 1.4);
+}
+
+TEST_CASE("the tone curve's exponent is checked at init", "[detect]") {
+  for (const double bad : {0.1, 5.5, std::nan(""), -1.0}) {
+    Detector det;
+    DetectorParams params;
+    params.tone_gamma = bad;
+    const Status s = det.init(DetectorLimits{}, params);
+    CAPTURE(bad);
+    CHECK(s.code == StatusCode::kInvalidArgument);
+    CHECK(std::string(s.detail != nullptr ? s.detail : "").find("tone_gamma") != std::string::npos);
+  }
 }

@@ -33,8 +33,9 @@ struct ChainCondition {
   std::string name;
   chain::Optics optics;
   chain::Development dev;
-  bool distorted = false;     ///< the camera has lens distortion (and the detector is given it)
-  bool random_motion = true;  ///< motion blur in a random direction per pose (when optics.motion_px > 0)
+  bool distorted = false;       ///< the camera has lens distortion (and the detector is given it)
+  bool random_motion = true;    ///< motion blur in a random direction per pose (when optics.motion_px > 0)
+  double detector_gamma = 1.0;  ///< the tone curve the detector is told (DetectorParams::tone_gamma)
 };
 
 /// The matrix's baseline: a Gaussian PSF of 0.6 px before sampling, 2 grey levels of read noise.
@@ -196,6 +197,7 @@ inline ChainStats runChainCase(bool board, const ChainCondition& cond, int poses
 
   DetectorParams params;
   params.dictionaries[0] = board ? DictionaryId::DICT_4X4_50 : DictionaryId::DICT_6X6_250;
+  params.tone_gamma = cond.detector_gamma;
   Detector detector;
   (void)detector.init(DetectorLimits{}, params);
   if (cond.distorted) (void)detector.setCamera(camera);

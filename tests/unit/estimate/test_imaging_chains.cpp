@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // The reported uncertainty on images formed independently of src/sim (chain_trials.hpp): a matrix of
 // imaging conditions, each over single markers and boards at a fresh random pose per trial.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include <opencv2/imgproc.hpp>
 
@@ -66,8 +68,11 @@ std::vector<test::ChainCondition> conditions() {
     out.push_back(c);
   }
   {
-    auto c = test::baseCondition("tone curve gamma 2.2");
+    auto c = test::baseCondition("tone curve gamma 2.2, undeclared");
     c.dev.gamma = 2.2;
+    out.push_back(c);
+    c.name = "tone curve gamma 2.2, declared";
+    c.detector_gamma = 2.2;
     out.push_back(c);
   }
   {
@@ -96,6 +101,7 @@ std::vector<test::ChainCondition> conditions() {
     c.dev.denoise_strength = 10.0;
     c.dev.sharpen_amount = 0.7;
     c.dev.jpeg_quality = 85;
+    c.detector_gamma = 2.2;
     out.push_back(c);
   }
   return out;
@@ -104,13 +110,22 @@ std::vector<test::ChainCondition> conditions() {
 }  // namespace
 
 TEST_CASE("imaging chain matrix: the table", "[.chain-table]") {
-  const int poses = 60, realisations = 3;
+  // FIDPOSE_CHAIN_POSES (default 60) poses of 3 realisations per cell; FIDPOSE_CHAIN_ONLY runs only the
+  // conditions whose name holds it. Each cell's seed comes from its name, so adding a condition leaves
+  // the others' trials as they were.
+  const char* poses_env = std::getenv("FIDPOSE_CHAIN_POSES");
+  const int poses = poses_env != nullptr ? std::max(1, std::atoi(poses_env)) : 60;
+  const int realisations = 3;
+  const char* only = std::getenv("FIDPOSE_CHAIN_ONLY");
   std::printf("%-52s %-6s %5s %5s %6s %6s %6s %8s %8s\n", "condition", "target", "trial", "est", "NEES",
               "cov95", "flips", "sig_rep", "err_act");
-  std::uint64_t seed = 1;
   for (const test::ChainCondition& c : conditions()) {
+    if (only != nullptr && c.name.find(only) == std::string::npos) continue;
     for (bool board : {false, true}) {
-      const test::ChainStats s = test::runChainCase(board, c, poses, realisations, seed++);
+      std::uint64_t seed = 1469598103934665603ULL;  // FNV-1a of the name and the target
+      for (const char ch : c.name + (board ? "/board" : "/single"))
+        seed = (seed ^ static_cast<unsigned char>(ch)) * 1099511628211ULL;
+      const test::ChainStats s = test::runChainCase(board, c, poses, realisations, seed % 1000000007ULL);
       std::printf("%-52s %-6s %5d %5d %6.2f %6.3f %6d %8.4f %8.4f\n", c.name.c_str(),
                   board ? "board" : "single", s.trials, s.score.estimated, s.score.meanNees(),
                   s.score.coverage95(), s.score.confident_flips, s.reported_sigma_px, s.actual_error_px);

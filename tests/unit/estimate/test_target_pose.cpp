@@ -134,3 +134,54 @@ TEST_CASE("too few map markers is a clear refusal", "[estimate]") {
   TargetPoseEstimator uninitialised;
   CHECK(uninitialised.estimate(kCamera, map, nullptr, 0, &pose).code == StatusCode::kInvalidArgument);
 }
+
+TEST_CASE("the chi-square quantile of the variance factor's test", "[estimate]") {
+  // Tabulated 95 % quantiles.
+  CHECK(chiSquare95(10) == Approx(18.307).epsilon(0.005));
+  CHECK(chiSquare95(42) == Approx(58.124).epsilon(0.002));
+  CHECK(chiSquare95(90) == Approx(113.145).epsilon(0.002));
+}
+
+TEST_CASE(
+    "corners that scatter twice their reported sigma: the a-posteriori variance factor restores the "
+    "covariance",
+    "[estimate]") {
+  MarkerMap map;
+  REQUIRE(map.init(64).ok());
+  REQUIRE(makeGridBoard(3, 4, 0.05, 0.01, DictionaryId::DICT_6X6_250, 0, &map).ok());
+  TargetPoseEstimator est;
+  REQUIRE(est.init(64).ok());
+  const Pose truth = test::boardFacingPose(0.8, 0.4);
+  std::mt19937_64 rng(12);
+  constexpr int kTrials = 1000;
+  double nees_honest = 0.0, nees_under = 0.0, factor = 0.0;
+  int honest_scaled = 0, all_used = 0, n = 0;
+  for (int t = 0; t < kTrials; ++t) {
+    std::vector<MarkerDetection> dets = observe(map, truth, 0.1, &rng);
+    TargetPose tp;
+    REQUIRE(est.estimate(kCamera, map, dets.data(), static_cast<int>(dets.size()), &tp).ok());
+    honest_scaled += tp.variance_factor > 1.0 ? 1 : 0;
+    Eigen::Matrix<double, 6, 1> e = poseError(truth, tp.refined.T_C_T);
+    nees_honest += e.dot(tp.refined.cov.ldlt().solve(e));
+    // The same corners, reported with half their sigma.
+    for (MarkerDetection& d : dets) {
+      for (int c = 0; c < 4; ++c) d.corner_sigma_px[c] *= 0.5;
+      for (int a = 0; a < 8; ++a) d.corners_cov_px2[a][a] *= 0.25;
+    }
+    REQUIRE(est.estimate(kCamera, map, dets.data(), static_cast<int>(dets.size()), &tp).ok());
+    CHECK(tp.dof == 2 * tp.refined.points - 6);
+    all_used += tp.markers_used == 12 ? 1 : 0;
+    e = poseError(truth, tp.refined.T_C_T);
+    nees_under += e.dot(tp.refined.cov.ldlt().solve(e));
+    factor += tp.variance_factor;
+    ++n;
+  }
+  CAPTURE(nees_honest / n, nees_under / n, factor / n, honest_scaled, all_used);
+  // Scaled before the markers are judged, the under-reported markers are kept as the honest ones are.
+  CHECK(all_used >= 0.95 * n);
+  // Honest corners fail the test about 5 % of the time, and are then scaled by little.
+  CHECK(honest_scaled <= 0.08 * n);
+  CHECK(nees_honest / n == Approx(6.0).epsilon(0.1));
+  CHECK(factor / n == Approx(4.0).epsilon(0.1));
+  CHECK(nees_under / n == Approx(6.0).epsilon(0.1));
+}

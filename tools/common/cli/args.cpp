@@ -2,6 +2,7 @@
 #include "tools/common/cli/args.hpp"
 
 #include <charconv>
+#include <sstream>
 
 #include "tools/common/cli/tool_error.hpp"
 
@@ -67,6 +68,20 @@ std::optional<int> ParsedArgs::positiveInt(const std::string& name) const {
     throw UsageError("option '--" + name + "' needs a positive integer, got '" + *text + "'");
   }
   return n;
+}
+
+std::optional<double> ParsedArgs::number(const std::string& name, double lo, double hi) const {
+  const std::optional<std::string> text = value(name);
+  if (!text) return std::nullopt;
+  double v = 0.0;
+  const char* end = text->data() + text->size();
+  const auto [ptr, ec] = std::from_chars(text->data(), end, v);
+  if (text->empty() || ec != std::errc() || ptr != end || !(v >= lo && v <= hi)) {
+    std::ostringstream range;
+    range << lo << ".." << hi;
+    throw UsageError("option '--" + name + "' needs a number in " + range.str() + ", got '" + *text + "'");
+  }
+  return v;
 }
 
 }  // namespace fidpose::tools

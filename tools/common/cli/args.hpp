@@ -27,6 +27,8 @@ class ParsedArgs {
   [[nodiscard]] std::optional<std::string> value(const std::string& name) const;
   /// The value of `name` as a positive integer; throws UsageError when it is not one.
   [[nodiscard]] std::optional<int> positiveInt(const std::string& name) const;
+  /// The value of `name` as a finite number in lo..hi; throws UsageError when it is not one.
+  [[nodiscard]] std::optional<double> number(const std::string& name, double lo, double hi) const;
   [[nodiscard]] const std::vector<std::string>& positional() const { return positional_; }
 
  private:

@@ -14,6 +14,7 @@ calibration: camera.yaml    # required
 detector:
   dictionaries: [DICT_APRILTAG_36h11]
   dots: false
+  tone_gamma: 2.2           # the ISP's gamma curve; 1 when it is switched off
   max_candidates: 1024
   max_markers: 64
 map:

@@ -73,7 +73,9 @@ TEST_CASE("values are read into the config", "[firmware_node][config]") {
       "camera:\n  backend: v4l2\n  v4l2: {device: /dev/video2, width: 640, height: 480, fps: 60, buffers: "
       "6}\n"
       "calibration: cam.yaml\nmap: {initial: m.yaml, key: \"\", key_id: 3}\n"
-      "detector: {dictionaries: [DICT_4X4_50, DICT_APRILTAG_36h11], dots: true, max_markers: 32}\n"
+      "detector: {dictionaries: [DICT_4X4_50, DICT_APRILTAG_36h11], dots: true, tone_gamma: 2.2, "
+      "max_markers: "
+      "32}\n"
       "tracking: {window_frames: 4, accel_psd: 2e-2}\n"
       "pipeline: {ring_frames: 4, health_period_s: 0.5, publish_detections: false,\n"
       "  timestamp_window_past_ms: 250, timestamp_window_future_ms: 0}\n";
@@ -87,6 +89,7 @@ TEST_CASE("values are read into the config", "[firmware_node][config]") {
   CHECK(config.detector.params.dictionary_count == 2);
   CHECK(config.detector.params.dictionaries[1] == DictionaryId::DICT_APRILTAG_36h11);
   CHECK(config.detector.params.detect_dots);
+  CHECK(config.detector.params.tone_gamma == 2.2);
   CHECK(config.tracking.max_markers == 32);
   CHECK(config.tracking.window_frames == 4);
   CHECK(config.tracking.accel_psd == 2e-2);
@@ -169,6 +172,8 @@ TEST_CASE("bad values are errors naming the key and the range", "[firmware_node]
   CHECK(
       parseError("camera: {backend: sim}\ndetector: {max_markers: -3}\n").rfind("detector.max_markers:", 0) ==
       0);
+  CHECK(parseError("camera: {backend: sim}\ndetector: {tone_gamma: 7}\n").rfind("detector.tone_gamma:", 0) ==
+        0);
   CHECK(parseError("camera: {backend: sim}\nlcm: {prefix: \"1bad\"}\n").rfind("lcm.prefix:", 0) == 0);
   CHECK(parseError("camera: {backend: sim}\nlcm: {url: nowhere}\n").rfind("lcm.url:", 0) == 0);
   CHECK(parseError("camera: {backend: sim}\nmap: {store: \"\"}\n").rfind("map.store: must not be empty", 0) ==
