@@ -82,6 +82,35 @@ bool elementBox(const Camera& cam, const Element& e, const cv::Matx33d& R, const
   return true;
 }
 
+// The smallest and largest length in pixels of one cell step of the element's texture, along either of
+// its axes, at its four corners.
+void cellSizes(const Camera& cam, const Element& e, const cv::Matx33d& R, const cv::Vec3d& t, double* lo,
+               double* hi) {
+  const cv::Point3d du = (e.corners_T[1] - e.corners_T[0]) * (1.0 / e.texture.cols);
+  const cv::Point3d dv = (e.corners_T[3] - e.corners_T[0]) * (1.0 / e.texture.rows);
+  std::vector<cv::Point3d> pts;
+  const double su[4] = {1, -1, -1, 1}, sv[4] = {1, 1, -1, -1};  // steps into the texture from each corner
+  for (int k = 0; k < 4; ++k) {
+    pts.push_back(e.corners_T[k]);
+    pts.push_back(e.corners_T[k] + du * su[k]);
+    pts.push_back(e.corners_T[k] + dv * sv[k]);
+  }
+  std::vector<cv::Point2d> px;
+  cv::Mat rvec;
+  cv::Rodrigues(cv::Mat(R), rvec);
+  cv::projectPoints(pts, rvec, cv::Mat(t), cv::Mat(cam.K), cv::Mat(cam.dist), px);
+  *lo = 1e300;
+  *hi = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    for (int a = 1; a <= 2; ++a) {
+      const double len =
+          cv::norm(px[static_cast<std::size_t>(3 * k + a)] - px[static_cast<std::size_t>(3 * k)]);
+      *lo = std::min(*lo, len);
+      *hi = std::max(*hi, len);
+    }
+  }
+}
+
 // A normalised kernel of the uniform disc of radius r samples.
 cv::Mat discKernel(double r) {
   const int half = static_cast<int>(std::ceil(r));
@@ -174,15 +203,35 @@ bool Renderer::formOptical(const cv::Matx33d& R_C_T, const cv::Vec3d& t_C_T, con
   cv::Mat canvas(roi.height * S, roi.width * S, CV_32F, cv::Scalar(optics.background));
   for (std::size_t i = 0; i < target_.elements.size(); ++i) {
     const Element& e = target_.elements[i];
-    const cv::Rect box = clipped(boxes[i], camera_.width, camera_.height) & roi;
+    // The texture refined (a whole number f of texels per cell, each texel its cell's value) until a
+    // texel is one sample spacing where the cells look smallest, so that a printed edge is a linear ramp
+    // that some sample is always on, however it lies; padded by a quarter cell of the surround.
+    double min_cell_px = 0.0, max_cell_px = 0.0;
+    cellSizes(camera_, e, R_, t_, &min_cell_px, &max_cell_px);
+    const int f = std::clamp(static_cast<int>(std::floor(S * min_cell_px)), 1, 1024);
+    const double cell_px = max_cell_px;
+    const int pad = std::max(1, f / 4);
+    const double surround = e.surround >= 0.0 ? e.surround : optics.background;
+    const int grow = static_cast<int>(std::ceil(0.25 * cell_px)) + 1;
+    const cv::Rect grown(boxes[i].x - grow, boxes[i].y - grow, boxes[i].width + 2 * grow,
+                         boxes[i].height + 2 * grow);
+    const cv::Rect box = clipped(grown, camera_.width, camera_.height) & roi;
     if (box.area() == 0) continue;
     const cv::Rect sub((box.x - roi.x) * S, (box.y - roi.y) * S, box.width * S, box.height * S);
+    // (By integer division: cv::resize's nearest neighbour rounds 1/f, and misplaces whole texels.)
+    cv::Mat fine(e.texture.rows * f + 2 * pad, e.texture.cols * f + 2 * pad, CV_32F, cv::Scalar(surround));
+    for (int y = 0; y < e.texture.rows * f; ++y) {
+      const float* src = e.texture.ptr<float>(y / f);
+      float* row = fine.ptr<float>(y + pad) + pad;
+      for (int x = 0; x < e.texture.cols * f; ++x) row[x] = src[x / f];
+    }
     cv::Mat map;
     cv::perspectiveTransform(rays_hi(sub), map, cv::Mat(textureToNormalised(e, R_, t_).inv()));
+    // Cell coordinate c (texel centres at integers) is fine coordinate (c + 0.5) f - 0.5 + pad.
     cv::Mat map32;
-    map.convertTo(map32, CV_32FC2);
+    map.convertTo(map32, CV_32FC2, f, 0.5 * f - 0.5 + pad);
     cv::Mat dst = canvas(sub);
-    cv::remap(e.texture, dst, map32, cv::noArray(), cv::INTER_NEAREST, cv::BORDER_TRANSPARENT);
+    cv::remap(fine, dst, map32, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
   }
   if (optics.illumination != 1.0) canvas *= optics.illumination;
 

@@ -5,12 +5,16 @@
 //
 // The scene is a planar target (printed markers on a white plate, or a marker with a white margin) on a
 // grey background. It is formed at kSupersample x the camera's resolution: each high-resolution sample
-// takes the printed cell its centre sees (cv::remap, nearest texel, through the camera's own distortion
-// by cv::undistortPoints), the optical PSF is applied at that resolution, and cv::resize's area averaging
-// integrates each pixel. What a camera does after its pixels have integrated the light follows:
-// vignetting, photon and read noise, a Bayer mosaic and OpenCV's demosaic, a digital blur, denoising,
-// unsharp-mask sharpening, a tone curve, 8-bit quantisation and a JPEG round trip (cv::imencode), each
-// optional and in the order a camera's image signal processor applies them.
+// reads the printed cells where its centre sees the target (through the camera's own distortion by
+// cv::undistortPoints), the optical PSF is applied at that resolution, and cv::resize's area averaging
+// integrates each pixel. The cells are read from a texture refined until a texel is at most an eighth of
+// a pixel, with cv::remap's bilinear interpolation: a printed edge is then a ramp an eighth of a pixel
+// wide (a blur of 0.04 px, symmetric) whose samples move continuously with the edge. Nearest-texel
+// sampling would place every edge that runs along the sample rows or columns (or a diagonal) on the
+// sample lattice, up to 1/16 px off, the same way in every pixel along it. What a camera does after its
+// pixels have integrated the light follows: vignetting, photon and read noise, a Bayer mosaic and OpenCV's
+// demosaic, a digital blur, denoising, unsharp-mask sharpening, a tone curve, 8-bit quantisation and a JPEG
+// round trip (cv::imencode), each optional and in the order a camera's image signal processor applies them.
 //
 //     test::chain::Camera cam = test::chain::Camera::pinhole(640, 480, 600.0);
 //     test::chain::Target target;                   // markers: texture + corners in the target frame
@@ -45,6 +49,10 @@ struct Camera {
 struct Element {
   cv::Mat texture;  ///< CV_32F, reflectance in [0, 1]
   cv::Point3d corners_T[4];
+  /// The reflectance around the element (the plate a marker is printed on), or < 0 for the background
+  /// (Optics::background): a quarter cell of it pads the texture, so that the element's own outline is an
+  /// interpolated edge like its inner ones rather than the point-sampled cut of the texture's end.
+  double surround = -1.0;
 };
 
 /// The target: its elements, painted in order (a plate first, then the markers on it).

@@ -18,6 +18,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "camera/camera_model.hpp"
+#include "chain_opencv.hpp"
 #include "detect/detector.hpp"
 #include "estimate/marker_pose.hpp"
 #include "estimate/target_pose.hpp"
@@ -56,6 +57,11 @@ struct ChainStats {
   int corners = 0;
   /// Per scored trial: distance (m), tilt (degrees), NEES.
   std::vector<std::array<double, 3>> per_trial;
+  /// OpenCV's pipeline on the same images (chain_opencv.hpp), when runChainCase is asked for it.
+  PoseScore opencv;
+  int opencv_trials_detected = 0;  ///< trials where OpenCV found the target (single: id 7; board: a marker)
+  double opencv_error_px = 0;      ///< RMS per-axis error of OpenCV's corners about their exact projections
+  int opencv_corners = 0;
 };
 
 /// The camera of the matrix: 640 x 480, f = 600 px; with distortion, a moderate barrel lens.
@@ -118,6 +124,7 @@ inline void chainTarget(bool board, MarkerMap* map, chain::Target* target) {
     for (std::size_t i = 0; i < map->size(); ++i) {
       chain::Element e;
       e.texture = chain::markerTexture(static_cast<int>(map->marker(i).dictionary), map->marker(i).id, 0);
+      e.surround = 0.9;  // printed on the plate
       for (int k = 0; k < 4; ++k) e.corners_T[k] = toCv(map->cornersT(i)[static_cast<std::size_t>(k)]);
       target->elements.push_back(e);
     }
@@ -185,9 +192,10 @@ inline bool randomChainPose(std::mt19937_64& rng, const chain::Camera& cam, cons
 }
 
 /// Runs `poses` random poses of (board or single marker, condition), `realisations` noise realisations
-/// each, seeds from `seed`.
+/// each, seeds from `seed`; with `with_opencv`, OpenCV's pipeline (chain_opencv.hpp) measures the same
+/// images too.
 inline ChainStats runChainCase(bool board, const ChainCondition& cond, int poses, int realisations,
-                               std::uint64_t seed) {
+                               std::uint64_t seed, bool with_opencv = false) {
   const chain::Camera cam = chainCamera(cond.distorted);
   const CameraModel camera = chainCameraModel(cam);
   MarkerMap map;
@@ -203,11 +211,12 @@ inline ChainStats runChainCase(bool board, const ChainCondition& cond, int poses
   if (cond.distorted) (void)detector.setCamera(camera);
   TargetPoseEstimator estimator;
   (void)estimator.init(16);
+  const OpenCvPipeline opencv(board, map, cam);
 
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   ChainStats s;
-  double reported2 = 0, actual2 = 0;
+  double reported2 = 0, actual2 = 0, opencv2 = 0;
   for (int p = 0; p < poses; ++p) {
     Eigen::Isometry3d T;
     if (!randomChainPose(rng, cam, target, &T)) continue;
@@ -223,6 +232,20 @@ inline ChainStats runChainCase(bool board, const ChainCondition& cond, int poses
       ++s.trials;
       const cv::Mat grey =
           renderer.develop(cond.dev, seed * 1000003ULL + static_cast<std::uint64_t>(p) * 64 + r);
+      if (with_opencv) {
+        const OpenCvResult o = opencv.run(grey);
+        s.opencv_trials_detected += o.markers.empty() ? 0 : 1;
+        for (const OpenCvMarker& m : o.markers) {
+          for (std::size_t k = 0; k < 4; ++k) {
+            const cv::Point2d exact =
+                renderer.project(toCv(map.cornersT(static_cast<std::size_t>(m.map_index))[k]));
+            const double ex = m.corners[k].x - exact.x, ey = m.corners[k].y - exact.y;
+            opencv2 += 0.5 * (ex * ex + ey * ey);
+            ++s.opencv_corners;
+          }
+        }
+        if (o.estimated) (void)s.opencv.add(truth, o.T_C_T, o.cov);
+      }
       if (!detector.detect(toView(grey)).ok()) continue;
       const FixedVector<MarkerDetection>& dets = detector.markers();
       for (const MarkerDetection& d : dets) {
@@ -253,6 +276,7 @@ inline ChainStats runChainCase(bool board, const ChainCondition& cond, int poses
     s.reported_sigma_px = std::sqrt(reported2 / s.corners);
     s.actual_error_px = std::sqrt(actual2 / s.corners);
   }
+  if (s.opencv_corners > 0) s.opencv_error_px = std::sqrt(opencv2 / s.opencv_corners);
   return s;
 }
 

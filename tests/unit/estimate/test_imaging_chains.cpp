@@ -10,6 +10,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "chain_opencv.hpp"
 #include "chain_trials.hpp"
 #include "detect/corner_refine.hpp"
 #include "support/render_fixture.hpp"
@@ -117,18 +118,24 @@ TEST_CASE("imaging chain matrix: the table", "[.chain-table]") {
   const int poses = poses_env != nullptr ? std::max(1, std::atoi(poses_env)) : 60;
   const int realisations = 3;
   const char* only = std::getenv("FIDPOSE_CHAIN_ONLY");
-  std::printf("%-52s %-6s %5s %5s %6s %6s %6s %8s %8s\n", "condition", "target", "trial", "est", "NEES",
-              "cov95", "flips", "sig_rep", "err_act");
+  // The columns after err_act are OpenCV's pipeline on the same images (chain_opencv.hpp): its detections,
+  // estimates, mean NEES, coverage and corner error about the exact projections.
+  std::printf("%-52s %-6s %5s %5s %6s %6s %6s %8s %8s | %5s %5s %6s %6s %8s\n", "condition", "target",
+              "trial", "est", "NEES", "cov95", "flips", "sig_rep", "err_act", "cvdet", "cvest", "cvNEES",
+              "cvcov", "cverr");
   for (const test::ChainCondition& c : conditions()) {
     if (only != nullptr && c.name.find(only) == std::string::npos) continue;
     for (bool board : {false, true}) {
       std::uint64_t seed = 1469598103934665603ULL;  // FNV-1a of the name and the target
       for (const char ch : c.name + (board ? "/board" : "/single"))
         seed = (seed ^ static_cast<unsigned char>(ch)) * 1099511628211ULL;
-      const test::ChainStats s = test::runChainCase(board, c, poses, realisations, seed % 1000000007ULL);
-      std::printf("%-52s %-6s %5d %5d %6.2f %6.3f %6d %8.4f %8.4f\n", c.name.c_str(),
-                  board ? "board" : "single", s.trials, s.score.estimated, s.score.meanNees(),
-                  s.score.coverage95(), s.score.confident_flips, s.reported_sigma_px, s.actual_error_px);
+      const test::ChainStats s =
+          test::runChainCase(board, c, poses, realisations, seed % 1000000007ULL, /*with_opencv=*/true);
+      std::printf("%-52s %-6s %5d %5d %6.2f %6.3f %6d %8.4f %8.4f | %5d %5d %6.2f %6.3f %8.4f\n",
+                  c.name.c_str(), board ? "board" : "single", s.trials, s.score.estimated, s.score.meanNees(),
+                  s.score.coverage95(), s.score.confident_flips, s.reported_sigma_px, s.actual_error_px,
+                  s.opencv_trials_detected, s.opencv.estimated, s.opencv.meanNees(), s.opencv.coverage95(),
+                  s.opencv_error_px);
       // The mean NEES by distance (near: < 1 m) and tilt (steep: > 35 degrees).
       double sum[4] = {0, 0, 0, 0};
       int n[4] = {0, 0, 0, 0};
@@ -204,7 +211,7 @@ TEST_CASE("imaging chain: noise-free corners agree with src/sim's", "[estimate][
   const double rms = std::sqrt(diff2 / compared);
   CAPTURE(compared, rms);
   CHECK(compared >= 60);
-  CHECK(rms <= 0.01);
+  CHECK(rms <= 0.005);
 }
 
 TEST_CASE("imaging chain: the demosaic and white balance give back a grey scene", "[estimate][chain]") {
@@ -239,4 +246,91 @@ TEST_CASE("imaging chain: the demosaic and white balance give back a grey scene"
   CAPTURE(far, off);
   CHECK(far > 100000);
   CHECK(off == 0);
+}
+
+TEST_CASE("imaging chain: OpenCV's corners share the pixel-centre convention", "[estimate][chain]") {
+  // OpenCV, fidpose and the chain all put pixel centres at integer coordinates. On noise-free renders, the
+  // mean of OpenCV's corner errors (chain_opencv.hpp) about the exact projections must be near zero: a
+  // half-pixel offset between the conventions would show as 0.5 px along each axis. The scatter is not
+  // asserted: with the default 11 x 11 cornerSubPix window, OpenCV's corners on these 26-80 px markers
+  // move along the diagonals (0.8-1.3 px RMS here, mostly outwards), which is OpenCV's accuracy, not a
+  // convention, and it cancels in the mean over the four corners of a marker.
+  for (bool board : {false, true}) {
+    std::mt19937_64 rng(board ? 11 : 7);
+    const test::chain::Camera cam = test::chainCamera(false);
+    MarkerMap map;
+    test::chain::Target target;
+    test::chainTarget(board, &map, &target);
+    test::chain::Renderer r(cam, target);
+    const test::OpenCvPipeline opencv(board, map, cam);
+    double sum_x = 0, sum_y = 0, sq = 0;
+    int n = 0;
+    for (int trial = 0; trial < 20; ++trial) {
+      Eigen::Isometry3d T;
+      REQUIRE(test::randomChainPose(rng, cam, target, &T));
+      test::chain::Optics optics;
+      optics.gauss_sigma_px = 0.6;
+      REQUIRE(test::formAt(r, T, optics));
+      test::chain::Development dev;
+      dev.read_noise_grey = 0;
+      const test::OpenCvResult o = opencv.run(r.develop(dev, 1));
+      for (const test::OpenCvMarker& m : o.markers) {
+        for (std::size_t k = 0; k < 4; ++k) {
+          const cv::Point2d exact =
+              r.project(test::toCv(map.cornersT(static_cast<std::size_t>(m.map_index))[k]));
+          const double ex = m.corners[k].x - exact.x, ey = m.corners[k].y - exact.y;
+          sum_x += ex;
+          sum_y += ey;
+          sq += 0.5 * (ex * ex + ey * ey);
+          ++n;
+        }
+      }
+    }
+    const double mean_x = sum_x / n, mean_y = sum_y / n, rms = std::sqrt(sq / n);
+    CAPTURE(board, n, mean_x, mean_y, rms);
+    CHECK(n >= (board ? 300 : 60));
+    CHECK(std::fabs(mean_x) <= 0.05);
+    CHECK(std::fabs(mean_y) <= 0.05);
+  }
+}
+
+TEST_CASE("imaging chain: the OpenCV baseline's covariance is honest on white-noise corners",
+          "[estimate][chain]") {
+  // The board's exact corner projections plus white noise of 0.2 px, through the baseline's solvePnP and
+  // covariance (chain_opencv.hpp): scored as the table scores it, NEES / 6 follows F(6, 2n - 6) (the
+  // residual sigma is an estimate), mean 6 x 42 / 40 = 6.3 and 95 % coverage 92.6 % for all 24 corners.
+  // A wrong order, sign or frame in the conversion to poseError's convention would break both.
+  std::mt19937_64 rng(21);
+  std::normal_distribution<double> noise(0.0, 0.2);
+  MarkerMap map;
+  test::chain::Target target;
+  test::chainTarget(true, &map, &target);
+  test::PoseScore score;
+  for (int trial = 0; trial < 400; ++trial) {
+    const test::chain::Camera cam = test::chainCamera(trial % 2 == 1);
+    Eigen::Isometry3d T;
+    REQUIRE(test::randomChainPose(rng, cam, target, &T));
+    std::vector<cv::Point3d> object;
+    for (std::size_t i = 0; i < map.size(); ++i) {
+      for (const Eigen::Vector3d& c : map.cornersT(i)) object.push_back(test::toCv(c));
+    }
+    const Eigen::Matrix3d R = T.linear();
+    const cv::Matx33d Rcv(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2));
+    cv::Vec3d rvec;
+    cv::Rodrigues(Rcv, rvec);
+    const cv::Vec3d tvec(T.translation().x(), T.translation().y(), T.translation().z());
+    std::vector<cv::Point2d> image;
+    cv::projectPoints(object, rvec, tvec, cv::Mat(cam.K), cv::Mat(cam.dist), image);
+    for (cv::Point2d& p : image) p += cv::Point2d(noise(rng), noise(rng));
+    Pose estimate;
+    PoseCovariance cov;
+    double sigma = 0;
+    REQUIRE(test::opencvPnP(object, image, cam.K, cam.dist, cv::SOLVEPNP_ITERATIVE, &estimate, &cov, &sigma));
+    (void)score.add(T, estimate, cov);
+  }
+  CAPTURE(score.meanNees(), score.coverage95());
+  CHECK(score.meanNees() > 5.3);
+  CHECK(score.meanNees() < 7.4);
+  CHECK(score.coverage95() > 0.89);
+  CHECK(score.coverage95() < 0.96);
 }
