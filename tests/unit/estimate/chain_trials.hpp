@@ -54,6 +54,9 @@ struct ChainStats {
   int poses = 0;
   double reported_sigma_px = 0;  ///< RMS of the detector's per-axis corner sigma over detected corners
   double actual_error_px = 0;    ///< RMS per-axis error of the detected corners about their exact projections
+  /// RMS over corners and axes of the error in units of the reported sigma: 1 when the reported corner
+  /// sigma predicts the error; above 1 when it is optimistic.
+  double corner_z_rms = 0;
   int corners = 0;
   /// Per scored trial: distance (m), tilt (degrees), NEES.
   std::vector<std::array<double, 3>> per_trial;
@@ -216,7 +219,7 @@ inline ChainStats runChainCase(bool board, const ChainCondition& cond, int poses
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   ChainStats s;
-  double reported2 = 0, actual2 = 0, opencv2 = 0;
+  double reported2 = 0, actual2 = 0, opencv2 = 0, z2 = 0;
   for (int p = 0; p < poses; ++p) {
     Eigen::Isometry3d T;
     if (!randomChainPose(rng, cam, target, &T)) continue;
@@ -257,6 +260,7 @@ inline ChainStats runChainCase(bool board, const ChainCondition& cond, int poses
           const double ex = d.corners[k].x - exact.x, ey = d.corners[k].y - exact.y;
           actual2 += 0.5 * (ex * ex + ey * ey);
           reported2 += d.corner_sigma_px[k] * d.corner_sigma_px[k];
+          z2 += 0.5 * (ex * ex + ey * ey) / (d.corner_sigma_px[k] * d.corner_sigma_px[k]);
           ++s.corners;
         }
       }
@@ -275,6 +279,7 @@ inline ChainStats runChainCase(bool board, const ChainCondition& cond, int poses
   if (s.corners > 0) {
     s.reported_sigma_px = std::sqrt(reported2 / s.corners);
     s.actual_error_px = std::sqrt(actual2 / s.corners);
+    s.corner_z_rms = std::sqrt(z2 / s.corners);
   }
   if (s.opencv_corners > 0) s.opencv_error_px = std::sqrt(opencv2 / s.opencv_corners);
   return s;

@@ -118,11 +118,12 @@ TEST_CASE("imaging chain matrix: the table", "[.chain-table]") {
   const int poses = poses_env != nullptr ? std::max(1, std::atoi(poses_env)) : 60;
   const int realisations = 3;
   const char* only = std::getenv("FIDPOSE_CHAIN_ONLY");
-  // The columns after err_act are OpenCV's pipeline on the same images (chain_opencv.hpp): its detections,
+  // z_rms: the corners' error in units of their reported sigma, RMS (1 when the sigma predicts it). The
+  // columns after it are OpenCV's pipeline on the same images (chain_opencv.hpp): its detections,
   // estimates, mean NEES, coverage and corner error about the exact projections.
-  std::printf("%-52s %-6s %5s %5s %6s %6s %6s %8s %8s | %5s %5s %6s %6s %8s\n", "condition", "target",
-              "trial", "est", "NEES", "cov95", "flips", "sig_rep", "err_act", "cvdet", "cvest", "cvNEES",
-              "cvcov", "cverr");
+  std::printf("%-52s %-6s %5s %5s %6s %6s %6s %8s %8s %6s | %5s %5s %6s %6s %8s\n", "condition", "target",
+              "trial", "est", "NEES", "cov95", "flips", "sig_rep", "err_act", "z_rms", "cvdet", "cvest",
+              "cvNEES", "cvcov", "cverr");
   for (const test::ChainCondition& c : conditions()) {
     if (only != nullptr && c.name.find(only) == std::string::npos) continue;
     for (bool board : {false, true}) {
@@ -131,11 +132,11 @@ TEST_CASE("imaging chain matrix: the table", "[.chain-table]") {
         seed = (seed ^ static_cast<unsigned char>(ch)) * 1099511628211ULL;
       const test::ChainStats s =
           test::runChainCase(board, c, poses, realisations, seed % 1000000007ULL, /*with_opencv=*/true);
-      std::printf("%-52s %-6s %5d %5d %6.2f %6.3f %6d %8.4f %8.4f | %5d %5d %6.2f %6.3f %8.4f\n",
+      std::printf("%-52s %-6s %5d %5d %6.2f %6.3f %6d %8.4f %8.4f %6.2f | %5d %5d %6.2f %6.3f %8.4f\n",
                   c.name.c_str(), board ? "board" : "single", s.trials, s.score.estimated, s.score.meanNees(),
                   s.score.coverage95(), s.score.confident_flips, s.reported_sigma_px, s.actual_error_px,
-                  s.opencv_trials_detected, s.opencv.estimated, s.opencv.meanNees(), s.opencv.coverage95(),
-                  s.opencv_error_px);
+                  s.corner_z_rms, s.opencv_trials_detected, s.opencv.estimated, s.opencv.meanNees(),
+                  s.opencv.coverage95(), s.opencv_error_px);
       // The mean NEES by distance (near: < 1 m) and tilt (steep: > 35 degrees).
       double sum[4] = {0, 0, 0, 0};
       int n[4] = {0, 0, 0, 0};
