@@ -57,16 +57,6 @@ target_include_directories(fidpose_render_fixture PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(fidpose_render_fixture PUBLIC fidpose::sim fidpose::map fidpose_test_paths)
 target_compile_options(fidpose_render_fixture PRIVATE ${FIDPOSE_TEST_WARNINGS} ${FIDPOSE_TEST_OPT})
 
-# An image formation that shares no code with src/sim (OpenCV: warps, PSFs, demosaic, JPEG), for the
-# honesty matrix on images the project did not form (unit/estimate/chain_trials.hpp).
-if(NOT FIDPOSE_CORE_ONLY)
-  add_library(fidpose_imaging_chain STATIC support/imaging_chain.cpp)
-  target_include_directories(fidpose_imaging_chain PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(fidpose_imaging_chain PUBLIC opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d
-    opencv_aruco)
-  target_compile_options(fidpose_imaging_chain PRIVATE ${FIDPOSE_TEST_WARNINGS} -O2)
-endif()
-
 function(fidpose_add_test)
   cmake_parse_arguments(T "HOST;NATIVE;STATISTICAL" "NAME" "SOURCES;LIBS" ${ARGN})
   if((T_HOST AND FIDPOSE_CORE_ONLY) OR ((T_NATIVE OR T_STATISTICAL) AND CMAKE_CROSSCOMPILING)

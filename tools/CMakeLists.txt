@@ -40,9 +40,13 @@ endfunction()
 fidpose_tool_library(NAME fidpose_tools_common DIRS common/cli common/io common/pipeline common/evaluation
   LIBS fidpose::core fidpose::platform_clock fidpose::platform_files fidpose::platform_lcm ${OpenCV_LIBS}
   nlohmann_json::nlohmann_json)
+# common/chain/: an image formation that shares no code with src/sim (OpenCV: warps, PSFs, demosaic, JPEG)
+# and the honesty matrix run on it (tests/unit/estimate/test_imaging_chains.cpp, `fidpose bench --chains`).
+fidpose_tool_library(NAME fidpose_tools_chain DIRS common/chain
+  LIBS fidpose_tools_common opencv_aruco opencv_calib3d opencv_imgcodecs opencv_imgproc)
 fidpose_tool_library(NAME fidpose_tool_detect DIRS detect LIBS fidpose_tools_common)
 fidpose_tool_library(NAME fidpose_tool_bench DIRS bench
-  LIBS fidpose_tools_common apriltag::apriltag opencv_calib3d)
+  LIBS fidpose_tools_common fidpose_tools_chain apriltag::apriltag opencv_calib3d)
 # `fidpose bench --monte-carlo`'s default scene: the bench scenes of the source tree.
 target_compile_definitions(fidpose_tool_bench PRIVATE FIDPOSE_BENCH_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/sim/scenes")
 fidpose_tool_library(NAME fidpose_tool_demo DIRS demo LIBS fidpose_tools_common)

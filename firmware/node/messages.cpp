@@ -39,6 +39,8 @@ void fillPose(const TrackOutput& out, const PoseFrameInfo& info,
   msg->cpu_us = info.cpu_us;
   msg->full_frame_search = out.searched_full_frame ? 1 : 0;
   msg->window_frames = out.window_frames_used;
+  msg->tone_gamma = info.tone_gamma;
+  msg->variance_factor = info.status == pose_t::STATUS_OK ? out.variance_factor : kNaN;
   const bool has_pose = info.status == pose_t::STATUS_OK || info.status == pose_t::STATUS_PREDICTED;
   if (has_pose) {
     Eigen::Quaterniond q(out.T_C_T.linear());

@@ -24,6 +24,7 @@ struct PoseFrameInfo {
   std::int32_t map_version = 0;
   std::int32_t latency_us = 0;  ///< frame ready to encoding
   std::int32_t cpu_us = 0;      ///< processing thread CPU time of this frame
+  double tone_gamma = 1.0;      ///< the tone curve the detector was told (DetectorParams::tone_gamma)
 };
 
 /// The pose_t status of a tracker result. `map_markers` is the map's size, `matched` the detections of

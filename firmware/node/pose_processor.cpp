@@ -111,6 +111,7 @@ void PoseProcessor::process(const platform::CapturedFrame& frame, const FrameTim
   info.frame_seq = static_cast<std::int64_t>(frame.sequence);
   info.status = poseStatusOf(out.status, map_->size(), matched, was_lost_);
   info.map_version = map_version_;
+  info.tone_gamma = detector_->params().tone_gamma;
   was_lost_ = out.status == TrackStatus::kLost;
   if (out.status == TrackStatus::kOk) {
     computeInfluence(out, markers, count);

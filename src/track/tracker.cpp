@@ -236,6 +236,7 @@ Status TrackerImpl::update(std::int64_t t_us, const MarkerDetection* detections,
   out->points_used = solution.points;
   out->reproj_rms_px = solution.rms_px;
   out->window_frames_used = window_.size();
+  if (blocks > 0) out->variance_factor = single.variance_factor;
   if (status_ == TrackStatus::kOk) {
     out->single_frame = single;
     out->single_frame_valid = true;

@@ -58,7 +58,10 @@ struct TrackOutput {
   double reproj_rms_px = 0.0;       ///< RMS pixel residual of those corners at the published pose
   bool searched_full_frame = true;  ///< the detections came from a full-frame search
   int window_frames_used = 0;       ///< frames in the window that solved this pose
-  TargetPose single_frame;          ///< this frame's own estimate (status kOk only)
+  /// The a-posteriori variance factor of this frame's corner covariances (TargetPose::variance_factor),
+  /// 1 when its chi-square test passed; meaningful with status kOk.
+  double variance_factor = 1.0;
+  TargetPose single_frame;  ///< this frame's own estimate (status kOk only)
   bool single_frame_valid = false;
 };
 

@@ -14,6 +14,7 @@
 #include "sim/rng.hpp"
 #include "tools/bench/bench_detector.hpp"
 #include "tools/bench/bench_report.hpp"
+#include "tools/bench/chain_bench.hpp"
 #include "tools/bench/mc_bench.hpp"
 #include "tools/bench/node_bench.hpp"
 #include "tools/bench/p3p_bench.hpp"
@@ -31,6 +32,7 @@ constexpr const char* kUsage = R"(usage: fidpose bench [--json] [--frames N] [--
        fidpose bench --p3p [--solves N] [--json]
        fidpose bench --monte-carlo [--scene FILE] [--frame K] [--realisations N] [--target NAME] [--json]
        fidpose bench --node [--node-binary PATH] [--frames N] [--out DIR]
+       fidpose bench --chains [--poses N] [--realisations N] [--only TEXT] [--jobs N] [--json]
 
 Renders the same frames for every detector (DICT_APRILTAG_36h11 markers, noise sigma 2 grey levels,
 blur sigma 0.6 px, fixed seeds) at 640x480, 1280x960 and 2208x1242 with 1, 12 and 40 markers, and runs,
@@ -77,10 +79,22 @@ no worse than the best OpenCV method, a covariance where OpenCV has none).
                else PATH)
   --frames N   with --node: frames per node run (default 3000)
   --out DIR    with --node: scenes, configs, logs and node_bench.md (default ./node-bench)
+  --chains     only the imaging-chain section (docs/imaging_chains.md): per imaging condition (PSFs,
+               sharpening, denoising, Bayer, JPEG, tone curve, low light, vignetting, distortion, a
+               camera's whole processing) and target (a 10 cm marker, a 2 x 3 board), fresh random poses
+               formed by an image formation that shares no code with src/sim (tools/common/chain), and on
+               the same frames fidpose against cv::aruco::detectMarkers (SUBPIX) + cv::solvePnP with a
+               covariance from its reprojection residuals: NEES, 95 % coverage, the reported corner sigma
+               against the corner error (z_rms), then the corners by the marker's size in the image
+  --poses N    with --chains: random poses per cell (default 60; the docs' table has 150)
+  --realisations N  with --chains: noise realisations per pose (default 3)
+  --only TEXT  with --chains: only the conditions whose name holds TEXT
+  --jobs N     with --chains: cells measured at once (default: the cores)
   --json       JSON lines on stdout (one {"row": ...} per row, then {"targets": [...]}; one
                {"p3p_row": ...} per P3P row; then {"p3p_ns_per_solve"}, one {"pose_row": ...} per pose
                row, {"pose_targets": [...]};
-               with --monte-carlo {"mc_frame": ...}, one {"mc_row": ...} per row, {"mc_targets": [...]});
+               with --monte-carlo {"mc_frame": ...}, one {"mc_row": ...} per row, {"mc_targets": [...]};
+               with --chains one {"chain_row": ...} per cell, {"chain_summary": ...});
                the tables go to stderr
   -h, --help   this text
 
@@ -212,6 +226,7 @@ void runDetectorSection(int frames, bool json, std::FILE* table_out);
 void runP3PSection(const ParsedArgs& args, bool json, std::FILE* table_out);
 int runMonteCarloSection(const ParsedArgs& args, bool json, std::FILE* table_out);
 int runNodeSection(const ParsedArgs& args);
+int runChainSection(const ParsedArgs& args, bool json, std::FILE* table_out);
 
 int runBench(const std::vector<std::string>& argv) {
   const ParsedArgs args(argv, {{"json", false},
@@ -228,7 +243,11 @@ int runBench(const std::vector<std::string>& argv) {
                                {"target", true},
                                {"node", false},
                                {"node-binary", true},
-                               {"out", true}});
+                               {"out", true},
+                               {"chains", false},
+                               {"poses", true},
+                               {"only", true},
+                               {"jobs", true}});
   if (args.has("help")) {
     std::fputs(kUsage, stdout);
     return 0;
@@ -243,6 +262,7 @@ int runBench(const std::vector<std::string>& argv) {
 
   cv::setNumThreads(1);  // OpenCV's parallel_for_ would otherwise use every core
   if (args.has("monte-carlo")) return runMonteCarloSection(args, json, table_out);
+  if (args.has("chains")) return runChainSection(args, json, table_out);
   if (args.has("p3p")) {
     runP3PSection(args, json, table_out);
     return 0;
@@ -310,6 +330,20 @@ int runMonteCarloSection(const ParsedArgs& args, bool json, std::FILE* table_out
   const McBenchResult result = runMcBench(options);
   std::fputs(mcBenchText(result).c_str(), table_out);
   if (json) std::fputs(mcBenchJson(result).c_str(), stdout);
+  return 0;
+}
+
+/// The imaging-chain section (chain_bench.hpp) alone.
+int runChainSection(const ParsedArgs& args, bool json, std::FILE* table_out) {
+  ChainBenchOptions options;
+  options.poses = args.positiveInt("poses").value_or(options.poses);
+  options.realisations = args.positiveInt("realisations").value_or(options.realisations);
+  options.only = args.value("only").value_or("");
+  options.jobs =
+      args.positiveInt("jobs").value_or(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  const ChainBenchResult result = runChainBench(options);
+  std::fputs(chainBenchText(result).c_str(), table_out);
+  if (json) std::fputs(chainBenchJson(result).c_str(), stdout);
   return 0;
 }
 

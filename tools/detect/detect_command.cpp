@@ -65,8 +65,10 @@ Detects fiducial markers in images, folders of images (their image files, sorted
                       each marker gains "pose": {"q_wxyz", "t", "cov", "ambiguous", "rms_px", "side_m"}
                       (null, with "pose_error": the reason, when the estimate failed)
   --map FILE          marker map of the target (map/marker_map_format.md): the target's pose T_C_T,
-                      "target": {"q_wxyz", "t", "cov", "inliers", "matched", "rms_px"} per image (null,
-                      with "target_error", when there is none), "in_map" per marker; markers of the
+                      "target": {"q_wxyz", "t", "cov", "inliers", "matched", "rms_px", "tone_gamma",
+                      "variance_factor"} per image (null, with "target_error", when there is none;
+                      variance_factor > 1: the fit's chi-square test failed and the corners'
+                      covariances were scaled by it), "in_map" per marker; markers of the
                       map get their pose with the map's side unless --marker-length is given.
                       Detections of ids not in the map are reported but not used for the target.
                       Without --dictionary and --dots, the map's dictionaries (at most 4) and its dot
@@ -310,6 +312,7 @@ int runDetect(const std::vector<std::string>& argv) {
       if (pose_stage) {
         const std::int64_t t0 = platform::monotonicNs();
         poses = pose_stage->estimate(*camera, run.markers);
+        poses->tone_gamma = params.tone_gamma;
         pose_time_ms = static_cast<double>(platform::monotonicNs() - t0) * 1e-6;
       }
       const FramePoses* poses_ptr = poses ? &*poses : nullptr;

@@ -74,6 +74,9 @@ void writeTargetPose(JsonWriter& w, const FramePoses& poses) {
   writePoseMembers(w, r.T_C_T, r.cov);
   w.key("inliers").number(poses.target.markers_used).key("matched").number(poses.target.markers_matched);
   w.key("rms_px").number(r.rms_px, kRmsDecimals);
+  // The noise model behind cov: the corners' tone curve and the a-posteriori variance factor.
+  w.key("tone_gamma").number(poses.tone_gamma, 3);
+  w.key("variance_factor").number(poses.target.variance_factor, 4);
   w.endObject();
 }
 

@@ -27,9 +27,11 @@ void writePoseMembers(JsonWriter& w, const Pose& T_a_b, const PoseCovariance& co
 /// when no side is known for the marker.
 void writeMarkerPose(JsonWriter& w, const MarkerPoseReport& report);
 
-/// The "target" member of an image: {"q_wxyz", "t", "cov", "inliers", "matched", "rms_px"} of T_C_T
-/// ("inliers": markers used by the final pose; "matched": detections found in the map), or null (and
-/// "target_error": the reason) when there is none.
+/// The "target" member of an image: {"q_wxyz", "t", "cov", "inliers", "matched", "rms_px", "tone_gamma",
+/// "variance_factor"} of T_C_T ("inliers": markers used by the final pose; "matched": detections found in
+/// the map; the noise model behind cov: the tone curve the corners were fitted through and the
+/// a-posteriori variance factor, 1 when the fit's chi-square test passed), or null (and "target_error":
+/// the reason) when there is none.
 void writeTargetPose(JsonWriter& w, const FramePoses& poses);
 
 /// One indented line for a marker's pose: translation (mm), Z-Y-X angles (degrees), 1-sigma of both,

@@ -32,6 +32,79 @@ std::string topEntries(const CorrelationRow& row, std::size_t count) {
 
 }  // namespace
 
+NoiseModelSummary noiseModelSummary(const std::vector<FrameResult>& frames) {
+  NoiseModelSummary s;
+  std::vector<double> factors;
+  for (const FrameResult& f : frames) {
+    if (!f.has_estimate) continue;
+    ++s.estimates;
+    if (!std::isfinite(f.tone_gamma) || !std::isfinite(f.variance_factor)) continue;
+    ++s.recorded;
+    if (std::find(s.tone_gammas.begin(), s.tone_gammas.end(), f.tone_gamma) == s.tone_gammas.end())
+      s.tone_gammas.push_back(f.tone_gamma);
+    if (f.variance_factor > 1.0) factors.push_back(f.variance_factor);
+  }
+  std::sort(s.tone_gammas.begin(), s.tone_gammas.end());
+  s.scaled = static_cast<int>(factors.size());
+  if (!factors.empty()) {
+    std::sort(factors.begin(), factors.end());
+    const std::size_t mid = factors.size() / 2;
+    s.median_factor = factors.size() % 2 == 1 ? factors[mid] : 0.5 * (factors[mid - 1] + factors[mid]);
+    s.max_factor = factors.back();
+  }
+  return s;
+}
+
+std::string noiseModelText(const NoiseModelSummary& s, bool markdown) {
+  std::ostringstream out;
+  if (s.recorded == 0) {
+    out << (markdown ? "The pipeline's poses do not record the noise model behind their covariance (a log "
+                       "written before it was recorded, or none has an estimate)."
+                     : "noise model: not recorded in the poses");
+    return out.str();
+  }
+  std::string gammas;
+  for (std::size_t i = 0; i < s.tone_gammas.size(); ++i)
+    gammas += (i == 0 ? "" : ", ") + formatSignificant(s.tone_gammas[i], 3);
+  const bool linear = s.tone_gammas.size() == 1 && s.tone_gammas[0] == 1.0;
+  if (!markdown) {
+    out << "noise model: corners from the edge fits' residuals (cluster-robust), tone curve gamma " << gammas
+        << (linear ? " (grey levels taken as linear)" : "") << ", variance factor > 1 on " << s.scaled
+        << " of " << s.recorded << " estimates";
+    if (s.scaled > 0)
+      out << " (median " << formatFixed(s.median_factor, 2) << ", largest " << formatFixed(s.max_factor, 2)
+          << ")";
+    if (s.recorded < s.estimates) out << "; not recorded on " << s.estimates - s.recorded;
+    return out.str();
+  }
+  out << "Each corner's covariance comes from the straight-edge fits of its two sides: the fit's residual "
+         "variance times its inverse normal matrix, scaled by the cluster-robust ratio of the residuals over "
+         "8 px stretches of the edge (noise correlated by a demosaic, JPEG or a blur after the noise), the "
+         "corner the intersection of the two lines; the pose's covariance is propagated from them "
+         "(docs/imaging_chains.md).\n\n";
+  out << "- **Tone curve**: the sides were fitted ";
+  if (linear) {
+    out << "in the grey levels as they are (tone_gamma 1: the camera's output taken as linear).\n";
+  } else {
+    out << "in linear intensity through the declared tone curve out = in^(1/gamma), gamma " << gammas
+        << ".\n";
+  }
+  out << "- **A-posteriori variance factor**: ";
+  if (s.scaled == 0) {
+    out << "never applied: on every estimate the fit's chi-square test passed at 95 % (or the pose rests on "
+           "one marker).\n";
+  } else {
+    out << "the fit's chi-square test failed at 95 % on " << s.scaled << " of " << s.recorded
+        << " estimates, whose corner covariances were scaled by the markers' median chi-square over its "
+           "expectation (median factor "
+        << formatFixed(s.median_factor, 2) << ", largest " << formatFixed(s.max_factor, 2)
+        << "): there the corners scattered more than their model says.\n";
+  }
+  if (s.recorded < s.estimates)
+    out << "- Not recorded on " << s.estimates - s.recorded << " of " << s.estimates << " estimates.\n";
+  return out.str();
+}
+
 std::string writeEvalReport(const EvalReportInput& in, const std::filesystem::path& dir) {
   // Every file inside the report's folder, each written whole (OutputDir).
   const OutputDir out(dir);
@@ -50,6 +123,7 @@ std::string evalSummaryText(const EvalReportInput& in, const std::string& report
   std::ostringstream out;
   out << "fidpose eval: scene '" << in.scene_name << "', target '" << in.target_name << "'\n";
   out << "frames " << s.frames << ", with a pose " << s.estimated << "\n";
+  out << noiseModelText(noiseModelSummary(in.frames), false) << "\n";
   if (const std::string flagged = flaggedCovarianceLine(in.frames, 5); !flagged.empty())
     out << flagged << "\n";
   const auto rms = [](const std::optional<AxisStats>& a) {

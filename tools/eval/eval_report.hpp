@@ -96,6 +96,22 @@ struct ReportPlot {
 /// actual 95 % ellipses.
 std::vector<ReportPlot> evalPlots(const EvalReportInput& in);
 
+/// What the pipeline recorded of the noise model behind its covariances, over the frames with an estimate.
+struct NoiseModelSummary {
+  int estimates = 0;
+  int recorded = 0;                 ///< estimates with the model recorded (tone curve and variance factor)
+  std::vector<double> tone_gammas;  ///< the distinct tone curves the corners were fitted through, ascending
+  int scaled = 0;                   ///< estimates whose corner covariances were scaled (variance factor > 1)
+  double median_factor = 1.0;       ///< median variance factor of the scaled ones
+  double max_factor = 1.0;
+};
+NoiseModelSummary noiseModelSummary(const std::vector<FrameResult>& frames);
+
+/// The noise model in words: where the corner covariance comes from (the edge fits' residuals, the
+/// cluster-robust ratio), the tone curve and how often the a-posteriori variance factor scaled it; or that
+/// the pipeline did not record it. One paragraph, Markdown (`markdown`) or one plain line.
+std::string noiseModelText(const NoiseModelSummary& s, bool markdown);
+
 /// The Markdown page of the report; `plots` are linked as plots/<file>.
 std::string evalReportMarkdown(const EvalReportInput& in, const std::vector<ReportPlot>& plots);
 

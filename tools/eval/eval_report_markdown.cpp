@@ -133,6 +133,10 @@ void consistencySection(std::ostream& out, const EvalReportInput& in) {
          "one.\n\n";
 }
 
+void noiseModelSection(std::ostream& out, const EvalReportInput& in) {
+  out << "## Noise model\n\n" << noiseModelText(noiseModelSummary(in.frames), true) << "\n";
+}
+
 void monteCarloSection(std::ostream& out, const EvalReportInput& in) {
   out << "## Monte Carlo\n\n";
   if (in.monte_carlo.empty()) {
@@ -284,6 +288,7 @@ std::string evalReportMarkdown(const EvalReportInput& in, const std::vector<Repo
       << "repeatability.csv, plots/\n\n";
   summarySection(out, in);
   consistencySection(out, in);
+  noiseModelSection(out, in);
   monteCarloSection(out, in);
   isoSection(out, in);
   correlationSection(out, in);

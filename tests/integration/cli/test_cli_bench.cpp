@@ -221,6 +221,10 @@ TEST_CASE("fidpose eval reports errors within the pipeline's uncertainty and an 
   CHECK(md.find("Monte Carlo") != std::string::npos);
   CHECK(md.find("LongZ") != std::string::npos);
   CHECK(r.out.find("Monte Carlo") != std::string::npos);
+  // The report names the noise model the poses were computed with (fidpose detect records it).
+  CHECK(md.find("## Noise model") != std::string::npos);
+  CHECK(md.find("tone_gamma 1") != std::string::npos);
+  CHECK(r.out.find("noise model: corners from the edge fits' residuals") != std::string::npos);
 }
 
 TEST_CASE("bad scene files and mismatched truth and pose files give clear errors", "[cli][bench]") {

@@ -196,6 +196,31 @@ TEST_CASE("fidpose eval flags covariances that are not positive definite, finite
   }
 }
 
+TEST_CASE("fidpose eval reads the noise model of the poses and refuses a forged one",
+          "[cli][eval][hostile]") {
+  const fs::path root = fidpose::test::scratchDir("hostile_eval_noise_model");
+  const Rendered a = render(root, "a", tinyScene("tiny-a", 640, 480, 3, 0.4));
+  std::vector<std::string> log = lines(readFile(a.poses));
+  REQUIRE(log.size() == 2);
+  const auto r = eval(a.truth, a.poses, root / "rep");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(contains(readFile(root / "rep" / "report.md"), "## Noise model"));
+  CHECK(contains(r.out,
+                 "noise model: corners from the edge fits' residuals (cluster-robust), tone curve gamma 1"));
+
+  const std::size_t at = log[1].find("\"variance_factor\": ");
+  REQUIRE(at != std::string::npos);
+  const std::size_t end = log[1].find_first_of(",}", at);
+  writeFile(root / "forged.jsonl",
+            log[0] + "\n" + log[1].substr(0, at) + "\"variance_factor\": -2" + log[1].substr(end) + "\n");
+  const auto forged = eval(a.truth, root / "forged.jsonl", root / "rep_forged");
+  CHECK(forged.exit_code == 1);
+  CHECK(contains(forged.err, "target.variance_factor is not a positive number"));
+  CHECK(contains(forged.err, "forged.jsonl"));
+  CHECK_FALSE(fs::exists(root / "rep_forged" / "report.md"));
+}
+
 TEST_CASE("fidpose eval checks Monte Carlo counts and jobs against their limits when parsed",
           "[cli][eval][hostile]") {
   const fs::path root = fidpose::test::scratchDir("hostile_eval_limits");

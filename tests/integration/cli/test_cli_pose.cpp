@@ -191,6 +191,10 @@ TEST_CASE("detect --map on a rendered board gives the target pose within its rep
   CHECK(target["inliers"].asInt() == 12);
   CHECK(target["matched"].asInt() == 12);
   CHECK(target["rms_px"].asNumber() < 0.5);
+  // The noise model behind the covariance: no tone curve declared, and a variance factor >= 1 (1 when the
+  // board fit's chi-square test passed).
+  CHECK(target["tone_gamma"].asNumber() == 1.0);
+  CHECK(target["variance_factor"].asNumber() >= 1.0);
 
   const JsonPose est = readPose(target);
   checkPlausible(est);
@@ -392,4 +396,43 @@ TEST_CASE("bench --p3p runs the P3P section alone: fidpose and OpenCV's solvers 
   }
   CHECK(methods == std::vector<std::string>{"fidpose", "opencv-p3p", "opencv-ap3p"});
   CHECK(result.err.find("ns/solve") != std::string::npos);
+}
+
+TEST_CASE("bench --chains runs the imaging-chain section alone: fidpose and OpenCV on the same frames",
+          "[cli][pose]") {
+  // The shape of the output on two conditions of a few poses; no time and no honesty figure is asserted
+  // here (tests/unit/estimate/test_imaging_chains.cpp checks the harness, docs/imaging_chains.md the
+  // matrix).
+  const auto result = runFidpose({"bench", "--chains", "--poses", "3", "--realisations", "1", "--only",
+                                  "jpeg quality 9", "--jobs", "2", "--json"});
+  INFO(result.err);
+  REQUIRE(result.exit_code == 0);
+  std::vector<std::string> cells;
+  int summaries = 0;
+  for (const JsonValue& line : jsonLines(result.out)) {
+    if (line.has("row") || line.has("pose_row") || line.has("mc_row")) FAIL("another section ran");
+    if (line.has("chain_summary")) {
+      ++summaries;
+      CHECK(line["chain_summary"]["cells"].asInt() == 4);
+      CHECK(line["chain_summary"]["poses"].asInt() == 3);
+      continue;
+    }
+    if (!line.has("chain_row")) continue;
+    const JsonValue& r = line["chain_row"];
+    cells.push_back(r["condition"].asString() + "/" + r["target"].asString());
+    CHECK(r["trials"].asInt() == 3);
+    CHECK(r["estimated"].asInt() <= 3);
+    CHECK(r["by_size"].size() == 4);
+    int binned = 0;
+    for (std::size_t b = 0; b < r["by_size"].size(); ++b) binned += r["by_size"][b]["corners"].asInt();
+    CHECK(binned == r["corners"].asInt());
+  }
+  CHECK(summaries == 1);
+  CHECK(cells == std::vector<std::string>{"jpeg quality 95/single", "jpeg quality 95/board",
+                                          "jpeg quality 90/single", "jpeg quality 90/board"});
+  CHECK(result.err.find("| condition | target |") != std::string::npos);
+
+  const auto none = runFidpose({"bench", "--chains", "--only", "no such condition"});
+  CHECK(none.exit_code == 2);
+  CHECK(none.err.find("no such condition") != std::string::npos);
 }

@@ -29,10 +29,12 @@
 #include "geometry/so3.hpp"
 #include "image/image_buffer.hpp"
 #include "map/grid_board.hpp"
-#include "pose_score.hpp"
 #include "support/render_fixture.hpp"
+#include "tools/common/chain/pose_score.hpp"
 
 namespace fidpose::test {
+
+using tools::PoseScore;  // the scoring both honesty harnesses share
 
 /// One case of the honesty tests.
 struct HonestyCase {

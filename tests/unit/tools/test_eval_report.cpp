@@ -3,11 +3,13 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <string>
@@ -434,6 +436,36 @@ TEST_CASE("a report without estimates or Monte Carlo is still written and says s
   const std::string text = evalSummaryText(in, report);
   CHECK(text.find("Monte Carlo: not run") != std::string::npos);
   CHECK(text.find("RMS position error [mm]:  x n/a") != std::string::npos);
+}
+
+TEST_CASE("the report says which noise model produced the covariances", "[eval_report]") {
+  std::vector<FrameResult> frames(5);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    frames[i].has_estimate = i != 4;
+    frames[i].tone_gamma = 2.2;
+    frames[i].variance_factor = std::array<double, 5>{1.0, 1.5, 3.5, 1.0, 9.0}[i];
+  }
+  NoiseModelSummary s = noiseModelSummary(frames);
+  CHECK(s.estimates == 4);
+  CHECK(s.recorded == 4);
+  CHECK(s.tone_gammas == std::vector<double>{2.2});
+  CHECK(s.scaled == 2);
+  CHECK(s.median_factor == Approx(2.5));  // of 1.5 and 3.5; the frame without an estimate is not counted
+  CHECK(s.max_factor == Approx(3.5));
+  const std::string md = noiseModelText(s, true);
+  CHECK(md.find("gamma 2.2") != std::string::npos);
+  CHECK(md.find("failed at 95 % on 2 of 4 estimates") != std::string::npos);
+  CHECK(md.find("median factor 2.50, largest 3.50") != std::string::npos);
+  CHECK(noiseModelText(s, false).find("variance factor > 1 on 2 of 4 estimates") != std::string::npos);
+
+  // A log that did not record it (NaN), in part or whole.
+  frames[0].tone_gamma = std::numeric_limits<double>::quiet_NaN();
+  s = noiseModelSummary(frames);
+  CHECK(s.recorded == 3);
+  CHECK(noiseModelText(s, true).find("Not recorded on 1 of 4 estimates") != std::string::npos);
+  for (FrameResult& f : frames) f.variance_factor = std::numeric_limits<double>::quiet_NaN();
+  CHECK(noiseModelText(noiseModelSummary(frames), true).find("do not record the noise model") !=
+        std::string::npos);
 }
 
 }  // namespace fidpose::tools

@@ -249,6 +249,8 @@ std::vector<FrameResult> evaluateFrames(const TruthFile& truth, int target, cons
       r.T_est = f.target->T_C_T;
       r.cov = f.target->cov;
       r.inliers = f.target->inliers;
+      r.tone_gamma = f.target->tone_gamma;
+      r.variance_factor = f.target->variance_factor;
       r.errors = comparePoses(r.T_true, r.T_est);
       r.influence = influence(tt, map, inlierMarkers(f, tt, map, r.inliers));
       r.covariance_problem = covarianceProblem(r.cov);

@@ -4,6 +4,7 @@
 // `fidpose eval`'s per-frame comparison: each pipeline pose against the truth of its frame, with the
 // propagated uncertainty and the influencing parameters, and the summaries over a sequence.
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +44,9 @@ struct FrameResult {
   std::optional<InfluencingParams> influence;
   double rotation_sigma_rad = 0.0;  ///< RU: sqrt(trace) of the rotation block
   double position_sigma_m = 0.0;    ///< PU: sqrt(trace) of the position block
+  /// The noise model behind `cov` as the pipeline recorded it (LoggedPose; NaN when it did not).
+  double tone_gamma = std::numeric_limits<double>::quiet_NaN();
+  double variance_factor = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Largest variance taken as an uncertainty (m^2 or rad^2): a sigma above 1000 m or 1000 rad says nothing

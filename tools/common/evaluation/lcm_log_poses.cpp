@@ -112,6 +112,8 @@ PairedPoses pairWithTruth(const std::vector<NodePose>& poses, const LoopTruth& t
       lp.inliers = p.msg.markers_used;
       lp.matched = p.msg.markers_used;
       lp.rms_px = p.msg.reproj_rms_px;
+      lp.tone_gamma = p.msg.tone_gamma;
+      lp.variance_factor = p.msg.variance_factor;
       f.target = lp;
     } else {
       f.target_error = poseStatusName(p.msg.status);

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "geometry/rotation_conversions.hpp"
 #include "tools/common/cli/tool_error.hpp"
@@ -32,6 +33,15 @@ LoggedPose readPose(const JsonValue& t) {
   p.inliers = t["inliers"].asInt();
   p.matched = t["matched"].asInt();
   p.rms_px = t["rms_px"].asNumber();
+  // Optional (logs written before the noise model was recorded have neither).
+  for (const auto& [name, value] : {std::pair<const char*, double*>{"tone_gamma", &p.tone_gamma},
+                                    std::pair<const char*, double*>{"variance_factor", &p.variance_factor}}) {
+    if (!t.has(name)) continue;
+    const double v = t[name].asNumber();
+    if (!std::isfinite(v) || v <= 0.0)
+      throw ToolError(std::string("target.") + name + " is not a positive number");
+    *value = v;
+  }
   return p;
 }
 

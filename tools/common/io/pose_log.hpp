@@ -5,6 +5,7 @@
 // image: its markers and the target's pose T_C_T with covariance).
 
 #include <array>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,10 @@ struct LoggedPose {
   int inliers = 0;                                                        ///< markers used
   int matched = 0;                                                        ///< markers of the map detected
   double rms_px = 0.0;
+  /// The noise model behind cov, when the pipeline recorded it (NaN when not): the tone curve the corners
+  /// were fitted through and the a-posteriori variance factor (1: the fit's chi-square test passed).
+  double tone_gamma = std::numeric_limits<double>::quiet_NaN();
+  double variance_factor = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// One line: an image and what the pipeline found in it.

@@ -39,6 +39,7 @@ struct FramePoses {
   bool has_target = false;     ///< the target pose was estimated
   TargetPose target;           ///< T_C_T with covariance, DESIGN.md convention
   std::string target_failure;  ///< why there is no target pose (has_map && !has_target)
+  double tone_gamma = 1.0;     ///< the tone curve the detector was told (the corners' noise model)
 };
 
 /// Loads the camera and the map once and estimates per-image poses.

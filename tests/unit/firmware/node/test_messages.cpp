@@ -28,6 +28,7 @@ TrackOutput okOutput() {
   out.reproj_rms_px = 0.25;
   out.searched_full_frame = false;
   out.window_frames_used = 6;
+  out.variance_factor = 1.75;
   return out;
 }
 
@@ -42,6 +43,7 @@ TEST_CASE("pose_t carries the tracker's pose in DESIGN's convention", "[firmware
   info.map_version = 4;
   info.latency_us = 900;
   info.cpu_us = 800;
+  info.tone_gamma = 2.2;
   InfluencingParams params;
   params.alpha_rad = 0.3;
   params.n_points = 12;
@@ -60,6 +62,8 @@ TEST_CASE("pose_t carries the tracker's pose in DESIGN's convention", "[firmware
   CHECK(msg.map_version == 4);
   CHECK(msg.latency_us == 900);
   CHECK(msg.cpu_us == 800);
+  CHECK(msg.tone_gamma == 2.2);  // the noise model behind the covariance
+  CHECK(msg.variance_factor == 1.75);
   CHECK(msg.alpha_rad == 0.3);
   CHECK(std::isnan(msg.alpha2_rad));  // no velocity given
   CHECK(msg.n_points == 12);
@@ -84,6 +88,8 @@ TEST_CASE("a pose without measurement is NaN with zero counts", "[firmware_node]
   CHECK(std::isnan(msg.t_C_T_m[0]));
   CHECK(std::isnan(msg.cov_C_T[0]));
   CHECK(std::isnan(msg.alpha_rad));
+  CHECK(std::isnan(msg.variance_factor));  // no measurement, no factor
+  CHECK(msg.tone_gamma == 1.0);
   CHECK(msg.markers_used == 0);
   CHECK(msg.n_points == 0);
 }

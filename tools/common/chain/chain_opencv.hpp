@@ -21,9 +21,9 @@
 #include "geometry/pose_error.hpp"
 #include "geometry/so3.hpp"
 #include "map/marker_map.hpp"
-#include "support/imaging_chain.hpp"
+#include "tools/common/chain/imaging_chain.hpp"
 
-namespace fidpose::test {
+namespace fidpose::tools {
 
 /// One marker of the target as OpenCV found it.
 struct OpenCvMarker {
@@ -162,4 +162,4 @@ class OpenCvPipeline {
   cv::Ptr<cv::aruco::DetectorParameters> params_;
 };
 
-}  // namespace fidpose::test
+}  // namespace fidpose::tools

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// The scoring of the honesty harnesses (rendered_pose_trials.hpp on the project's renderer,
-// chain_trials.hpp on the independent one): each estimate's error about the truth against its reported
-// covariance, so that both judge a pose the same way.
+// The scoring of the honesty harnesses (tests/unit/estimate/rendered_pose_trials.hpp on the project's
+// renderer, chain_trials.hpp on the independent one): each estimate's error about the truth against its
+// reported covariance, so that both judge a pose the same way.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Dense>
@@ -11,7 +11,7 @@
 #include "geometry/pose.hpp"
 #include "geometry/pose_error.hpp"
 
-namespace fidpose::test {
+namespace fidpose::tools {
 
 inline constexpr double kChi2Dof6Q95 = 12.592;
 inline constexpr double kChi2Dof6Q999 = 22.458;
@@ -66,4 +66,4 @@ struct PoseScore {
   }
 };
 
-}  // namespace fidpose::test
+}  // namespace fidpose::tools

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// The honesty harness on images the project did not form: support/imaging_chain.hpp (OpenCV, no code of
+// The honesty harness on images the project did not form: imaging_chain.hpp (OpenCV, no code of
 // src/sim) renders a single marker or a grid board at a fresh random pose per trial (0.3-2 m, facing to
 // 60 degrees of tilt, anywhere in the field), through one imaging condition (a PSF, a camera's processing,
 // JPEG, ...); the real detector and pose stage measure it; pose_score.hpp scores the estimate against the
@@ -18,16 +18,16 @@
 #include <opencv2/calib3d.hpp>
 
 #include "camera/camera_model.hpp"
-#include "chain_opencv.hpp"
 #include "detect/detector.hpp"
 #include "estimate/marker_pose.hpp"
 #include "estimate/target_pose.hpp"
 #include "map/grid_board.hpp"
 #include "map/marker_map.hpp"
-#include "pose_score.hpp"
-#include "support/imaging_chain.hpp"
+#include "tools/common/chain/chain_opencv.hpp"
+#include "tools/common/chain/imaging_chain.hpp"
+#include "tools/common/chain/pose_score.hpp"
 
-namespace fidpose::test {
+namespace fidpose::tools {
 
 /// One imaging condition of the matrix.
 struct ChainCondition {
@@ -47,6 +47,42 @@ inline ChainCondition baseCondition(std::string name) {
   return c;
 }
 
+/// The matrix's conditions (docs/imaging_chains.md): the base, then one factor changed per row, then a
+/// camera's whole processing.
+std::vector<ChainCondition> chainConditions();
+
+/// A cell's seed, from its condition's name and its target (FNV-1a), so that adding a condition leaves
+/// the other cells' trials as they were.
+std::uint64_t chainCellSeed(const std::string& condition, bool board);
+
+/// The corners of a cell whose marker's side in the image falls in one range: the reported sigma against
+/// the error.
+struct ChainCornerBin {
+  int corners = 0;
+  double reported2 = 0;  ///< sum of the reported per-axis variance (sigma^2)
+  double actual2 = 0;    ///< sum of the per-axis squared error about the exact projection
+  double z2 = 0;         ///< sum of the per-axis squared error over the reported variance
+  void add(double sigma, double err2) {
+    ++corners;
+    reported2 += sigma * sigma;
+    actual2 += err2;
+    z2 += err2 / (sigma * sigma);
+  }
+  [[nodiscard]] double reportedRms() const { return corners > 0 ? std::sqrt(reported2 / corners) : 0.0; }
+  [[nodiscard]] double actualRms() const { return corners > 0 ? std::sqrt(actual2 / corners) : 0.0; }
+  [[nodiscard]] double zRms() const { return corners > 0 ? std::sqrt(z2 / corners) : 0.0; }
+};
+
+/// The ranges of the marker's side in the image (mean of its four sides, px) of ChainStats::by_size:
+/// below 30, 30-60, 60-120, above 120.
+inline constexpr double kChainSizeEdgesPx[3] = {30.0, 60.0, 120.0};
+inline constexpr int kChainSizeBins = 4;
+inline int chainSizeBin(double side_px) {
+  int b = 0;
+  while (b < 3 && side_px >= kChainSizeEdgesPx[b]) ++b;
+  return b;
+}
+
 /// What one (target, condition) cell measured.
 struct ChainStats {
   PoseScore score;
@@ -58,6 +94,8 @@ struct ChainStats {
   /// sigma predicts the error; above 1 when it is optimistic.
   double corner_z_rms = 0;
   int corners = 0;
+  /// The corners by the marker's side in the image (chainSizeBin).
+  std::array<ChainCornerBin, kChainSizeBins> by_size{};
   /// Per scored trial: distance (m), tilt (degrees), NEES.
   std::vector<std::array<double, 3>> per_trial;
   /// OpenCV's pipeline on the same images (chain_opencv.hpp), when runChainCase is asked for it.
@@ -254,6 +292,12 @@ inline ChainStats runChainCase(bool board, const ChainCondition& cond, int poses
       for (const MarkerDetection& d : dets) {
         const int i = map.find(d.kind, d.dictionary, d.id);
         if (i < 0) continue;
+        double side_px = 0.0;
+        for (int k = 0; k < 4; ++k) {
+          const Point2 e = d.corners[(k + 1) % 4] - d.corners[k];
+          side_px += 0.25 * std::sqrt(dot(e, e));
+        }
+        ChainCornerBin& bin = s.by_size[static_cast<std::size_t>(chainSizeBin(side_px))];
         for (int k = 0; k < 4; ++k) {
           const cv::Point2d exact =
               renderer.project(toCv(map.cornersT(static_cast<std::size_t>(i))[static_cast<std::size_t>(k)]));
@@ -261,6 +305,7 @@ inline ChainStats runChainCase(bool board, const ChainCondition& cond, int poses
           actual2 += 0.5 * (ex * ex + ey * ey);
           reported2 += d.corner_sigma_px[k] * d.corner_sigma_px[k];
           z2 += 0.5 * (ex * ex + ey * ey) / (d.corner_sigma_px[k] * d.corner_sigma_px[k]);
+          bin.add(d.corner_sigma_px[k], 0.5 * (ex * ex + ey * ey));
           ++s.corners;
         }
       }
@@ -285,4 +330,4 @@ inline ChainStats runChainCase(bool board, const ChainCondition& cond, int poses
   return s;
 }
 
-}  // namespace fidpose::test
+}  // namespace fidpose::tools

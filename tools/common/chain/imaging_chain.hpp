@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 // An image formation that shares no code with src/sim, built on OpenCV, for checking that the detector's
-// corners and the reported uncertainty hold on images the project did not make (issue 14's matrix).
+// corners and the reported uncertainty hold on images the project did not make (chain_trials.hpp's matrix,
+// run by tests/unit/estimate/test_imaging_chains.cpp and `fidpose bench --chains`).
 //
 // The scene is a planar target (printed markers on a white plate, or a marker with a white margin) on a
 // grey background. It is formed at kSupersample x the camera's resolution: each high-resolution sample
@@ -16,9 +17,9 @@
 // demosaic, a digital blur, denoising, unsharp-mask sharpening, a tone curve, 8-bit quantisation and a JPEG
 // round trip (cv::imencode), each optional and in the order a camera's image signal processor applies them.
 //
-//     test::chain::Camera cam = test::chain::Camera::pinhole(640, 480, 600.0);
-//     test::chain::Target target;                   // markers: texture + corners in the target frame
-//     test::chain::Renderer r(cam, target);
+//     chain::Camera cam = chain::Camera::pinhole(640, 480, 600.0);
+//     chain::Target target;                   // markers: texture + corners in the target frame
+//     chain::Renderer r(cam, target);
 //     r.formOptical(R_C_T, t_C_T, optics);          // the light each pixel integrated (noise-free)
 //     cv::Mat grey = r.develop(sensor, isp, seed);  // one noise realisation, 8-bit, CV_8UC1
 
@@ -28,7 +29,7 @@
 
 #include <opencv2/core.hpp>
 
-namespace fidpose::test::chain {
+namespace fidpose::tools::chain {
 
 /// High-resolution samples per pixel along each axis.
 inline constexpr int kSupersample = 8;
@@ -121,4 +122,4 @@ class Renderer {
   double background_ = 0.45;
 };
 
-}  // namespace fidpose::test::chain
+}  // namespace fidpose::tools::chain

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "support/imaging_chain.hpp"
+#include "tools/common/chain/imaging_chain.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-namespace fidpose::test::chain {
+namespace fidpose::tools::chain {
 
 Camera Camera::pinhole(int width, int height, double focal_px) {
   Camera c;
@@ -364,4 +364,4 @@ cv::Mat Renderer::develop(const Development& dev, std::uint64_t seed) const {
   return grey;
 }
 
-}  // namespace fidpose::test::chain
+}  // namespace fidpose::tools::chain
