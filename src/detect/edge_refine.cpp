@@ -334,34 +334,60 @@ int accumulate(const Band& band, const InnerEdge& inner, const Model& model, Mat
 constexpr double kClusterPx = 8.0;
 constexpr int kMaxClusters = 64;
 
-// The cluster-robust ("sandwich") estimate of the score's covariance at the solution: the sum over
-// stretches of the edge of g g^T, g the stretch's sum of J^T r. Unlike the residual variance times J^T J,
-// it holds when the errors of neighbouring pixels are correlated or of unequal variance. Returns the
-// number of stretches with pixels.
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+// What the last pass over the band gathers at the solution: the cluster-robust ("sandwich") estimate of
+// the score's covariance, the sum over stretches of the edge of g g^T with g the stretch's sum of J^T r
+// (unlike the residual variance times J^T J it holds when neighbouring pixels' errors are correlated or of
+// unequal variance); and the terms of a sixth parameter, a gain slope kappa along the edge that scales
+// both levels, I = (dark + contrast * shape) (1 + kappa t), t along the edge from its middle: vignetting
+// or uneven light, which would otherwise turn the fitted line (where the levels are higher, a step of
+// fixed levels fits further towards the dark side). Index 5 of the scores is kappa's.
+struct SolutionTerms {
+  Mat6 meat = Mat6::Zero();  ///< sum over stretches of g g^T, g = (J^T r, J_kappa^T r)
+  Vec5 jtk = Vec5::Zero();   ///< J^T J_kappa
+  double ktk = 0.0;          ///< J_kappa^T J_kappa
+  double ktr = 0.0;          ///< J_kappa^T r
+  int clusters = 0;          ///< stretches with pixels
+};
+
 template <typename Band>
-int clusterMeat(const Band& band, const InnerEdge& inner, const Model& model, double t0, double t1,
-                double length, Mat5* meat) {
-  double g[kMaxClusters][5] = {};
+void solutionTerms(const Band& band, const InnerEdge& inner, const Model& model, double t0, double t1,
+                   double length, SolutionTerms* out) {
+  double g[kMaxClusters][6] = {};
   bool used[kMaxClusters] = {};
+  double jtk[5] = {};
+  double ktk = 0.0, ktr = 0.0;
   const double cluster = std::max(kClusterPx, (t1 - t0) / kMaxClusters);
   const double inv_s = 1.0 / model.s;
   band(model, [&](Point2 q, double value, Point2 n, Point2 dir) {
     double j[5];
     const double r = pixelTerms(q, value, n, dir, inner, model, inv_s, j);
-    const double along = dot(dir, q) + 0.5 * length;
+    const double t = dot(dir, q);
+    const double jk = t * (value - r);  // d(prediction)/dkappa at kappa = 0
+    const double along = t + 0.5 * length;
     const int c = std::clamp(static_cast<int>((along - t0) / cluster), 0, kMaxClusters - 1);
     used[c] = true;
-    for (int k = 0; k < 5; ++k) g[c][k] += j[k] * r;
+    for (int k = 0; k < 5; ++k) {
+      g[c][k] += j[k] * r;
+      jtk[k] += j[k] * jk;
+    }
+    g[c][5] += jk * r;
+    ktk += jk * jk;
+    ktr += jk * r;
   });
-  meat->setZero();
-  int clusters = 0;
+  out->meat.setZero();
+  out->clusters = 0;
   for (int c = 0; c < kMaxClusters; ++c) {
     if (!used[c]) continue;
-    ++clusters;
-    const Eigen::Map<const Vec5> gc(g[c]);
-    *meat += gc * gc.transpose();
+    ++out->clusters;
+    const Eigen::Map<const Vec6> gc(g[c]);
+    out->meat += gc * gc.transpose();
   }
-  return clusters;
+  out->jtk = Eigen::Map<const Vec5>(jtk);
+  out->ktk = ktk;
+  out->ktr = ktr;
 }
 
 // The fit of the edge model to the pixels of `band`, its initial line through m with normal n0.
@@ -431,29 +457,92 @@ bool fitLine(const Band& band, Point2 n0, Point2 m, double length, const EdgeFit
   }
   if (count < 8 || model.contrast < 4.0) return false;
 
-  const double dof = count - 5;
-  const double var = ssr / dof;
   // With s pinned at its bound, a four-parameter fit.
   const bool pinned = model.s <= kMinSpread * (1.0 + 1e-9);
-  const int params_used = pinned ? 4 : 5;
+  int params_used = pinned ? 4 : 5;
   Mat5 inv = Mat5::Zero();
   if (pinned) {
     inv.topLeftCorner<4, 4>() = jtj.topLeftCorner<4, 4>().inverse();
   } else {
     inv = jtj.inverse();
   }
-  const Eigen::Matrix2d cov = (inv * var).topLeftCorner<2, 2>();
+  if (!inv.allFinite()) return false;
+  SolutionTerms terms;
+  const double t0 = p.corner_gap_px, t1 = length - p.corner_gap_px;
+  solutionTerms(band, inner, model, t0, t1, length, &terms);
+  const int clusters = terms.clusters;
+  const double cluster_factor = clusters >= 2 ? clusters / (clusters - 1.0) : 1.0;
+  if (pinned) {
+    terms.jtk(4) = 0.0;
+    terms.meat.row(4).setZero();
+    terms.meat.col(4).setZero();
+  }
+
+  // The score test of the gain slope at the five-parameter solution: its score J_kappa^T r, with the
+  // other parameters' share projected out, against its variance (the larger of the white-noise and the
+  // cluster-robust one). Significant at three standard errors, the slope is fitted with the rest: one
+  // Gauss-Newton step of the six parameters from here, the covariance from the six-parameter matrix.
+  Mat6 inv6 = Mat6::Zero();
+  Vec6 adjust =
+      Vec6::Zero();  // the score of kappa less the other parameters' share: a^T g, a = (-inv jtk, 1)
+  adjust.head<5>() = -inv * terms.jtk;
+  adjust(5) = 1.0;
+  const double schur = terms.ktk - terms.jtk.dot(inv * terms.jtk);
+  bool with_gain = false;
+  {
+    const double white = ssr / (count - params_used) * schur;
+    // Centred: under uneven light every stretch's score has the same sign, which is the signal itself.
+    const double robust =
+        clusters >= 2 ? cluster_factor * (adjust.dot(terms.meat * adjust) - terms.ktr * terms.ktr / clusters)
+                      : 0.0;
+    const double score_var = std::max(white, clusters >= 2 ? robust : 0.0);
+    with_gain = schur > 0.0 && score_var > 0.0 && terms.ktr * terms.ktr > 9.0 * score_var && count > 12;
+  }
+  if (with_gain) {
+    Mat6 a = Mat6::Zero();
+    a.topLeftCorner<5, 5>() = jtj;
+    a.block<5, 1>(0, 5) = terms.jtk;
+    a.block<1, 5>(5, 0) = terms.jtk.transpose();
+    a(5, 5) = terms.ktk;
+    if (pinned) {
+      a.row(4).setZero();
+      a.col(4).setZero();
+      a(4, 4) = 1.0;
+    }
+    inv6 = a.inverse();
+    if (pinned) inv6(4, 4) = 0.0;
+    Vec6 b;
+    b.head<5>() = jtr;
+    b(5) = terms.ktr;
+    if (pinned) b(4) = 0.0;
+    const Vec6 step = inv6 * b;
+    if (inv6.allFinite() && step.allFinite() && std::fabs(step(5)) * length < 1.0) {
+      model.theta += step(0);
+      model.rho += step(1);
+      model.dark += step(2);
+      model.contrast += step(3);
+      if (!pinned) model.s = std::max(model.s + step(4), kMinSpread);
+      ssr = std::max(ssr - step.dot(b), 0.0);
+      ++params_used;
+      line->gain_slope = step(5);
+    } else {
+      with_gain = false;
+    }
+  }
+  const double var = ssr / (count - params_used);
+  const Eigen::Matrix2d cov = with_gain ? Eigen::Matrix2d((inv6 * var).topLeftCorner<2, 2>())
+                                        : Eigen::Matrix2d((inv * var).topLeftCorner<2, 2>());
   if (!cov.allFinite() || cov(0, 0) <= 0.0 || cov(1, 1) <= 0.0) return false;
   // The sandwich inv M inv over stretches of the edge, with the small-sample factor of the cluster-robust
   // estimator; its ratio to the white-noise covariance, per parameter.
-  Mat5 meat;
-  const double t0 = p.corner_gap_px, t1 = length - p.corner_gap_px;
-  const int clusters = clusterMeat(band, inner, model, t0, t1, length, &meat);
   line->clusters = clusters;
   line->robust_ratio[0] = line->robust_ratio[1] = 1.0;
   if (clusters >= 2) {
-    const double small_sample = clusters / (clusters - 1.0) * (count - 1.0) / (count - params_used);
-    const Eigen::Matrix2d robust = (inv * meat * inv).topLeftCorner<2, 2>() * small_sample;
+    const double small_sample = cluster_factor * (count - 1.0) / (count - params_used);
+    const Eigen::Matrix2d robust =
+        with_gain ? Eigen::Matrix2d((inv6 * terms.meat * inv6).topLeftCorner<2, 2>() * small_sample)
+                  : Eigen::Matrix2d((inv * terms.meat.topLeftCorner<5, 5>() * inv).topLeftCorner<2, 2>() *
+                                    small_sample);
     if (robust.allFinite() && robust(0, 0) > 0.0 && robust(1, 1) > 0.0) {
       line->robust_ratio[0] = robust(0, 0) / cov(0, 0);
       line->robust_ratio[1] = robust(1, 1) / cov(1, 1);
@@ -472,6 +561,7 @@ bool fitLine(const Band& band, Point2 n0, Point2 m, double length, const EdgeFit
   line->contrast_grey = model.contrast;
   line->pixels = count;
   line->offset_inflation = jtj(1, 1) > 0.0 ? cov(1, 1) * jtj(1, 1) / var : 1.0;
+  if (!with_gain) line->gain_slope = 0.0;
   return true;
 }
 

@@ -30,6 +30,9 @@ struct EdgeLine {
   /// noise, a demosaic, JPEG) or of unequal variance. 1 when there are fewer than two stretches.
   double robust_ratio[2] = {1.0, 1.0};
   int clusters = 0;  ///< stretches of the edge behind robust_ratio
+  /// The illumination's relative slope along the edge (per pixel from its middle), fitted with the rest
+  /// when significant (vignetting, uneven light): both levels scaled by 1 + gain_slope t. 0 when not.
+  double gain_slope = 0.0;
 };
 
 /// How the edge fit samples the image.
@@ -58,7 +61,8 @@ struct EdgeFitParams {
 };
 
 /// Fits a blurred step edge I = dark + contrast * Phi(u / s), u the signed distance to the line (with the
-/// inner edge of EdgeFitParams when it is given), to the
+/// inner edge of EdgeFitParams when it is given; both levels scaled by 1 + kappa t along the edge when a
+/// score test finds the light uneven along it), to the
 /// pixels of a band around the segment a -> b (the bright side to the left of a -> b on screen, i.e. the
 /// outside of a clockwise quad). Least squares over (angle, offset, dark, contrast, s); the covariance is
 /// the residual variance times the inverse normal matrix. Allocation-free. False when the fit fails.
