@@ -64,6 +64,12 @@ fidpose_core_module(NAME sim SOURCES ${SIM_SRC} DEPS fidpose::camera fidpose::di
 
 fidpose_module_sources(DETECT_SRC detect)
 fidpose_core_module(NAME detect SOURCES ${DETECT_SRC} DEPS fidpose::camera fidpose::dict fidpose::dots)
+if(FIDPOSE_FUZZ)
+  # The side and corner fits are floating-point arithmetic over pixel loops: tracing their integer
+  # comparisons (libFuzzer's trace-cmp) guides no mutation and took 40 % of the detector target's time.
+  set_source_files_properties(detect/edge_refine.cpp detect/corner_refine.cpp PROPERTIES
+    COMPILE_OPTIONS -fno-sanitize-coverage=trace-cmp)
+endif()
 
 fidpose_module_sources(GEOMETRY_SRC geometry)
 fidpose_core_module(NAME geometry SOURCES ${GEOMETRY_SRC})

@@ -65,6 +65,10 @@ for t in "${targets[@]}"; do
   runs=$(grep -Eo 'stat::number_of_executed_units: [0-9]+' "$work/log" | tail -n 1 | grep -Eo '[0-9]+$')
   if [ $rc -eq 0 ]; then
     echo "fuzz_$t: ${runs:-?} executions in $((SECONDS - start)) s: nothing found"
+  elif [ $rc -eq 72 ] && [ -z "$(ls -A "$work/artifacts")" ]; then
+    # libFuzzer's exit code when it is stopped (SIGINT, SIGTERM), with no input saved.
+    failed=1
+    echo "fuzz_$t: stopped after ${runs:-?} executions in $((SECONDS - start)) s: nothing found until then"
   else
     failed=1
     echo "fuzz_$t: FOUND SOMETHING after ${runs:-?} executions (exit $rc); input in $work/artifacts/, log $work/log:"
