@@ -9,6 +9,7 @@ camera:
     fps: 30
     pixel_format: ""        # R8, YUV420, NV12, YUYV, or "" to let the node choose
     buffers: 4              # 2..32 (>= pipeline.ring_frames + 2)
+    sharpness: 0            # the ISP's sharpening off (-1 = the pipeline's default): it overshoots every edge
     reopen_interval_ms: 500 # after a disconnect, how often to ask for the camera again (10..60000)
 calibration: camera.yaml    # required
 detector:

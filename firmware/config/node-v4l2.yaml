@@ -12,6 +12,7 @@ camera:
     buffers: 4              # mmap buffers, 2..32 (>= pipeline.ring_frames + 2)
     exposure_us: -1         # manual exposure, microseconds (-1 = the camera's automatic)
     gain: -1                # analogue gain (-1 = automatic)
+    sharpness: 0            # V4L2_CID_SHARPNESS, clamped to its range (-1 = the camera's): its least sharpening
 calibration: camera.yaml    # OpenCV FileStorage or ROS camera_info YAML; required
 detector:
   dictionaries: [DICT_6X6_250]

@@ -20,7 +20,7 @@ constexpr double kMaxFps = 1000.0;
 
 void readV4l2(Fields f, platform::V4l2Config* c) {
   f.allowKeys({"device", "width", "height", "fps", "pixel_format", "buffers", "exposure_us", "gain",
-               "reopen_interval_ms"});
+               "sharpness", "reopen_interval_ms"});
   f.text("device", &c->device, true);
   f.integer("width", kMinSide, kMaxSide, &c->width);
   f.integer("height", kMinSide, kMaxSide, &c->height);
@@ -29,17 +29,20 @@ void readV4l2(Fields f, platform::V4l2Config* c) {
   f.integer("buffers", kMinBuffers, kMaxBuffers, &c->buffers);
   f.integer("exposure_us", -1, 10'000'000, &c->exposure_us);
   f.integer("gain", -1, 1'000'000, &c->gain);
+  f.integer("sharpness", -1, 1'000'000, &c->sharpness);
   f.integer("reopen_interval_ms", 10, 60'000, &c->reopen_interval_ms);
 }
 
 void readLibcamera(Fields f, platform::LibcameraConfig* c) {
-  f.allowKeys({"camera_id", "width", "height", "fps", "pixel_format", "buffers", "reopen_interval_ms"});
+  f.allowKeys(
+      {"camera_id", "width", "height", "fps", "pixel_format", "buffers", "sharpness", "reopen_interval_ms"});
   f.text("camera_id", &c->camera_id);
   f.integer("width", kMinSide, kMaxSide, &c->width);
   f.integer("height", kMinSide, kMaxSide, &c->height);
   f.number("fps", 0.0, kMaxFps, &c->fps);
   f.choice("pixel_format", {"", "R8", "YUV420", "NV12", "YUYV"}, &c->pixel_format);
   f.integer("buffers", kMinBuffers, kMaxBuffers, &c->buffers);
+  f.number("sharpness", -1.0, 16.0, &c->sharpness);  // libcamera's range for controls::Sharpness
   f.integer("reopen_interval_ms", 10, 60'000, &c->reopen_interval_ms);
 }
 

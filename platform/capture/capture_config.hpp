@@ -20,9 +20,13 @@ struct V4l2Config {
   double fps = 30.0;  ///< requested frame rate (0: the driver's default)
   /// "GREY", "Y16", "Y10", "YUYV", "NV12", or "" for the first of these the device offers.
   std::string pixel_format;
-  int buffers = 4;               ///< mmap buffers (2..32)
-  int exposure_us = -1;          ///< manual exposure when >= 0 and the device offers it
-  int gain = -1;                 ///< analogue gain when >= 0 and the device offers it
+  int buffers = 4;       ///< mmap buffers (2..32)
+  int exposure_us = -1;  ///< manual exposure when >= 0 and the device offers it
+  int gain = -1;         ///< analogue gain when >= 0 and the device offers it
+  /// V4L2_CID_SHARPNESS when >= 0 and the device offers it (clamped to its range; 0 is the least on UVC
+  /// cameras): the camera's sharpening overshoots every edge, which the corner model does not know
+  /// (docs/imaging_chains.md). -1 leaves it to the device.
+  int sharpness = -1;
   int reopen_interval_ms = 500;  ///< after an unplug, how often to try the device again
 };
 
@@ -35,6 +39,9 @@ struct LibcameraConfig {
   std::string pixel_format;  ///< "R8", "YUV420", "NV12", "YUYV", or "" to choose
   int buffers = 4;
   int reopen_interval_ms = 500;  ///< after a disconnect, how often to ask for the camera again
+  /// The ISP's sharpening (controls::Sharpness: 0 none, 1 the pipeline's default) when >= 0; -1 leaves
+  /// it to the pipeline. Sharpening overshoots every edge, which the corner model does not know.
+  double sharpness = -1.0;
 };
 
 /// The synthetic camera: the core renderer on a scene file.

@@ -254,6 +254,8 @@ class LibcameraSource final : public FrameSource {
     libcamera::ControlList controls(libcamera::controls::controls);
     const std::int64_t d_us = frameDurationUs(config_.fps);
     if (d_us > 0) controls.set(libcamera::controls::FrameDurationLimits, {d_us, d_us});
+    if (config_.sharpness >= 0.0)
+      controls.set(libcamera::controls::Sharpness, static_cast<float>(config_.sharpness));
     {
       std::lock_guard<std::mutex> lock(mutex_);
       ring_count_ = 0;

@@ -142,9 +142,40 @@ Status applyGain(V4l2Syscalls& sys, int fd, int gain, std::string* warnings) {
   return Status::success();
 }
 
+Status applySharpness(V4l2Syscalls& sys, int fd, int sharpness, std::string* warnings) {
+  v4l2_queryctrl query{};
+  int result = queryWritable(sys, fd, V4L2_CID_SHARPNESS, &query);
+  if (gone(result)) {
+    return Status::failure(StatusCode::kUnavailable, "the device went away while setting controls");
+  }
+  if (result < 0) {
+    if (warnings != nullptr)
+      warn(warnings, "sharpness " + std::to_string(sharpness) +
+                         ": the device offers no V4L2_CID_SHARPNESS; sharpening left to the device");
+    return Status::success();
+  }
+  const std::int64_t value = clampToControl(query, sharpness);
+  if (value != sharpness) {
+    if (warnings != nullptr)
+      warn(warnings, "sharpness " + std::to_string(sharpness) + " clamped to " + std::to_string(value) +
+                         " (V4L2_CID_SHARPNESS range " + std::to_string(query.minimum) + ".." +
+                         std::to_string(query.maximum) + ")");
+  }
+  result = setControl(sys, fd, V4L2_CID_SHARPNESS, value);
+  if (gone(result)) {
+    return Status::failure(StatusCode::kUnavailable, "the device went away while setting controls");
+  }
+  if (result < 0) {
+    if (warnings != nullptr)
+      warn(warnings, "sharpness: setting V4L2_CID_SHARPNESS failed (" + errnoText(result) + ")");
+  }
+  return Status::success();
+}
+
 }  // namespace
 
-Status applyV4l2Controls(V4l2Syscalls& sys, int fd, int exposure_us, int gain, std::string* warnings) {
+Status applyV4l2Controls(V4l2Syscalls& sys, int fd, int exposure_us, int gain, int sharpness,
+                         std::string* warnings) {
   if (exposure_us >= 0) {
     const Status status = applyExposure(sys, fd, exposure_us, warnings);
     if (!status.ok()) {
@@ -152,7 +183,13 @@ Status applyV4l2Controls(V4l2Syscalls& sys, int fd, int exposure_us, int gain, s
     }
   }
   if (gain >= 0) {
-    return applyGain(sys, fd, gain, warnings);
+    const Status status = applyGain(sys, fd, gain, warnings);
+    if (!status.ok()) {
+      return status;
+    }
+  }
+  if (sharpness >= 0) {
+    return applySharpness(sys, fd, sharpness, warnings);
   }
   return Status::success();
 }

@@ -88,7 +88,8 @@ Status V4l2Source::openDevice(bool first) {
   }
   if (status.ok()) status = setV4l2FrameRate(*sys_, fd_, config_.fps, &agreed.fps);
   if (status.ok()) {
-    status = applyV4l2Controls(*sys_, fd_, config_.exposure_us, config_.gain, first ? &warnings_ : nullptr);
+    status = applyV4l2Controls(*sys_, fd_, config_.exposure_us, config_.gain, config_.sharpness,
+                               first ? &warnings_ : nullptr);
   }
   if (!status.ok()) {
     return status;

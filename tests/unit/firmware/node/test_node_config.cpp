@@ -44,12 +44,14 @@ TEST_CASE("every example config parses", "[firmware_node][config]") {
   CHECK(v4l2.pipeline.rt_priority == 50);
   CHECK(v4l2.pipeline.mlockall);
   CHECK(v4l2.pipeline.thumbnail_period_s == 2.0);
+  CHECK(v4l2.camera.v4l2.sharpness == 0);  // the camera's sharpening off: the corner model has no overshoot
 
   NodeConfig libcamera;
   REQUIRE(loadNodeConfig(dir + "/node-libcamera.yaml", &libcamera, &error));
   CHECK(libcamera.camera.backend == CameraBackend::kLibcamera);
   CHECK(libcamera.lcm.prefix == "CAM1");
   CHECK(libcamera.camera.libcamera.reopen_interval_ms == 500);
+  CHECK(libcamera.camera.libcamera.sharpness == 0.0);
   CHECK(libcamera.detector.params.dictionaries[0] == DictionaryId::DICT_APRILTAG_36h11);
 }
 
@@ -149,6 +151,11 @@ TEST_CASE("bad values are errors naming the key and the range", "[firmware_node]
                    "{initial: m}\n")
             .rfind("camera.libcamera.reopen_interval_ms: must be an integer in [10, 60000], not '5'", 0) ==
         0);
+  CHECK(parseError("camera: {backend: libcamera, libcamera: {sharpness: 20}}\ncalibration: c\nmap: "
+                   "{initial: m}\n")
+            .rfind("camera.libcamera.sharpness: must be a number in [-1, 16]", 0) == 0);
+  CHECK(parseError("camera: {backend: v4l2, v4l2: {sharpness: -2}}\ncalibration: c\nmap: {initial: m}\n")
+            .rfind("camera.v4l2.sharpness: must be an integer in [-1, 1000000]", 0) == 0);
   CHECK(parseError("camera: {backend: sim, sim: {paced: yes}}\n")
             .rfind("camera.sim.paced: must be true or false", 0) == 0);
   CHECK(parseError("camera: {backend: sim}\ntracking: {window_frames: 0}\n")

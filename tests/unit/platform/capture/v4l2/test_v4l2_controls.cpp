@@ -41,10 +41,11 @@ FakeV4l2Spec specWithControls(bool analogue_gain) {
   return spec;
 }
 
-std::unique_ptr<V4l2Source> openWith(FakeV4l2Device& fake, int exposure_us, int gain) {
+std::unique_ptr<V4l2Source> openWith(FakeV4l2Device& fake, int exposure_us, int gain, int sharpness = -1) {
   V4l2Config config = test::fakeConfig();
   config.exposure_us = exposure_us;
   config.gain = gain;
+  config.sharpness = sharpness;
   std::unique_ptr<V4l2Source> source;
   REQUIRE(openV4l2Source(config, &fake, &source).ok());
   return source;
@@ -105,4 +106,38 @@ TEST_CASE("controls are left alone when not configured", "[platform_capture_v4l2
   CHECK(fake.controlWrites().empty());
   CHECK(fake.controlValue(V4L2_CID_EXPOSURE_ABSOLUTE) == 250);
   CHECK(source->warnings().empty());
+}
+
+TEST_CASE("the camera's sharpening is set when asked, clamped to its range, and said when not offered",
+          "[platform_capture_v4l2]") {
+  // A UVC camera's sharpness control: 0..7, default 3 (its sharpening on).
+  FakeV4l2Spec spec = specWithControls(false);
+  spec.controls.push_back(control(V4L2_CID_SHARPNESS, V4L2_CTRL_TYPE_INTEGER, 0, 7, 1, 3));
+  {
+    FakeV4l2Device fake(spec);
+    auto source = openWith(fake, -1, -1, 0);
+    CHECK(fake.controlValue(V4L2_CID_SHARPNESS) == 0);
+    CHECK(fake.controlWrites() == std::vector<std::uint32_t>{V4L2_CID_SHARPNESS});
+    CHECK(source->warnings().empty());
+  }
+  {
+    FakeV4l2Device fake(spec);
+    auto source = openWith(fake, -1, -1, 50);
+    CHECK(fake.controlValue(V4L2_CID_SHARPNESS) == 7);
+    CHECK(source->warnings().find("sharpness 50 clamped to 7 (V4L2_CID_SHARPNESS range 0..7)") !=
+          std::string::npos);
+  }
+  {
+    FakeV4l2Device fake(spec);
+    auto source = openWith(fake, -1, -1, -1);  // left to the camera
+    CHECK(fake.controlValue(V4L2_CID_SHARPNESS) == 3);
+    CHECK(fake.controlWrites().empty());
+  }
+  {
+    FakeV4l2Device fake(test::fakeSpecFor(V4L2_PIX_FMT_GREY));
+    auto source = openWith(fake, -1, -1, 0);
+    CHECK(source->warnings().find("sharpness 0: the device offers no V4L2_CID_SHARPNESS") !=
+          std::string::npos);
+    REQUIRE(source->start().ok());
+  }
 }
