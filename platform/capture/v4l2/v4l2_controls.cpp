@@ -55,6 +55,26 @@ int setControl(V4l2Syscalls& sys, int fd, std::uint32_t id, std::int64_t value) 
 
 std::string errnoText(int result) { return "errno " + std::to_string(-result); }
 
+// Sets control `id` (offered, `query` its description) to `requested` brought into its range and step,
+// saying so when it was clamped or refused; `label` names the config key in the warnings.
+Status setClamped(V4l2Syscalls& sys, int fd, const v4l2_queryctrl& query, std::uint32_t id, const char* name,
+                  const char* label, int requested, std::string* warnings) {
+  const std::int64_t value = clampToControl(query, requested);
+  if (value != requested && warnings != nullptr) {
+    warn(warnings, std::string(label) + " " + std::to_string(requested) + " clamped to " +
+                       std::to_string(value) + " (" + name + " range " + std::to_string(query.minimum) +
+                       ".." + std::to_string(query.maximum) + ")");
+  }
+  const int result = setControl(sys, fd, id, value);
+  if (gone(result)) {
+    return Status::failure(StatusCode::kUnavailable, "the device went away while setting controls");
+  }
+  if (result < 0 && warnings != nullptr) {
+    warn(warnings, std::string(label) + ": setting " + name + " failed (" + errnoText(result) + ")");
+  }
+  return Status::success();
+}
+
 Status applyExposure(V4l2Syscalls& sys, int fd, int exposure_us, std::string* warnings) {
   v4l2_queryctrl absolute{};
   int result = queryWritable(sys, fd, V4L2_CID_EXPOSURE_ABSOLUTE, &absolute);
@@ -124,22 +144,7 @@ Status applyGain(V4l2Syscalls& sys, int fd, int gain, std::string* warnings) {
                          "the device");
     return Status::success();
   }
-  const std::int64_t value = clampToControl(query, gain);
-  if (value != gain) {
-    if (warnings != nullptr)
-      warn(warnings, "gain " + std::to_string(gain) + " clamped to " + std::to_string(value) + " (" + name +
-                         " range " + std::to_string(query.minimum) + ".." + std::to_string(query.maximum) +
-                         ")");
-  }
-  result = setControl(sys, fd, id, value);
-  if (gone(result)) {
-    return Status::failure(StatusCode::kUnavailable, "the device went away while setting controls");
-  }
-  if (result < 0) {
-    if (warnings != nullptr)
-      warn(warnings, std::string("gain: setting ") + name + " failed (" + errnoText(result) + ")");
-  }
-  return Status::success();
+  return setClamped(sys, fd, query, id, name, "gain", gain, warnings);
 }
 
 Status applySharpness(V4l2Syscalls& sys, int fd, int sharpness, std::string* warnings) {
@@ -154,22 +159,8 @@ Status applySharpness(V4l2Syscalls& sys, int fd, int sharpness, std::string* war
                          ": the device offers no V4L2_CID_SHARPNESS; sharpening left to the device");
     return Status::success();
   }
-  const std::int64_t value = clampToControl(query, sharpness);
-  if (value != sharpness) {
-    if (warnings != nullptr)
-      warn(warnings, "sharpness " + std::to_string(sharpness) + " clamped to " + std::to_string(value) +
-                         " (V4L2_CID_SHARPNESS range " + std::to_string(query.minimum) + ".." +
-                         std::to_string(query.maximum) + ")");
-  }
-  result = setControl(sys, fd, V4L2_CID_SHARPNESS, value);
-  if (gone(result)) {
-    return Status::failure(StatusCode::kUnavailable, "the device went away while setting controls");
-  }
-  if (result < 0) {
-    if (warnings != nullptr)
-      warn(warnings, "sharpness: setting V4L2_CID_SHARPNESS failed (" + errnoText(result) + ")");
-  }
-  return Status::success();
+  return setClamped(sys, fd, query, V4L2_CID_SHARPNESS, "V4L2_CID_SHARPNESS", "sharpness", sharpness,
+                    warnings);
 }
 
 }  // namespace
