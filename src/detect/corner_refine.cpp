@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "detect/edge_intersection.hpp"
 #include "detect/edge_refine.hpp"
 #include "detect/homography.hpp"
 #include "detect/side_frame.hpp"

@@ -75,12 +75,6 @@ bool fitEdge(const ImageView& image, Point2 a, Point2 b, const EdgeFitParams& pa
 bool fitEdgeInFrame(const ImageView& image, const UndistortionMap& map, const SideFrame& frame, Point2 a,
                     Point2 b, const EdgeFitParams& params, EdgeLine* line);
 
-/// Intersection of two fitted lines and its 2x2 covariance (xx, xy, yy), the lines' errors independent.
-/// When `jac` is given it receives d(p) / d(angle, offset) of each line: jac[k][row][col] for line k,
-/// row x or y, col angle or offset (to combine corners that share a line into a joint covariance).
-bool intersectEdges(const EdgeLine& l0, const EdgeLine& l1, Point2* p, double cov[3],
-                    double jac[2][2][2] = nullptr);
-
 /// Warms the lookup tables of the edge model (called from init, so that no first-use work happens later).
 void prepareEdgeModel();
 

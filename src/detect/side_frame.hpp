@@ -39,8 +39,8 @@ bool makeSideFrame(const UndistortionMap& map, Point2 p_m, SideFrame* frame);
 /// Intersection of two lines fitted in their side frames (each EdgeLine in the coordinates r of its own
 /// frame), taken in the normalised plane and mapped to pixels through the camera. `p` is in pixels, `cov`
 /// its 2x2 covariance (xx, xy, yy) with the lines' errors independent, and `jac[k][row][col]` d(p) /
-/// d(angle, offset) of line k, as intersectEdges() gives them. False for (nearly) parallel lines or a
-/// corner that does not project.
+/// d(angle, offset) of line k, as intersectEdges() (edge_intersection.hpp) gives them. False for (nearly)
+/// parallel lines or a corner that does not project.
 bool intersectInFrames(const UndistortionMap& map, const EdgeLine& l0, const SideFrame& f0,
                        const EdgeLine& l1, const SideFrame& f1, Point2* p, double cov[3],
                        double jac[2][2][2]);
