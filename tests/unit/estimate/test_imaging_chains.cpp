@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <random>
 
 #include <opencv2/imgproc.hpp>
 
@@ -16,6 +17,22 @@
 #include "tools/common/chain/chain_trials.hpp"
 
 using namespace fidpose;
+
+namespace {
+
+// A noise-free frame of the chain at a fresh random pose (returned in *T), 0.6 px Gaussian PSF.
+cv::Mat noiseFreeFrame(std::mt19937_64& rng, const tools::chain::Camera& cam,
+                       const tools::chain::Target& target, tools::chain::Renderer& r, Eigen::Isometry3d* T) {
+  REQUIRE(tools::randomChainPose(rng, cam, target, T));
+  tools::chain::Optics optics;
+  optics.gauss_sigma_px = 0.6;
+  REQUIRE(tools::formAt(r, *T, optics));
+  tools::chain::Development dev;
+  dev.read_noise_grey = 0;
+  return r.develop(dev, 1);
+}
+
+}  // namespace
 
 TEST_CASE("imaging chain: noise-free corners agree with src/sim's", "[estimate][chain]") {
   // Two renderers that share no code, the same pose, PSF and camera, no noise: the detector must find the
@@ -44,13 +61,7 @@ TEST_CASE("imaging chain: noise-free corners agree with src/sim's", "[estimate][
   int compared = 0;
   for (int trial = 0; trial < 20; ++trial) {
     Eigen::Isometry3d T;
-    REQUIRE(tools::randomChainPose(rng, cam, target, &T));
-    tools::chain::Optics optics;
-    optics.gauss_sigma_px = 0.6;
-    REQUIRE(tools::formAt(r, T, optics));
-    tools::chain::Development dev;
-    dev.read_noise_grey = 0;
-    const cv::Mat grey = r.develop(dev, 1);
+    const cv::Mat grey = noiseFreeFrame(rng, cam, target, r, &T);
     fx.scene.clear();
     test::addMapMarkers(map, T, 1.0, &fx.scene);
     RenderParams rp;
@@ -131,13 +142,7 @@ TEST_CASE("imaging chain: OpenCV's corners share the pixel-centre convention", "
     int n = 0;
     for (int trial = 0; trial < 20; ++trial) {
       Eigen::Isometry3d T;
-      REQUIRE(tools::randomChainPose(rng, cam, target, &T));
-      tools::chain::Optics optics;
-      optics.gauss_sigma_px = 0.6;
-      REQUIRE(tools::formAt(r, T, optics));
-      tools::chain::Development dev;
-      dev.read_noise_grey = 0;
-      const tools::OpenCvResult o = opencv.run(r.develop(dev, 1));
+      const tools::OpenCvResult o = opencv.run(noiseFreeFrame(rng, cam, target, r, &T));
       for (const tools::OpenCvMarker& m : o.markers) {
         for (std::size_t k = 0; k < 4; ++k) {
           const cv::Point2d exact =
