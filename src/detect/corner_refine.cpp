@@ -205,21 +205,27 @@ int fitSides(const ImageView& image, const Point2 q[4], int grid, const std::uin
   return fitted;
 }
 
-// The sides' covariances scaled by their cluster-robust ratios (EdgeLine::robust_ratio), pooled over the
-// marker's fitted sides (weighted by their stretches) because one side has too few stretches to estimate
-// a variance well, and never below the white-noise covariance.
+// The sides' covariances scaled by the ratio of a correlation-robust variance to the white-noise one,
+// pooled over the marker's fitted sides (weighted by their stretches) because one side has too few
+// stretches to estimate a variance well, and never below the white-noise covariance. The ratio is the
+// geometric mean of the cluster sandwich's (EdgeLine::robust_ratio), which the fitted levels shrink by
+// absorbing part of each stretch's error, and the jackknife's (EdgeLine::jackknife_ratio), which that
+// leverage inflates by about as much: between the two, as the leverage-corrected sandwich is.
 void inflateForCorrelation(EdgeLine lines[4], const bool ok[4]) {
-  double sum[2] = {0.0, 0.0};
+  double cluster[2] = {0.0, 0.0};
+  double jackknife[2] = {0.0, 0.0};
   double weight = 0.0;
   for (int k = 0; k < 4; ++k) {
     if (!ok[k] || lines[k].clusters < 2) continue;
-    sum[0] += lines[k].clusters * lines[k].robust_ratio[0];
-    sum[1] += lines[k].clusters * lines[k].robust_ratio[1];
+    for (int i = 0; i < 2; ++i) {
+      cluster[i] += lines[k].clusters * lines[k].robust_ratio[i];
+      jackknife[i] += lines[k].clusters * lines[k].jackknife_ratio[i];
+    }
     weight += lines[k].clusters;
   }
   if (weight <= 0.0) return;
-  const double angle = std::max(1.0, sum[0] / weight);
-  const double offset = std::max(1.0, sum[1] / weight);
+  const double angle = std::max(1.0, std::sqrt(cluster[0] * jackknife[0]) / weight);
+  const double offset = std::max(1.0, std::sqrt(cluster[1] * jackknife[1]) / weight);
   for (int k = 0; k < 4; ++k) {
     if (!ok[k]) continue;
     lines[k].cov[0][0] *= angle;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "detect/edge_band.hpp"
 #include "detect/side_frame.hpp"
 #include "detect/undistortion_map.hpp"
 
@@ -103,165 +104,6 @@ struct InnerEdge {
   }
 };
 
-// A pixel's value as the fit reads it: through the tone curve's inverse when there is one.
-inline double level(const EdgeFitParams& p, std::uint8_t grey) {
-  return p.tone != nullptr ? static_cast<double>(p.tone[grey]) : static_cast<double>(grey);
-}
-
-// The pixel band of an edge: columns (or rows) along the edge's main axis, a range across it.
-struct Band {
-  bool horizontal;  // iterate over x columns
-  int first, last, stride;
-  double half_width;
-};
-
-template <typename F>
-void forEachPixel(const ImageView& img, Point2 a, Point2 d, Point2 n0, Point2 m, double length,
-                  const EdgeFitParams& p, const Model& model, F&& f) {
-  // Current line: normal n = R(theta) n0, offset rho at m.
-  const double ct = std::cos(model.theta), st = std::sin(model.theta);
-  const Point2 n = {ct * n0.x - st * n0.y, st * n0.x + ct * n0.y};
-  const Point2 dir = {-n.y, n.x};
-  const Point2 m_line = m + model.rho * n;  // a point on the current line
-  const bool horizontal = std::fabs(dir.x) >= std::fabs(dir.y);
-  const double t0 = p.corner_gap_px;
-  const double t1 = length - p.corner_gap_px;
-  const Point2 s0 = a + t0 * d;
-  const Point2 s1 = a + t1 * d;
-  double lo = horizontal ? std::min(s0.x, s1.x) : std::min(s0.y, s1.y);
-  double hi = horizontal ? std::max(s0.x, s1.x) : std::max(s0.y, s1.y);
-  int first = static_cast<int>(std::ceil(lo));
-  int last = static_cast<int>(std::floor(hi));
-  const int limit = horizontal ? img.width - 1 : img.height - 1;
-  first = std::max(first, 0);
-  last = std::min(last, limit);
-  if (last < first) return;
-  const int count = last - first + 1;
-  const int stride = (count + p.max_columns - 1) / p.max_columns;
-  const double across = horizontal ? std::fabs(n.y) : std::fabs(n.x);  // |d(u)/d(y or x)|
-  if (across < 1e-6) return;
-  const double reach = p.band_px / across;
-  for (int k = first; k <= last; k += stride) {
-    // Where the current line crosses this column (row).
-    double centre;
-    if (horizontal) {
-      centre = m_line.y - (k - m_line.x) * n.x / n.y;
-    } else {
-      centre = m_line.x - (k - m_line.y) * n.y / n.x;
-    }
-    const int j0 = std::max(static_cast<int>(std::ceil(centre - reach)), 0);
-    const int j1 =
-        std::min(static_cast<int>(std::floor(centre + reach)), horizontal ? img.height - 1 : img.width - 1);
-    for (int j = j0; j <= j1; ++j) {
-      const int x = horizontal ? k : j;
-      const int y = horizontal ? j : k;
-      const Point2 q = {x - m.x, y - m.y};
-      const double along = dot(q, d) + 0.5 * length;
-      if (along < t0 || along > t1) continue;
-      f(q, level(p, img.at(x, y)), n, dir);
-    }
-  }
-}
-
-// The pixels of a straight edge's band in the image.
-struct PixelBand {
-  const ImageView& img;
-  Point2 a, d, n0, m;
-  double length;
-  const EdgeFitParams& p;
-  template <typename F>
-  void operator()(const Model& model, F&& f) const {
-    forEachPixel(img, a, d, n0, m, length, p, model, f);
-  }
-};
-
-// The pixels of an edge that is straight in a side frame: the band follows its curve in the image. The
-// model's line and a, d, n0, m are in frame coordinates; so is the q handed to f (frame point - m).
-template <typename F>
-void forEachFramePixel(const ImageView& img, const UndistortionMap& map, const SideFrame& frame, Point2 a,
-                       Point2 d, Point2 n0, Point2 m, double length, const EdgeFitParams& p,
-                       const Model& model, F&& f) {
-  const double ct = std::cos(model.theta), st = std::sin(model.theta);
-  const Point2 n = {ct * n0.x - st * n0.y, st * n0.x + ct * n0.y};
-  const Point2 dir = {-n.y, n.x};
-  const Point2 m_line = m + model.rho * n;
-  const bool horizontal = std::fabs(dir.x) >= std::fabs(dir.y);
-  const double t0 = p.corner_gap_px;
-  const double t1 = length - p.corner_gap_px;
-  // The band's ends in the image.
-  Point2 e0, e1;
-  double unused[2][2];
-  if (!map.distort(frame.toNormalized(a + t0 * d), &e0, unused) ||
-      !map.distort(frame.toNormalized(a + t1 * d), &e1, unused)) {
-    return;
-  }
-  double lo = horizontal ? std::min(e0.x, e1.x) : std::min(e0.y, e1.y);
-  double hi = horizontal ? std::max(e0.x, e1.x) : std::max(e0.y, e1.y);
-  int first = static_cast<int>(std::ceil(lo));
-  int last = static_cast<int>(std::floor(hi));
-  const int limit = horizontal ? img.width - 1 : img.height - 1;
-  const int cross_limit = horizontal ? img.height - 1 : img.width - 1;
-  first = std::max(first, 0);
-  last = std::min(last, limit);
-  if (last < first || cross_limit < 1) return;
-  const int count = last - first + 1;
-  const int stride = (count + p.max_columns - 1) / p.max_columns;
-  // Frame point of pixel (k, j) of the column (row) k.
-  const auto framePoint = [&](int k, int j, Point2* r) {
-    Point2 xn;
-    if (!map.at(horizontal ? k : j, horizontal ? j : k, &xn)) return false;
-    *r = frame.fromNormalized(xn);
-    return true;
-  };
-  const double span = horizontal ? e1.x - e0.x : e1.y - e0.y;
-  for (int k = first; k <= last; k += stride) {
-    // Where the line crosses this column (row) in the image: from the chord between the band's ends, Newton
-    // steps on the signed distance tabulated at the pixel centres (linear between them). The curve lies
-    // within a pixel or two of the chord, so a few steps bracket it.
-    const double t = std::fabs(span) > 1e-9 ? (k - (horizontal ? e0.x : e0.y)) / span : 0.0;
-    double centre = horizontal ? e0.y + t * (e1.y - e0.y) : e0.x + t * (e1.x - e0.x);
-    double slope = 0.0;
-    bool located = false;
-    for (int it = 0; it < 4; ++it) {
-      if (!(std::fabs(centre) < 1e9)) break;
-      const int j0 = std::clamp(static_cast<int>(std::floor(centre)), 0, cross_limit - 1);
-      Point2 r0, r1;
-      if (!framePoint(k, j0, &r0) || !framePoint(k, j0 + 1, &r1)) break;
-      const double u0 = dot(n, r0 - m_line);
-      slope = dot(n, r1 - m_line) - u0;
-      if (std::fabs(slope) < 1e-6) break;
-      centre = j0 - u0 / slope;
-      located = true;
-      if (centre >= j0 && centre <= j0 + 1) break;
-    }
-    if (!located) continue;
-    const double reach = p.band_px / std::fabs(slope);
-    const int j0 = std::max(static_cast<int>(std::ceil(centre - reach)), 0);
-    const int j1 = std::min(static_cast<int>(std::floor(centre + reach)), cross_limit);
-    for (int j = j0; j <= j1; ++j) {
-      Point2 r;
-      if (!framePoint(k, j, &r)) continue;
-      const Point2 q = r - m;
-      const double along = dot(q, d) + 0.5 * length;
-      if (along < t0 || along > t1) continue;
-      f(q, level(p, horizontal ? img.at(k, j) : img.at(j, k)), n, dir);
-    }
-  }
-}
-
-struct FrameBand {
-  const ImageView& img;
-  const UndistortionMap& map;
-  const SideFrame& frame;
-  Point2 a, d, n0, m;
-  double length;
-  const EdgeFitParams& p;
-  template <typename F>
-  void operator()(const Model& model, F&& f) const {
-    forEachFramePixel(img, map, frame, a, d, n0, m, length, p, model, f);
-  }
-};
-
 // The residual of one pixel under the model and its derivatives by (theta, rho, dark, contrast, s).
 inline double pixelTerms(Point2 q, double value, Point2 n, Point2 dir, const InnerEdge& inner,
                          const Model& model, double inv_s, double j[5]) {
@@ -305,7 +147,7 @@ int accumulate(const Band& band, const InnerEdge& inner, const Model& model, Mat
   double sum_r2 = 0.0;
   int count = 0;
   const double inv_s = 1.0 / model.s;
-  band(model, [&](Point2 q, double value, Point2 n, Point2 dir) {
+  band(model.theta, model.rho, [&](Point2 q, double value, Point2 n, Point2 dir) {
     double j[5];
     const double r = pixelTerms(q, value, n, dir, inner, model, inv_s, j);
     int k = 0;
@@ -333,6 +175,9 @@ int accumulate(const Band& band, const InnerEdge& inner, const Model& model, Mat
 // JPEG block of 8), at most kMaxClusters along an edge.
 constexpr double kClusterPx = 8.0;
 constexpr int kMaxClusters = 64;
+// SolutionTerms::jackknife is formed only when no stretch left out multiplies the angle's or the offset's
+// variance by more than this.
+constexpr double kMaxLeaveOut = 4.0;
 
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
@@ -346,22 +191,69 @@ using Vec6 = Eigen::Matrix<double, 6, 1>;
 // fixed levels fits further towards the dark side). Index 5 of the scores is kappa's.
 struct SolutionTerms {
   Mat6 meat = Mat6::Zero();  ///< sum over stretches of g g^T, g = (J^T r, J_kappa^T r)
-  Vec5 jtk = Vec5::Zero();   ///< J^T J_kappa
-  double ktk = 0.0;          ///< J_kappa^T J_kappa
-  double ktr = 0.0;          ///< J_kappa^T r
-  int clusters = 0;          ///< stretches with pixels
+  /// The jackknife over stretches of the five-parameter fit: the sum over stretches c of d_c d_c^T, d_c
+  /// the linearised change of the parameters when c is left out, (J^T J - J_c^T J_c)^-1 J_c^T r_c. Unlike
+  /// the cluster sums it is not shrunk by the fitted levels absorbing part of each stretch's error, which
+  /// on an edge of few stretches hides much of a correlated noise. Zero when it could not be formed.
+  Mat5 jackknife = Mat5::Zero();
+  Vec5 jtk = Vec5::Zero();  ///< J^T J_kappa
+  double ktk = 0.0;         ///< J_kappa^T J_kappa
+  double ktr = 0.0;         ///< J_kappa^T r
+  int clusters = 0;         ///< stretches with pixels
 };
+
+// The linearised change of the parameters when a stretch is left out, (rest)^-1 g with rest = J^T J less
+// the stretch's J_c^T J_c and g its J_c^T r, and the angle's and the offset's variance factors without it
+// (the diagonal of rest^-1). Over the first four parameters when the spread is pinned. False when the
+// rest is not positive definite.
+bool leaveOut(const Mat5& rest, bool pinned, const Vec5& g, Vec5* d, double* v_angle, double* v_offset) {
+  // rest = L D L^T by hand: Eigen's general solvers cost ten times as much at this size, once per stretch.
+  const int n = pinned ? 4 : 5;
+  double l[5][5] = {};
+  double diag[5] = {};
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < i; ++j) {
+      double v = rest(i, j);
+      for (int k = 0; k < j; ++k) v -= l[i][k] * l[j][k] * diag[k];
+      l[i][j] = v / diag[j];
+    }
+    double v = rest(i, i);
+    for (int k = 0; k < i; ++k) v -= l[i][k] * l[i][k] * diag[k];
+    if (!(v > 0.0)) return false;
+    diag[i] = v;
+  }
+  // Three right-hand sides: g, and the unit vectors of the angle and the offset.
+  double x[3][5] = {};
+  for (int i = 0; i < n; ++i) x[0][i] = g(i);
+  x[1][0] = 1.0;
+  x[2][1] = 1.0;
+  for (auto& col : x) {
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < i; ++k) col[i] -= l[i][k] * col[k];
+    }
+    for (int i = 0; i < n; ++i) col[i] /= diag[i];
+    for (int i = n - 1; i >= 0; --i) {
+      for (int k = i + 1; k < n; ++k) col[i] -= l[k][i] * col[k];
+    }
+  }
+  d->setZero();
+  for (int i = 0; i < n; ++i) (*d)(i) = x[0][i];
+  *v_angle = x[1][0];
+  *v_offset = x[2][1];
+  return d->allFinite() && *v_angle > 0.0 && *v_offset > 0.0;
+}
 
 template <typename Band>
 void solutionTerms(const Band& band, const InnerEdge& inner, const Model& model, double t0, double t1,
-                   double length, SolutionTerms* out) {
+                   double length, const Mat5& jtj, const Mat5& inv, bool pinned, SolutionTerms* out) {
   double g[kMaxClusters][6] = {};
+  double h[kMaxClusters][15] = {};  // upper triangle of J_c^T J_c
   bool used[kMaxClusters] = {};
   double jtk[5] = {};
   double ktk = 0.0, ktr = 0.0;
   const double cluster = std::max(kClusterPx, (t1 - t0) / kMaxClusters);
   const double inv_s = 1.0 / model.s;
-  band(model, [&](Point2 q, double value, Point2 n, Point2 dir) {
+  band(model.theta, model.rho, [&](Point2 q, double value, Point2 n, Point2 dir) {
     double j[5];
     const double r = pixelTerms(q, value, n, dir, inner, model, inv_s, j);
     const double t = dot(dir, q);
@@ -373,18 +265,41 @@ void solutionTerms(const Band& band, const InnerEdge& inner, const Model& model,
       g[c][k] += j[k] * r;
       jtk[k] += j[k] * jk;
     }
+    int idx = 0;
+    for (int row = 0; row < 5; ++row) {
+      for (int col = row; col < 5; ++col) h[c][idx++] += j[row] * j[col];
+    }
     g[c][5] += jk * r;
     ktk += jk * jk;
     ktr += jk * r;
   });
   out->meat.setZero();
+  out->jackknife.setZero();
   out->clusters = 0;
+  bool jack_ok = true;
   for (int c = 0; c < kMaxClusters; ++c) {
     if (!used[c]) continue;
     ++out->clusters;
     const Eigen::Map<const Vec6> gc(g[c]);
     out->meat += gc * gc.transpose();
+    if (!jack_ok) continue;
+    Mat5 hc;
+    int idx = 0;
+    for (int row = 0; row < 5; ++row) {
+      for (int col = row; col < 5; ++col) hc(row, col) = hc(col, row) = h[c][idx++];
+    }
+    Vec5 d;
+    double v_angle = 0.0, v_offset = 0.0;
+    // A stretch the rest cannot do without (leaving it out multiplies the angle's or the offset's variance
+    // by more than kMaxLeaveOut): the leave-one-out fits say nothing of the noise then.
+    if (!leaveOut(jtj - hc, pinned, gc.head<5>(), &d, &v_angle, &v_offset) ||
+        !(v_angle < kMaxLeaveOut * inv(0, 0)) || !(v_offset < kMaxLeaveOut * inv(1, 1))) {
+      jack_ok = false;
+      continue;
+    }
+    out->jackknife += d * d.transpose();
   }
+  if (!jack_ok) out->jackknife.setZero();
   out->jtk = Eigen::Map<const Vec5>(jtk);
   out->ktk = ktk;
   out->ktr = ktr;
@@ -401,7 +316,7 @@ bool fitLine(const Band& band, Point2 n0, Point2 m, double length, const EdgeFit
     const double dark_to = inner.active() ? -0.5 : -0.75;
     double dark_sum = 0, bright_sum = 0;
     int dark_n = 0, bright_n = 0;
-    band(model, [&](Point2 q, double v, Point2 n, Point2) {
+    band(model.theta, model.rho, [&](Point2 q, double v, Point2 n, Point2) {
       const double u = dot(n, q);
       if (u < dark_to && u >= dark_from) {
         dark_sum += v;
@@ -469,7 +384,7 @@ bool fitLine(const Band& band, Point2 n0, Point2 m, double length, const EdgeFit
   if (!inv.allFinite()) return false;
   SolutionTerms terms;
   const double t0 = p.corner_gap_px, t1 = length - p.corner_gap_px;
-  solutionTerms(band, inner, model, t0, t1, length, &terms);
+  solutionTerms(band, inner, model, t0, t1, length, jtj, inv, pinned, &terms);
   const int clusters = terms.clusters;
   const double cluster_factor = clusters >= 2 ? clusters / (clusters - 1.0) : 1.0;
   if (pinned) {
@@ -547,6 +462,15 @@ bool fitLine(const Band& band, Point2 n0, Point2 m, double length, const EdgeFit
       line->robust_ratio[0] = robust(0, 0) / cov(0, 0);
       line->robust_ratio[1] = robust(1, 1) / cov(1, 1);
     }
+    line->jackknife_ratio[0] = line->robust_ratio[0];
+    line->jackknife_ratio[1] = line->robust_ratio[1];
+    const Eigen::Matrix2d jack = terms.jackknife.topLeftCorner<2, 2>() * ((clusters - 1.0) / clusters);
+    const Eigen::Matrix2d white5 = (inv * (ssr / (count - params_used))).topLeftCorner<2, 2>();
+    if (jack.allFinite() && jack(0, 0) > 0.0 && jack(1, 1) > 0.0 && white5(0, 0) > 0.0 &&
+        white5(1, 1) > 0.0) {
+      line->jackknife_ratio[0] = jack(0, 0) / white5(0, 0);
+      line->jackknife_ratio[1] = jack(1, 1) / white5(1, 1);
+    }
   }
   const double ct = std::cos(model.theta), st = std::sin(model.theta);
   line->n = {ct * n0.x - st * n0.y, st * n0.x + ct * n0.y};
@@ -577,7 +501,7 @@ bool fitEdge(const ImageView& img, Point2 a, Point2 b, const EdgeFitParams& p, E
   // Outside of a clockwise (y-down) quad: (dy, -dx).
   const Point2 n0 = {d.y, -d.x};
   const Point2 m = a + (0.5 * length) * d;
-  return fitLine(PixelBand{img, a, d, n0, m, length, p}, n0, m, length, p, line);
+  return fitLine(edge_band::PixelBand{img, a, d, n0, m, length, p}, n0, m, length, p, line);
 }
 
 bool fitEdgeInFrame(const ImageView& img, const UndistortionMap& map, const SideFrame& frame, Point2 a,
@@ -591,7 +515,7 @@ bool fitEdgeInFrame(const ImageView& img, const UndistortionMap& map, const Side
   const Point2 d = (1.0 / length) * ab;
   const Point2 n0 = {d.y, -d.x};
   const Point2 m = ar + (0.5 * length) * d;
-  return fitLine(FrameBand{img, map, frame, ar, d, n0, m, length, p}, n0, m, length, p, line);
+  return fitLine(edge_band::FrameBand{img, map, frame, ar, d, n0, m, length, p}, n0, m, length, p, line);
 }
 
 }  // namespace fidpose

@@ -30,6 +30,10 @@ struct EdgeLine {
   /// noise, a demosaic, JPEG) or of unequal variance. 1 when there are fewer than two stretches.
   double robust_ratio[2] = {1.0, 1.0};
   int clusters = 0;  ///< stretches of the edge behind robust_ratio
+  /// The same ratio from the jackknife over those stretches (each left out in turn, the fit's linearised
+  /// change): not shrunk by the fitted levels absorbing part of each stretch's error. robust_ratio when it
+  /// cannot be formed (fewer than two stretches, or one the rest of the side cannot do without).
+  double jackknife_ratio[2] = {1.0, 1.0};
   /// The illumination's relative slope along the edge (per pixel from its middle), fitted with the rest
   /// when significant (vignetting, uneven light): both levels scaled by 1 + gain_slope t. 0 when not.
   double gain_slope = 0.0;

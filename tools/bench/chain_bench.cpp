@@ -122,8 +122,8 @@ std::string chainBenchText(const ChainBenchResult& r) {
   out += buf;
 
   out +=
-      "\nThe corners by the marker's side in the image: reported sigma (RMS) / error (RMS), px, z_rms "
-      "(corners)\n\n";
+      "\nThe corners by the marker's side in the image: reported sigma (RMS) / error (RMS), px, z_rms, "
+      "the mean outward shift of the corners, px (corners)\n\n";
   out += "| condition | target | side < 30 px | 30-60 px | 60-120 px | > 120 px |\n";
   out += "|---|---|---|---|---|---|\n";
   previous.clear();
@@ -135,8 +135,8 @@ std::string chainBenchText(const ChainBenchResult& r) {
         row += " - |";
         continue;
       }
-      std::snprintf(buf, sizeof buf, " %.4f / %.4f, %.2f (%d) |", b.reportedRms(), b.actualRms(), b.zRms(),
-                    b.corners);
+      std::snprintf(buf, sizeof buf, " %.4f / %.4f, %.2f, %+.4f (%d) |", b.reportedRms(), b.actualRms(),
+                    b.zRms(), b.outwardMean(), b.corners);
       row += buf;
     }
     out += row + "\n";
@@ -164,7 +164,7 @@ std::string chainBenchJson(const ChainBenchResult& r) {
     for (const ChainCornerBin& b : s.by_size) {
       w.beginObject().key("corners").number(b.corners);
       w.key("reported_sigma_px").number(b.reportedRms(), 5).key("error_px").number(b.actualRms(), 5);
-      w.key("z_rms").number(b.zRms(), 4).endObject();
+      w.key("z_rms").number(b.zRms(), 4).key("outward_px").number(b.outwardMean(), 5).endObject();
     }
     w.endArray();
     w.key("opencv_estimated")

@@ -62,15 +62,20 @@ struct ChainCornerBin {
   double reported2 = 0;  ///< sum of the reported per-axis variance (sigma^2)
   double actual2 = 0;    ///< sum of the per-axis squared error about the exact projection
   double z2 = 0;         ///< sum of the per-axis squared error over the reported variance
-  void add(double sigma, double err2) {
+  double outward = 0;    ///< sum of the error along the marker's outward diagonal (its quad growing)
+  void add(double sigma, double err2, double outward_px) {
     ++corners;
     reported2 += sigma * sigma;
     actual2 += err2;
     z2 += err2 / (sigma * sigma);
+    outward += outward_px;
   }
   [[nodiscard]] double reportedRms() const { return corners > 0 ? std::sqrt(reported2 / corners) : 0.0; }
   [[nodiscard]] double actualRms() const { return corners > 0 ? std::sqrt(actual2 / corners) : 0.0; }
   [[nodiscard]] double zRms() const { return corners > 0 ? std::sqrt(z2 / corners) : 0.0; }
+  /// The mean error along the outward diagonal (px): positive when the detected quads are larger than
+  /// the exact ones, a bias every marker shares.
+  [[nodiscard]] double outwardMean() const { return corners > 0 ? outward / corners : 0.0; }
 };
 
 /// The ranges of the marker's side in the image (mean of its four sides, px) of ChainStats::by_size:
@@ -298,6 +303,7 @@ inline ChainStats runChainCase(bool board, const ChainCondition& cond, int poses
           side_px += 0.25 * std::sqrt(dot(e, e));
         }
         ChainCornerBin& bin = s.by_size[static_cast<std::size_t>(chainSizeBin(side_px))];
+        const Point2 centre = 0.25 * (d.corners[0] + d.corners[1] + d.corners[2] + d.corners[3]);
         for (int k = 0; k < 4; ++k) {
           const cv::Point2d exact =
               renderer.project(toCv(map.cornersT(static_cast<std::size_t>(i))[static_cast<std::size_t>(k)]));
@@ -305,7 +311,10 @@ inline ChainStats runChainCase(bool board, const ChainCondition& cond, int poses
           actual2 += 0.5 * (ex * ex + ey * ey);
           reported2 += d.corner_sigma_px[k] * d.corner_sigma_px[k];
           z2 += 0.5 * (ex * ex + ey * ey) / (d.corner_sigma_px[k] * d.corner_sigma_px[k]);
-          bin.add(d.corner_sigma_px[k], 0.5 * (ex * ex + ey * ey));
+          const Point2 out = d.corners[k] - centre;
+          const double out_norm = std::sqrt(dot(out, out));
+          bin.add(d.corner_sigma_px[k], 0.5 * (ex * ex + ey * ey),
+                  out_norm > 0.0 ? (ex * out.x + ey * out.y) / out_norm : 0.0);
           ++s.corners;
         }
       }
