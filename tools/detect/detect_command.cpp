@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <charconv>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -207,7 +206,7 @@ std::optional<int> bitsFromArgs(const ParsedArgs& args) {
   return value;
 }
 
-/// The pose options, checked: --marker-length and --map need --camera; the length is a positive number.
+/// The pose options, checked: --marker-length and --map need --camera; the length is a number in range.
 std::optional<PoseSettings> poseSettingsFromArgs(const ParsedArgs& args) {
   const std::optional<std::string> camera = args.value("camera");
   const std::optional<std::string> length = args.value("marker-length");
@@ -219,19 +218,8 @@ std::optional<PoseSettings> poseSettingsFromArgs(const ParsedArgs& args) {
   }
   PoseSettings settings;
   settings.camera_path = *camera;
-  if (length) {
-    std::size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(*length, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != length->size() || !std::isfinite(value) || value <= 0.0) {
-      throw UsageError("--marker-length: '" + *length + "' is not a positive length in metres");
-    }
-    settings.marker_length = value;
-  }
+  // A marker side in metres, from a tenth of a millimetre to a kilometre.
+  if (length) settings.marker_length = *args.number("marker-length", 1e-4, 1e3);
   if (map) settings.map_path = *map;
   return settings;
 }

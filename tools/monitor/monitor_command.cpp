@@ -112,18 +112,8 @@ int run(const std::vector<std::string>& args) {
   if (const Status s = platform::makeChannelNames(prefix, &channels); !s.ok()) {
     throw UsageError("--prefix '" + prefix + "': " + (s.detail ? s.detail : "not a channel prefix"));
   }
-  double timeout_s = 10.0;
-  if (auto v = parsed.value("timeout")) {
-    std::size_t used = 0;
-    try {
-      timeout_s = std::stod(*v, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != v->size() || v->empty() || !(timeout_s >= 0.0)) {
-      throw UsageError("--timeout: '" + *v + "' is not a number of seconds >= 0");
-    }
-  }
+  // Seconds without a message; 0 waits for ever. At most a year.
+  const double timeout_s = parsed.number("timeout", 0.0, 365.0 * 86400.0).value_or(10.0);
   int max_poses = 0;
   if (auto n = parsed.positiveInt("frames")) max_poses = *n;
   MonitorOptions options;

@@ -114,6 +114,28 @@ TEST_CASE("usage: help texts and command-line mistakes", "[cli]") {
   }
 }
 
+TEST_CASE("detect --marker-length and monitor --timeout read their numbers as every option does", "[cli]") {
+  const std::string photo = (realDir() / "choriginal.jpg").string();
+  for (const char* bad : {"0", "-0.05", "0.05m", "inf", "nan", "", "1e999"}) {
+    INFO(bad);
+    const auto detect = runFidpose({"detect", "--camera", "camera.yaml", "--marker-length", bad, photo});
+    CHECK(detect.exit_code == 2);
+    CHECK(detect.out.empty());
+    const auto err = lines(detect.err);
+    REQUIRE(err.size() == 1);
+    CHECK(err[0].find("--marker-length") != std::string::npos);
+    CHECK(err[0].find("0.0001..1000") != std::string::npos);
+  }
+  for (const char* bad : {"-1", "ten", "1e999", "nan", ""}) {
+    INFO(bad);
+    const auto monitor = runFidpose({"monitor", "--timeout", bad});
+    CHECK(monitor.exit_code == 2);
+    const auto err = lines(monitor.err);
+    REQUIRE(err.size() == 1);
+    CHECK(err[0].find("--timeout") != std::string::npos);
+  }
+}
+
 TEST_CASE("detect --tone-gamma: a number in 0.2..5, and the corners it gives on a webcam JPEG", "[cli]") {
   const std::string photo = (realDir() / "choriginal.jpg").string();
   for (const char* bad : {"0", "7", "two", "nan", ""}) {
