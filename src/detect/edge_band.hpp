@@ -20,27 +20,42 @@ inline double level(const EdgeFitParams& p, std::uint8_t grey) {
   return p.tone != nullptr ? static_cast<double>(p.tone[grey]) : static_cast<double>(grey);
 }
 
+// The current line: the normal n0 turned by theta, through m moved by rho along it; and whether the band
+// is walked by columns (the line nearer horizontal) or by rows.
+struct CurrentLine {
+  Point2 n, dir, m_line;
+  bool horizontal;
+  CurrentLine(Point2 n0, Point2 m, double theta, double rho) {
+    const double ct = std::cos(theta), st = std::sin(theta);
+    n = {ct * n0.x - st * n0.y, st * n0.x + ct * n0.y};
+    dir = {-n.y, n.x};
+    m_line = m + rho * n;
+    horizontal = std::fabs(dir.x) >= std::fabs(dir.y);
+  }
+};
+
+// The columns (rows) between the band's ends e0 and e1 along the walking axis, within 0..limit. False when
+// there are none.
+inline bool walkRange(const CurrentLine& line, Point2 e0, Point2 e1, int limit, int* first, int* last) {
+  const double lo = line.horizontal ? std::min(e0.x, e1.x) : std::min(e0.y, e1.y);
+  const double hi = line.horizontal ? std::max(e0.x, e1.x) : std::max(e0.y, e1.y);
+  *first = std::max(static_cast<int>(std::ceil(lo)), 0);
+  *last = std::min(static_cast<int>(std::floor(hi)), limit);
+  return *last >= *first;
+}
+
 template <typename F>
 void forEachPixel(const ImageView& img, Point2 a, Point2 d, Point2 n0, Point2 m, double length,
                   const EdgeFitParams& p, double theta, double rho, F&& f) {
-  // Current line: normal n = R(theta) n0, offset rho at m.
-  const double ct = std::cos(theta), st = std::sin(theta);
-  const Point2 n = {ct * n0.x - st * n0.y, st * n0.x + ct * n0.y};
-  const Point2 dir = {-n.y, n.x};
-  const Point2 m_line = m + rho * n;  // a point on the current line
-  const bool horizontal = std::fabs(dir.x) >= std::fabs(dir.y);
+  const CurrentLine line(n0, m, theta, rho);
+  const Point2 n = line.n, dir = line.dir, m_line = line.m_line;
+  const bool horizontal = line.horizontal;
   const double t0 = p.corner_gap_px;
   const double t1 = length - p.corner_gap_px;
-  const Point2 s0 = a + t0 * d;
-  const Point2 s1 = a + t1 * d;
-  double lo = horizontal ? std::min(s0.x, s1.x) : std::min(s0.y, s1.y);
-  double hi = horizontal ? std::max(s0.x, s1.x) : std::max(s0.y, s1.y);
-  int first = static_cast<int>(std::ceil(lo));
-  int last = static_cast<int>(std::floor(hi));
-  const int limit = horizontal ? img.width - 1 : img.height - 1;
-  first = std::max(first, 0);
-  last = std::min(last, limit);
-  if (last < first) return;
+  int first = 0, last = 0;
+  if (!walkRange(line, a + t0 * d, a + t1 * d, horizontal ? img.width - 1 : img.height - 1, &first, &last)) {
+    return;
+  }
   const int count = last - first + 1;
   const int stride = (count + p.max_columns - 1) / p.max_columns;
   const double across = horizontal ? std::fabs(n.y) : std::fabs(n.x);  // |d(u)/d(y or x)|
@@ -86,11 +101,9 @@ template <typename F>
 void forEachFramePixel(const ImageView& img, const UndistortionMap& map, const SideFrame& frame, Point2 a,
                        Point2 d, Point2 n0, Point2 m, double length, const EdgeFitParams& p, double theta,
                        double rho, F&& f) {
-  const double ct = std::cos(theta), st = std::sin(theta);
-  const Point2 n = {ct * n0.x - st * n0.y, st * n0.x + ct * n0.y};
-  const Point2 dir = {-n.y, n.x};
-  const Point2 m_line = m + rho * n;
-  const bool horizontal = std::fabs(dir.x) >= std::fabs(dir.y);
+  const CurrentLine line(n0, m, theta, rho);
+  const Point2 n = line.n, dir = line.dir, m_line = line.m_line;
+  const bool horizontal = line.horizontal;
   const double t0 = p.corner_gap_px;
   const double t1 = length - p.corner_gap_px;
   // The band's ends in the image.
@@ -100,15 +113,12 @@ void forEachFramePixel(const ImageView& img, const UndistortionMap& map, const S
       !map.distort(frame.toNormalized(a + t1 * d), &e1, unused)) {
     return;
   }
-  double lo = horizontal ? std::min(e0.x, e1.x) : std::min(e0.y, e1.y);
-  double hi = horizontal ? std::max(e0.x, e1.x) : std::max(e0.y, e1.y);
-  int first = static_cast<int>(std::ceil(lo));
-  int last = static_cast<int>(std::floor(hi));
-  const int limit = horizontal ? img.width - 1 : img.height - 1;
   const int cross_limit = horizontal ? img.height - 1 : img.width - 1;
-  first = std::max(first, 0);
-  last = std::min(last, limit);
-  if (last < first || cross_limit < 1) return;
+  int first = 0, last = 0;
+  if (!walkRange(line, e0, e1, horizontal ? img.width - 1 : img.height - 1, &first, &last) ||
+      cross_limit < 1) {
+    return;
+  }
   const int count = last - first + 1;
   const int stride = (count + p.max_columns - 1) / p.max_columns;
   // Frame point of pixel (k, j) of the column (row) k.
