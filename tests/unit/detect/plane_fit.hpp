@@ -18,7 +18,7 @@ namespace fidpose::test {
 /// What the fit left.
 struct PlaneFit {
   int markers = 0;
-  int parameters = 0;
+  int parameters = 0;            ///< fitted parameters the data determine (the sheet frame's gauge left out)
   double rms_px = 0.0;           ///< per-axis RMS residual, corrected for the parameters fitted
   std::vector<double> residual;  ///< per corner coordinate, pixels
   bool converged = false;
@@ -119,7 +119,9 @@ inline PlaneFit fitPlanarBoard(const std::vector<Eigen::Matrix<double, 4, 2>>& c
     }
   }
   out.markers = n;
-  out.parameters = 8 + per * n;
+  // The sheet's own frame is free: a similarity of it (a shift, a turn and, with free sizes, a scale) moved
+  // into H leaves every corner where it is, so those are not parameters the data pay for.
+  out.parameters = 8 + per * n - (free_size ? 4 : 3);
   out.residual.assign(r.data(), r.data() + r.size());
   out.rms_px = std::sqrt(r.squaredNorm() / (m - out.parameters));
   return out;
