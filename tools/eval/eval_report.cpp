@@ -68,9 +68,10 @@ std::string noiseModelText(const NoiseModelSummary& s, bool markdown) {
     gammas += (i == 0 ? "" : ", ") + formatSignificant(s.tone_gammas[i], 3);
   const bool linear = s.tone_gammas.size() == 1 && s.tone_gammas[0] == 1.0;
   if (!markdown) {
-    out << "noise model: corners from the edge fits' residuals (cluster-robust), tone curve gamma " << gammas
-        << (linear ? " (grey levels taken as linear)" : "") << ", variance factor > 1 on " << s.scaled
-        << " of " << s.recorded << " estimates";
+    out << "noise model: corners from the edge fits' residuals (correlation-robust over 8 px stretches), "
+           "tone curve gamma "
+        << gammas << (linear ? " (grey levels taken as linear)" : "") << ", variance factor > 1 on "
+        << s.scaled << " of " << s.recorded << " estimates";
     if (s.scaled > 0)
       out << " (median " << formatFixed(s.median_factor, 2) << ", largest " << formatFixed(s.max_factor, 2)
           << ")";
@@ -78,9 +79,10 @@ std::string noiseModelText(const NoiseModelSummary& s, bool markdown) {
     return out.str();
   }
   out << "Each corner's covariance comes from the straight-edge fits of its two sides: the fit's residual "
-         "variance times its inverse normal matrix, scaled by the cluster-robust ratio of the residuals over "
-         "8 px stretches of the edge (noise correlated by a demosaic, JPEG or a blur after the noise), the "
-         "corner the intersection of the two lines; the pose's covariance is propagated from them "
+         "variance times its inverse normal matrix, scaled by a correlation-robust ratio over 8 px stretches "
+         "of the edge (noise correlated by a demosaic, JPEG or a blur after the noise: the geometric mean of "
+         "the cluster sandwich's ratio and a jackknife's over the stretches), the corner the intersection of "
+         "the two lines; the pose's covariance is propagated from them "
          "(docs/imaging_chains.md).\n\n";
   out << "- **Tone curve**: the sides were fitted ";
   if (linear) {

@@ -108,8 +108,8 @@ struct NoiseModelSummary {
 NoiseModelSummary noiseModelSummary(const std::vector<FrameResult>& frames);
 
 /// The noise model in words: where the corner covariance comes from (the edge fits' residuals, the
-/// cluster-robust ratio), the tone curve and how often the a-posteriori variance factor scaled it; or that
-/// the pipeline did not record it. One paragraph, Markdown (`markdown`) or one plain line.
+/// correlation-robust ratio), the tone curve and how often the a-posteriori variance factor scaled it; or
+/// that the pipeline did not record it. One paragraph, Markdown (`markdown`) or one plain line.
 std::string noiseModelText(const NoiseModelSummary& s, bool markdown);
 
 /// The Markdown page of the report; `plots` are linked as plots/<file>.

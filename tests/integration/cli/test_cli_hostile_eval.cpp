@@ -206,8 +206,10 @@ TEST_CASE("fidpose eval reads the noise model of the poses and refuses a forged 
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   CHECK(contains(readFile(root / "rep" / "report.md"), "## Noise model"));
-  CHECK(contains(r.out,
-                 "noise model: corners from the edge fits' residuals (cluster-robust), tone curve gamma 1"));
+  CHECK(
+      contains(r.out,
+               "noise model: corners from the edge fits' residuals (correlation-robust over 8 px stretches), "
+               "tone curve gamma 1"));
 
   const std::size_t at = log[1].find("\"variance_factor\": ");
   REQUIRE(at != std::string::npos);
