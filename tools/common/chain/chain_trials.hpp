@@ -74,7 +74,7 @@ struct ChainCornerBin {
   [[nodiscard]] double actualRms() const { return corners > 0 ? std::sqrt(actual2 / corners) : 0.0; }
   [[nodiscard]] double zRms() const { return corners > 0 ? std::sqrt(z2 / corners) : 0.0; }
   /// The mean error along the outward diagonal (px): positive when the detected quads are larger than
-  /// the exact ones, a bias every marker shares.
+  /// the exact ones, a bias all four corners of a marker share (which its joint covariance cannot hold).
   [[nodiscard]] double outwardMean() const { return corners > 0 ? outward / corners : 0.0; }
 };
 
