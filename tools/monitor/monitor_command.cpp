@@ -37,7 +37,7 @@ summary: poses per status, latency p50/p99 and, with --scene, the accuracy again
                     frame_seq mod (frames of the scene)
   --target NAME     the target the poses are of (default: the scene's only target)
   --frames N        stop after N poses
-  --timeout S       stop after S seconds without any message (default 10; 0: never)
+  --timeout S       stop after S seconds without any message (default 10, at most 86400; 0: never)
   --loop-frames N   the period of frame_seq when the node replays N prerendered frames
   --quiet           no live lines, only the summary
 )";
@@ -112,8 +112,8 @@ int run(const std::vector<std::string>& args) {
   if (const Status s = platform::makeChannelNames(prefix, &channels); !s.ok()) {
     throw UsageError("--prefix '" + prefix + "': " + (s.detail ? s.detail : "not a channel prefix"));
   }
-  // Seconds without a message; 0 waits for ever. At most a year.
-  const double timeout_s = parsed.number("timeout", 0.0, 365.0 * 86400.0).value_or(10.0);
+  // Seconds without a message, at most a day; 0 waits for ever.
+  const double timeout_s = parsed.number("timeout", 0.0, 86400.0).value_or(10.0);
   int max_poses = 0;
   if (auto n = parsed.positiveInt("frames")) max_poses = *n;
   MonitorOptions options;
