@@ -28,6 +28,9 @@ struct ObservationBlock {
   /// factors cov itself when it is not set.
   Eigen::Matrix<double, 8, 8> whitening = Eigen::Matrix<double, 8, 8>::Identity();
   bool whitening_ready = false;
+  /// The four points are a square marker's corners in order around it (detected corners, not dots):
+  /// RefineOptions::fit_edge_shift moves them as their sides move along their normals.
+  bool quad = false;
 
   /// Computes `whitening` from cov_px2 (top-left 2 count square; identity elsewhere) once, so repeated
   /// refinements do not factor it again. False when the covariance is not positive definite.
@@ -50,6 +53,14 @@ struct RefineOptions {
   /// Off by default: two refinements that reach the same minimum then end closer together, which changes
   /// how often a single marker's two starts are found to be one solution (estimate/marker_pose).
   bool stop_on_predicted_decrease = false;
+  /// Also fit one edge shift (pixels, positive outwards) common to every quad block: each side of each
+  /// marker moves along its normal by it, and each corner with the two sides it joins. An imaging chain
+  /// that blurs, sharpens or compresses the image moves every marker's fitted sides alike (blur shrinks a
+  /// small marker's dark square, sharpening grows it); a pose fitted without the shift takes that bias
+  /// and its covariance does not know it. With two or more markers the shift is told apart from the pose
+  /// by the markers' shapes against their spacing; the covariance is the pose's marginal, the shift's
+  /// uncertainty included. Needs quad blocks; a single marker's shift is the same as its depth.
+  bool fit_edge_shift = false;
 };
 
 /// The refined pose and what it rests on.
@@ -62,6 +73,8 @@ struct RefineResult {
   int points = 0;         ///< points used
   int iterations = 0;
   bool converged = false;
+  double edge_shift_px = 0.0;        ///< the fitted edge shift (RefineOptions::fit_edge_shift), else 0
+  double edge_shift_sigma_px = 0.0;  ///< its standard deviation, 0 when not fitted
 };
 
 /// Levenberg-Marquardt on the reprojection error of `blocks`, starting from `T_init`, each block whitened
@@ -77,9 +90,16 @@ Status refinePose(const CameraModel& camera, const ObservationBlock* blocks, int
                   const Pose& T_init, const RefineOptions& options, RefineResult* result,
                   double* block_chi2 = nullptr);
 
-/// Chi-square and the pixel residuals of `blocks` at a pose, without refining (for comparing hypotheses).
-/// False when a point is behind the camera.
+/// Chi-square and the pixel residuals of `blocks` at a pose (and, for quad blocks, an edge shift as
+/// RefineResult::edge_shift_px), without refining (for comparing hypotheses). False when a point is
+/// behind the camera.
 bool evaluatePose(const CameraModel& camera, const ObservationBlock* blocks, int block_count,
-                  const Pose& T_C_T, double* chi2, double* rms_px);
+                  const Pose& T_C_T, double* chi2, double* rms_px, double edge_shift_px = 0.0);
+
+/// How each corner of a quad block moves when every side moves outwards along its normal by one pixel
+/// (RefineOptions::fit_edge_shift): corner k joins the sides (k-1, k) and (k, k+1) and moves by d with
+/// n1.d = n2.d = 1 for their outward unit normals, taken from the observed corners (the shift is small:
+/// its direction needs no better). False when the block is no quad or two of its sides are parallel.
+bool edgeShiftDirections(const ObservationBlock& blk, Eigen::Vector2d out[4]);
 
 }  // namespace fidpose

@@ -24,14 +24,15 @@ double chiSquareMedian(double k) {
 }
 
 // The markers' median chi-square over its expectation (`scratch` holds `count` values). A marker's eight
-// whitened residuals about a pose fitted to `count` markers keep 8 - 6 / count degrees of freedom.
-double varianceFactor(const double* chi2, int count, double* scratch) {
+// whitened residuals about `fitted` parameters (the pose's six, and the edge shift) fitted to `count`
+// markers keep 8 - fitted / count degrees of freedom.
+double varianceFactor(const double* chi2, int count, int fitted, double* scratch) {
   if (count < 2) return 1.0;
   std::copy(chi2, chi2 + count, scratch);
   std::nth_element(scratch, scratch + count / 2, scratch + count);
   double median = scratch[count / 2];
   if (count % 2 == 0) median = 0.5 * (median + *std::max_element(scratch, scratch + count / 2));
-  return median / chiSquareMedian(8.0 - 6.0 / count);
+  return median / chiSquareMedian(8.0 - static_cast<double>(fitted) / count);
 }
 
 }  // namespace
@@ -52,6 +53,9 @@ Status TargetPoseEstimator::init(int max_markers, const RansacOptions& ransac, c
   // No two refinements are compared here, so the refinement may end on the predicted decrease, saving the
   // evaluations that rounding would decide.
   refine_options_.stop_on_predicted_decrease = true;
+  // Blur, sharpening and compression move every marker's sides alike; with two markers or more that
+  // shift is fitted, so that the pose does not take it (docs/imaging_chains.md: the common edge shift).
+  refine_options_.fit_edge_shift = true;
   correspondences_.allocate(static_cast<std::size_t>(4 * max_markers));
   blocks_.reset(new ObservationBlock[static_cast<std::size_t>(max_markers)]);
   active_.reset(new ObservationBlock[static_cast<std::size_t>(max_markers)]);
@@ -123,6 +127,7 @@ Status TargetPoseEstimator::estimate(const CameraModel& camera, const MarkerMap&
     const MarkerDetection& d = detections[detection_of_group_[static_cast<std::size_t>(group_id)]];
     ObservationBlock& blk = blocks_[static_cast<std::size_t>(all)];
     blk.count = 4;
+    blk.quad = d.kind != MarkerKind::kDots;
     for (int k = 0; k < 4; ++k) {
       const Correspondence& pixel_side = correspondences_[static_cast<std::size_t>(grp.first + k)];
       const Correspondence& point_side =
@@ -158,7 +163,8 @@ Status TargetPoseEstimator::estimate(const CameraModel& camera, const MarkerMap&
     bool changed = false;
     for (int i = 0; i < all; ++i) {
       double chi2 = 0.0, rms = 0.0;
-      const bool evaluated = evaluatePose(camera, &blocks_[static_cast<std::size_t>(i)], 1, T, &chi2, &rms);
+      const bool evaluated = evaluatePose(camera, &blocks_[static_cast<std::size_t>(i)], 1, T, &chi2, &rms,
+                                          pose->refined.edge_shift_px);
       chi2_[static_cast<std::size_t>(i)] = evaluated ? chi2 : std::numeric_limits<double>::infinity();
     }
     // After the first refinement: do the corners scatter about the pose as their covariances say? When
@@ -169,9 +175,10 @@ Status TargetPoseEstimator::estimate(const CameraModel& camera, const MarkerMap&
       double total = 0.0;
       for (int i = 0; i < all; ++i)
         total += selected_[static_cast<std::size_t>(i)] ? chi2_[static_cast<std::size_t>(i)] : 0.0;
-      const int dof = 8 * used - 6;
+      const int fitted = pose->refined.edge_shift_sigma_px > 0.0 ? 7 : 6;
+      const int dof = 8 * used - fitted;
       if (dof > 0 && total > chiSquare95(dof)) {
-        const double factor = varianceFactor(chi2_.get(), all, chi2_scratch_.get());
+        const double factor = varianceFactor(chi2_.get(), all, fitted, chi2_scratch_.get());
         if (factor > 1.0) {
           pose->variance_factor = factor;
           for (int i = 0; i < all; ++i) {
@@ -193,7 +200,7 @@ Status TargetPoseEstimator::estimate(const CameraModel& camera, const MarkerMap&
     if (!changed) break;
   }
   pose->markers_used = used;
-  pose->dof = 2 * pose->refined.points - 6;
+  pose->dof = 2 * pose->refined.points - (pose->refined.edge_shift_sigma_px > 0.0 ? 7 : 6);
   return Status::success();
 }
 

@@ -11,10 +11,11 @@ namespace fidpose {
 namespace {
 
 using Mat6 = Eigen::Matrix<double, 6, 6>;
-using Mat7 = Eigen::Matrix<double, 7, 7>;
 using Mat8 = Eigen::Matrix<double, 8, 8>;
-using BlockSystem = Eigen::Matrix<double, 8, 7>;  // rows [J r] of one block, as in pose_refine
-constexpr int kResidualColumn = 6;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using BlockSystem = Eigen::Matrix<double, 8, 8>;  // rows [J g r] of one block, as in pose_refine
+constexpr int kShiftColumn = 6;
+constexpr int kResidualColumn = 7;
 constexpr int kMaxCapacity = 64;
 constexpr int kMaxBlocks = 1 << 16;
 
@@ -55,6 +56,9 @@ Status SlidingWindow::init(const WindowOptions& options, const CameraModel& came
   y_.reset(new Vec12[k + 1]);
   delta_.reset(new Vec12[k + 1]);
   llt_.reset(new Eigen::LLT<Mat12>[k + 1]);
+  shift_.reset(new double[k]);
+  trial_shift_.reset(new double[k + 1]);
+  frame_shift_.reset(new FrameShift[k + 1]);
   clear();
   return Status::success();
 }
@@ -110,6 +114,7 @@ void SlidingWindow::start(std::int64_t t_us, const TrackState& initial, const Ma
   clear();
   size_ = 1;
   states_[0] = initial;
+  shift_[0] = 0.0;
   t_us_[0] = t_us;
   prior_mean_ = initial;
   prior_information_ = 0.5 * (prior_information + prior_information.transpose());
@@ -135,7 +140,8 @@ Status SlidingWindow::push(std::int64_t t_us, const TrackState& initial, const O
     D0.noalias() += Jp.transpose() * prior_information_ * Jp;
     g0.noalias() -= Jp.transpose() * (prior_information_ * ep);
     double cost = 0.0;
-    if (!addFrame(0, oldest, &D0, &g0, &cost, nullptr))
+    FrameShift eliminated;
+    if (!addFrame(0, oldest, shift_[0], &D0, &g0, &cost, nullptr, &eliminated))
       return Status::failure(StatusCode::kDegenerate,
                              "sliding window: a point of the oldest frame is behind the camera");
     const Vec12 em = motionResidual(oldest, next, dt, &Ja, &Jb);
@@ -167,6 +173,7 @@ Status SlidingWindow::push(std::int64_t t_us, const TrackState& initial, const O
     prior_information_ = information;
     for (int i = 0; i + 1 < size_; ++i) {
       states_[static_cast<std::size_t>(i)] = states_[static_cast<std::size_t>(i + 1)];
+      shift_[static_cast<std::size_t>(i)] = shift_[static_cast<std::size_t>(i + 1)];
       t_us_[static_cast<std::size_t>(i)] = t_us_[static_cast<std::size_t>(i + 1)];
       block_counts_[static_cast<std::size_t>(i)] = block_counts_[static_cast<std::size_t>(i + 1)];
     }
@@ -175,28 +182,40 @@ Status SlidingWindow::push(std::int64_t t_us, const TrackState& initial, const O
   }
   const auto n = static_cast<std::size_t>(size_);
   states_[n] = initial;
+  shift_[n] = 0.0;
   t_us_[n] = t_us;
   ++size_;
   storeBlocks(size_ - 1, blocks, count, dropped);
   return Status::success();
 }
 
-bool SlidingWindow::addFrame(int i, const TrackState& state, Mat12* D, Vec12* g, double* cost,
-                             WindowSolution* stats) const {
+bool SlidingWindow::addFrame(int i, const TrackState& state, double shift, Mat12* D, Vec12* g, double* cost,
+                             WindowSolution* stats, FrameShift* eliminated) const {
   const ObservationBlock* blocks = blocksOf(i);
   const int count = block_counts_[static_cast<std::size_t>(i)];
   const Pose& T = state.T_C_T;
+  // The frame's edge shift is fitted where refinePose fits it: two quad blocks or more.
+  int quads = 0;
+  for (int b = 0; b < count; ++b) quads += blocks[b].quad && blocks[b].count == 4;
+  const bool shifted = quads >= 2;
+  if (D != nullptr) *eliminated = FrameShift{};
   double px2 = 0.0;
   for (int b = 0; b < count; ++b) {
     const ObservationBlock& blk = blocks[b];
     BlockSystem A = BlockSystem::Zero();
     double block_px2 = 0.0;
+    Eigen::Vector2d grow[4];
+    const bool quad_shift = shifted && edgeShiftDirections(blk, grow);
     for (int p = 0; p < blk.count; ++p) {
       const Eigen::Vector3d Rp = T.linear() * blk.p_T[p];
       Eigen::Vector2d px;
       Eigen::Matrix<double, 2, 3> J_p;
       if (!camera_->project(Rp + T.translation(), &px, &J_p)) return false;
-      const Eigen::Vector2d r = blk.px[p] - px;
+      Eigen::Vector2d r = blk.px[p] - px;
+      if (quad_shift) {
+        r -= shift * grow[p];
+        A.block<2, 1>(2 * p, kShiftColumn) = grow[p];
+      }
       A.block<2, 1>(2 * p, kResidualColumn) = r;
       block_px2 += r.squaredNorm();
       // d px / d theta = -J_p [Rp]x, whose rows are (Rp x J_p_row)^T.
@@ -222,18 +241,31 @@ bool SlidingWindow::addFrame(int i, const TrackState& state, Mat12* D, Vec12* g,
       }
     }
     if (D != nullptr) {
-      Mat7 N;
-      N.noalias() = Aw.transpose() * Aw;
-      D->topLeftCorner<6, 6>() += weight * N.topLeftCorner<6, 6>();
-      g->head<6>() += weight * N.block<6, 1>(0, kResidualColumn);
+      Eigen::Matrix<double, 7, 8> P;  // [J g]^T [J g r]
+      P.noalias() = Aw.leftCols<7>().transpose() * Aw;
+      D->topLeftCorner<6, 6>() += weight * P.topLeftCorner<6, 6>();
+      g->head<6>() += weight * P.block<6, 1>(0, kResidualColumn);
+      if (shifted) {
+        eliminated->h += weight * P.block<6, 1>(0, kShiftColumn);
+        eliminated->hbb += weight * P(kShiftColumn, kShiftColumn);
+        eliminated->gb += weight * P(kShiftColumn, kResidualColumn);
+      }
+    }
+  }
+  if (D != nullptr) {
+    eliminated->fitted = shifted && eliminated->hbb > 0.0;
+    if (eliminated->fitted) {
+      // The shift eliminated (Schur complement): the pose rows hold its marginal information.
+      D->topLeftCorner<6, 6>().noalias() -= eliminated->h * eliminated->h.transpose() / eliminated->hbb;
+      g->head<6>() -= eliminated->h * (eliminated->gb / eliminated->hbb);
     }
   }
   if (stats != nullptr) stats->rms_px = stats->points > 0 ? std::sqrt(px2 / stats->points) : 0.0;
   return true;
 }
 
-bool SlidingWindow::buildSystem(const TrackState* states, bool with_system, double* cost,
-                                WindowSolution* stats) {
+bool SlidingWindow::buildSystem(const TrackState* states, const double* shifts, bool with_system,
+                                double* cost, WindowSolution* stats) {
   const int n = size_;
   *cost = 0.0;
   if (with_system) {
@@ -271,8 +303,8 @@ bool SlidingWindow::buildSystem(const TrackState* states, bool with_system, doub
   for (int i = 0; i < n; ++i) {
     const auto a = static_cast<std::size_t>(i);
     WindowSolution* frame_stats = (i == n - 1) ? stats : nullptr;
-    if (!addFrame(i, states[a], with_system ? &D_[a] : nullptr, with_system ? &g_[a] : nullptr, cost,
-                  frame_stats))
+    if (!addFrame(i, states[a], shifts[a], with_system ? &D_[a] : nullptr, with_system ? &g_[a] : nullptr,
+                  cost, frame_stats, &frame_shift_[a]))
       return false;
   }
   return std::isfinite(*cost);
@@ -308,7 +340,7 @@ Status SlidingWindow::solve(int max_iterations, WindowSolution* solution) {
   if (size_ == 0) return Status::failure(StatusCode::kInvalidArgument, "sliding window: empty");
   const auto n = static_cast<std::size_t>(size_);
   double cost = 0.0;
-  if (!buildSystem(states_.get(), true, &cost, nullptr))
+  if (!buildSystem(states_.get(), shift_.get(), true, &cost, nullptr))
     return Status::failure(StatusCode::kDegenerate, "sliding window: a point is behind the camera");
   double lambda = 1e-6;
   int it = 0;
@@ -323,16 +355,24 @@ Status SlidingWindow::solve(int max_iterations, WindowSolution* solution) {
     for (std::size_t i = 0; i < n; ++i) {
       trial_[i] = applyStateUpdate(states_[i], delta_[i]);
       step = std::max(step, delta_[i].cwiseAbs().maxCoeff());
+      // The eliminated shift's step, by back substitution.
+      const FrameShift& fs = frame_shift_[i];
+      const double shift_step = fs.fitted ? (fs.gb - fs.h.dot(delta_[i].head<6>())) / fs.hbb : 0.0;
+      trial_shift_[i] = shift_[i] + shift_step;
+      step = std::max(step, std::abs(shift_step));
     }
     double cost_try = 0.0;
-    const bool ok = buildSystem(trial_.get(), false, &cost_try, nullptr);
+    const bool ok = buildSystem(trial_.get(), trial_shift_.get(), false, &cost_try, nullptr);
     if (ok && cost_try <= cost) {
-      for (std::size_t i = 0; i < n; ++i) states_[i] = trial_[i];
+      for (std::size_t i = 0; i < n; ++i) {
+        states_[i] = trial_[i];
+        shift_[i] = trial_shift_[i];
+      }
       const bool settled = cost - cost_try <= 1e-12 * cost || step < 1e-12;
       cost = cost_try;
       lambda = std::max(lambda * 0.1, 1e-12);
       if (settled) break;
-      if (!buildSystem(states_.get(), true, &cost, nullptr)) break;
+      if (!buildSystem(states_.get(), shift_.get(), true, &cost, nullptr)) break;
     } else {
       lambda *= 10.0;
       if (lambda > 1e8) break;  // no step lowers the cost: at the minimum to numerical precision
@@ -340,7 +380,7 @@ Status SlidingWindow::solve(int max_iterations, WindowSolution* solution) {
   }
   // The newest state's marginal: the last Schur complement of the undamped system at the solution.
   WindowSolution stats;
-  if (!buildSystem(states_.get(), true, &cost, &stats) || !solveSystem(0.0))
+  if (!buildSystem(states_.get(), shift_.get(), true, &cost, &stats) || !solveSystem(0.0))
     return Status::failure(StatusCode::kDegenerate, "sliding window: the newest state is not determined");
   newest_cov_ = llt_[n - 1].solve(Mat12::Identity());
   newest_cov_ = 0.5 * (newest_cov_ + newest_cov_.transpose());

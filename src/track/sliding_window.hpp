@@ -31,9 +31,10 @@ struct WindowSolution {
 
 /// A fixed-lag smoother with the marker map fixed: up to K consecutive TrackStates, coupled by the
 /// constant-velocity motion factors (covariance processCovariance(dt)), each with its frame's reprojection
-/// factors (whitened observation blocks under a Huber loss), and a Gaussian prior on the oldest state. When
-/// a frame is pushed onto a full window the oldest state is marginalised (Schur complement at the current
-/// estimate) into the prior on the next one, so its information is kept. The normal matrix is block
+/// factors (whitened observation blocks under a Huber loss; a frame of two quad blocks or more has its own
+/// edge shift, as refinePose fits it, eliminated frame by frame), and a Gaussian prior on the oldest state.
+/// When a frame is pushed onto a full window the oldest state is marginalised (Schur complement at the
+/// current estimate) into the prior on the next one, so its information is kept. The normal matrix is block
 /// tridiagonal (12x12 blocks); it is factored block by block, and the last Schur complement of the forward
 /// elimination is the information matrix of the newest state's marginal. Everything is allocated by init().
 class SlidingWindow {
@@ -80,14 +81,25 @@ class SlidingWindow {
   [[nodiscard]] ObservationBlock* mutableBlocksOf(int i) const;
   void storeBlocks(int i, const ObservationBlock* blocks, int count, int* dropped);
   [[nodiscard]] double dtAfter(int i) const;
-  // Normal equations of the window at `states` into D_, B_, g_ and the cost; statistics of the newest
-  // frame into `stats` when given. False when a point is behind the camera.
-  // Only the cost when `with_system` is false.
-  bool buildSystem(const TrackState* states, bool with_system, double* cost, WindowSolution* stats);
-  // Frame i's reprojection factors at `state` added to D and g (pose rows; skipped when null) and the
-  // cost.
-  bool addFrame(int i, const TrackState& state, Mat12* D, Vec12* g, double* cost,
-                WindowSolution* stats) const;
+  // A frame's edge shift (RefineOptions::fit_edge_shift), eliminated from its normal equations: its
+  // coupling to the pose (h), its information (hbb) and right-hand side (gb), for the back substitution.
+  struct FrameShift {
+    Eigen::Matrix<double, 6, 1> h = Eigen::Matrix<double, 6, 1>::Zero();
+    double hbb = 0.0;
+    double gb = 0.0;
+    bool fitted = false;
+  };
+  // Normal equations of the window at `states` and their frames' edge shifts `shifts` into D_, B_, g_
+  // (and frame_shift_) and the cost; statistics of the newest frame into `stats` when given. False when a
+  // point is behind the camera. Only the cost when `with_system` is false.
+  bool buildSystem(const TrackState* states, const double* shifts, bool with_system, double* cost,
+                   WindowSolution* stats);
+  // Frame i's reprojection factors at `state` and edge shift `shift` added to D and g (pose rows; skipped
+  // when null) and the cost. A frame of two quad blocks or more fits an edge shift as refinePose does: it
+  // is eliminated from D and g (their pose rows then hold its marginal), and what the back substitution
+  // needs goes to `eliminated` (with D only).
+  bool addFrame(int i, const TrackState& state, double shift, Mat12* D, Vec12* g, double* cost,
+                WindowSolution* stats, FrameShift* eliminated) const;
   // Block-tridiagonal forward elimination and back substitution of the system with its diagonal scaled by
   // 1 + lambda, into delta_; false when not positive definite.
   bool solveSystem(double lambda);
@@ -110,6 +122,9 @@ class SlidingWindow {
   std::unique_ptr<Eigen::LLT<Mat12>[]> llt_;
   std::unique_ptr<Vec12[]> delta_;
   std::unique_ptr<TrackState[]> trial_;
+  std::unique_ptr<double[]> shift_;  ///< by window position: each frame's edge shift, px
+  std::unique_ptr<double[]> trial_shift_;
+  std::unique_ptr<FrameShift[]> frame_shift_;  ///< by window position, from the last buildSystem
   Mat12 newest_cov_ = Mat12::Zero();
 };
 

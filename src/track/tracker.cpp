@@ -100,7 +100,7 @@ bool TrackerImpl::beyondCoast(std::int64_t t_us) const {
 }
 
 int TrackerImpl::gatherBlocks(const MarkerDetection* detections, int count, const Pose& T_ref,
-                              double variance_factor) {
+                              double variance_factor, double edge_shift_px) {
   int n = 0;
   for (int i = 0; i < count; ++i) {
     const MarkerDetection& d = detections[i];
@@ -113,6 +113,7 @@ int TrackerImpl::gatherBlocks(const MarkerDetection* detections, int count, cons
     ObservationBlock& blk = frame_blocks_[static_cast<std::size_t>(n)];
     blk.count = 4;
     blk.whitening_ready = false;
+    blk.quad = d.kind != MarkerKind::kDots;
     const bool joint = d.corners_cov_px2[0][0] > 0.0;
     for (int r = 0; r < 8; ++r) {
       for (int c = 0; c < 8; ++c) {
@@ -134,7 +135,7 @@ int TrackerImpl::gatherBlocks(const MarkerDetection* detections, int count, cons
         blk.p_T[k] = corners_T[static_cast<std::size_t>((k + s) % 4)];
       }
       double chi2 = 0.0, rms = 0.0;
-      if (evaluatePose(*camera_, &blk, 1, T_ref, &chi2, &rms) && chi2 <= best_chi2) {
+      if (evaluatePose(*camera_, &blk, 1, T_ref, &chi2, &rms, edge_shift_px) && chi2 <= best_chi2) {
         best_chi2 = chi2;
         best_shift = s;
       }
@@ -182,8 +183,9 @@ Status TrackerImpl::update(std::int64_t t_us, const MarkerDetection* detections,
   TargetPose single;
   const bool single_ok = estimator_.estimate(*camera_, *map_, detections, count, &single).ok();
   // The frame's corner covariances as the frame's own fit found them (its a-posteriori variance factor).
-  const int blocks =
-      single_ok ? gatherBlocks(detections, count, single.refined.T_C_T, single.variance_factor) : 0;
+  const int blocks = single_ok ? gatherBlocks(detections, count, single.refined.T_C_T, single.variance_factor,
+                                              single.refined.edge_shift_px)
+                               : 0;
   const bool tracking = status_ != TrackStatus::kLost && window_.size() > 0 && !beyondCoast(t_us);
 
   if (!tracking) {

@@ -29,8 +29,10 @@ class TrackerImpl {
   // such a gap (and its prediction can be far off), so the window starts again from the frame.
   bool beyondCoast(std::int64_t t_us) const;
   // This frame's map markers as whitened blocks in frame_blocks_, each kept only when its corners fit
-  // `T_ref` (the frame's own estimate); dot markers take the vertex order that fits best. Returns the count.
-  int gatherBlocks(const MarkerDetection* detections, int count, const Pose& T_ref, double variance_factor);
+  // `T_ref` and `edge_shift_px` (the frame's own estimate; the window fits the frame's shift again); dot
+  // markers take the vertex order that fits best. Returns the count.
+  int gatherBlocks(const MarkerDetection* detections, int count, const Pose& T_ref, double variance_factor,
+                   double edge_shift_px);
   // Starts the window from this frame's own estimate (acquisition, reacquisition, reset); with K = 1 also
   // the frame-by-frame velocity.
   void restart(std::int64_t t_us, const TargetPose& single, int blocks, bool tracking);

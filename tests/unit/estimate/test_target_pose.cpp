@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "estimate/pose_refine.hpp"
 #include "estimate/target_pose.hpp"
 #include "geometry/pose_error.hpp"
 #include "geometry/so3.hpp"
@@ -169,7 +170,7 @@ TEST_CASE(
       for (int a = 0; a < 8; ++a) d.corners_cov_px2[a][a] *= 0.25;
     }
     REQUIRE(est.estimate(kCamera, map, dets.data(), static_cast<int>(dets.size()), &tp).ok());
-    CHECK(tp.dof == 2 * tp.refined.points - 6);
+    CHECK(tp.dof == 2 * tp.refined.points - 7);  // the pose's six and the common edge shift
     all_used += tp.markers_used == 12 ? 1 : 0;
     e = poseError(truth, tp.refined.T_C_T);
     nees_under += e.dot(tp.refined.cov.ldlt().solve(e));
@@ -184,4 +185,73 @@ TEST_CASE(
   CHECK(nees_honest / n == Approx(6.0).epsilon(0.1));
   CHECK(factor / n == Approx(4.0).epsilon(0.1));
   CHECK(nees_under / n == Approx(6.0).epsilon(0.1));
+}
+
+TEST_CASE(
+    "every marker's sides moved out alike (a sharpened image): the edge shift is fitted, the pose and its "
+    "covariance stay honest",
+    "[estimate]") {
+  MarkerMap map;
+  REQUIRE(map.init(64).ok());
+  REQUIRE(makeGridBoard(2, 3, 0.04, 0.01, DictionaryId::DICT_6X6_250, 0, &map).ok());
+  TargetPoseEstimator est;
+  REQUIRE(est.init(64).ok());
+  // Far and tilted, so that a marker spans ~30 px: a shift of 0.05 px biases the pose by several sigma.
+  const Pose truth = test::boardFacingPose(1.2, 0.6);
+  constexpr double kSigma = 0.03;
+  constexpr double kShift = 0.05;
+  std::mt19937_64 rng(21);
+  constexpr int kTrials = 1000;
+  double nees_fitted = 0.0, nees_ignored = 0.0, shift = 0.0, shift_z2 = 0.0;
+  int n = 0;
+  for (int t = 0; t < kTrials; ++t) {
+    std::vector<MarkerDetection> dets = observe(map, truth, kSigma, &rng);
+    // Each side moves out by kShift along its normal: each corner by the edge-shift direction of its quad.
+    std::vector<ObservationBlock> quads(dets.size());
+    for (std::size_t i = 0; i < dets.size(); ++i) {
+      ObservationBlock& q = quads[i];
+      q.count = 4;
+      q.quad = true;
+      for (int c = 0; c < 4; ++c) q.px[c] = {dets[i].corners[c].x, dets[i].corners[c].y};
+      Eigen::Vector2d grow[4];
+      REQUIRE(edgeShiftDirections(q, grow));
+      for (int c = 0; c < 4; ++c) {
+        dets[i].corners[c].x += kShift * grow[c].x();
+        dets[i].corners[c].y += kShift * grow[c].y();
+      }
+    }
+    TargetPose tp;
+    const Status status = est.estimate(kCamera, map, dets.data(), static_cast<int>(dets.size()), &tp);
+    INFO(status.detail);
+    REQUIRE(status.ok());
+    REQUIRE(tp.refined.edge_shift_sigma_px > 0.0);
+    const Eigen::Matrix<double, 6, 1> e = poseError(truth, tp.refined.T_C_T);
+    nees_fitted += e.dot(tp.refined.cov.ldlt().solve(e));
+    shift += tp.refined.edge_shift_px;
+    const double z = (tp.refined.edge_shift_px - kShift) / tp.refined.edge_shift_sigma_px;
+    shift_z2 += z * z;
+    // The same corners refined without the shift: the pose takes it.
+    std::vector<ObservationBlock> blocks(dets.size());
+    for (std::size_t i = 0; i < dets.size(); ++i) {
+      ObservationBlock& b = blocks[i];
+      b.count = 4;
+      for (int c = 0; c < 4; ++c) {
+        b.px[c] = {dets[i].corners[c].x, dets[i].corners[c].y};
+        b.p_T[c] = map.cornersT(i)[static_cast<std::size_t>(c)];
+      }
+      b.cov_px2.topLeftCorner<8, 8>() = kSigma * kSigma * Eigen::Matrix<double, 8, 8>::Identity();
+    }
+    RefineResult plain;
+    REQUIRE(refinePose(kCamera, blocks.data(), static_cast<int>(blocks.size()), tp.refined.T_C_T, {}, &plain)
+                .ok());
+    CHECK(plain.edge_shift_sigma_px == 0.0);
+    const Eigen::Matrix<double, 6, 1> e_plain = poseError(truth, plain.T_C_T);
+    nees_ignored += e_plain.dot(plain.cov.ldlt().solve(e_plain));
+    ++n;
+  }
+  CAPTURE(nees_fitted / n, nees_ignored / n, shift / n, shift_z2 / n);
+  CHECK(shift / n == Approx(kShift).epsilon(0.05));
+  CHECK(shift_z2 / n == Approx(1.0).epsilon(0.15));
+  CHECK(nees_fitted / n == Approx(6.0).epsilon(0.12));
+  CHECK(nees_ignored / n > 12.0);
 }
