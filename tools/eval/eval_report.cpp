@@ -102,6 +102,9 @@ std::string noiseModelText(const NoiseModelSummary& s, bool markdown) {
         << formatFixed(s.median_factor, 2) << ", largest " << formatFixed(s.max_factor, 2)
         << "): there the corners scattered more than their model says.\n";
   }
+  out << "- **Edge shift**: where the pose rests on two square markers or more, one shift of every marker's "
+         "sides along their normals (blur, sharpening and compression move them alike) was fitted with the "
+         "pose, and the pose's covariance is its marginal over that shift.\n";
   if (s.recorded < s.estimates)
     out << "- Not recorded on " << s.estimates - s.recorded << " of " << s.estimates << " estimates.\n";
   return out.str();

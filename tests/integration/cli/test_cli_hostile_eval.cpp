@@ -207,6 +207,8 @@ TEST_CASE("fidpose eval reads the noise model of the poses and refuses a forged 
   REQUIRE(r.exit_code == 0);
   CHECK(contains(readFile(root / "rep" / "report.md"), "## Noise model"));
   CHECK(
+      contains(readFile(root / "rep" / "report.md"), "- **Edge shift**: where the pose rests on two square"));
+  CHECK(
       contains(r.out,
                "noise model: corners from the edge fits' residuals (correlation-robust over 8 px stretches), "
                "tone curve gamma 1"));
