@@ -126,11 +126,11 @@ bool prepareBlock(const CameraModel& camera, const ObservationBlock& blk, const 
 }
 
 // Normal equations of the whitened, robustly weighted problem at (T, shift): the pose's six parameters,
-// and the edge shift's seventh when `shifted` (else its row and column are zero). False when a point is
-// behind the camera or a block's covariance is not positive definite.
+// and the edge shift's seventh with its prior when `shifted` (else its row and column are zero). False
+// when a point is behind the camera or a block's covariance is not positive definite.
 bool normalEquations(const CameraModel& camera, const ObservationBlock* blocks, int block_count,
-                     const Pose& T, bool shifted, double shift, double huber_sigmas, Mat7* H, Vec7* g,
-                     double* cost, double* sum_px2, int* points, int* inliers) {
+                     const Pose& T, bool shifted, double shift, double shift_prior_px, double huber_sigmas,
+                     Mat7* H, Vec7* g, double* cost, double* sum_px2, int* points, int* inliers) {
   // Accumulates the lower triangle of [J r]^T [J r] over the whitened, weighted blocks: H = J^T J in the
   // top-left square, g = J^T r below it.
   Mat8 normal = Mat8::Zero();
@@ -170,6 +170,7 @@ bool normalEquations(const CameraModel& camera, const ObservationBlock* blocks, 
   }
   *H = normal.topLeftCorner<7, 7>().selfadjointView<Eigen::Lower>();
   *g = normal.block<1, 7>(kResidualColumn, 0).transpose();
+  if (shifted) addEdgeShiftPrior(shift_prior_px, shift, &(*H)(6, 6), &(*g)(6), cost);
   return true;
 }
 
@@ -230,6 +231,8 @@ Status refinePose(const CameraModel& camera, const ObservationBlock* blocks, int
   int quads = 0;
   for (int b = 0; b < block_count; ++b) quads += blocks[b].quad && blocks[b].count == 4;
   const bool shifted = options.fit_edge_shift && quads >= 2;
+  if (shifted && !(options.edge_shift_prior_px > 0.0 && std::isfinite(options.edge_shift_prior_px)))
+    return Status::failure(StatusCode::kInvalidArgument, "refinePose: edge_shift_prior_px must be positive");
 
   Pose T = T_init;
   double shift = 0.0;
@@ -237,8 +240,8 @@ Status refinePose(const CameraModel& camera, const ObservationBlock* blocks, int
   Vec7 g;
   double cost = 0.0, px2 = 0.0;
   int points = 0, inliers = 0;
-  if (!normalEquations(camera, blocks, block_count, T, shifted, shift, options.huber_sigmas, &H, &g, &cost,
-                       &px2, &points, &inliers)) {
+  if (!normalEquations(camera, blocks, block_count, T, shifted, shift, options.edge_shift_prior_px,
+                       options.huber_sigmas, &H, &g, &cost, &px2, &points, &inliers)) {
     return Status::failure(StatusCode::kInvalidArgument,
                            "refinePose: a point is behind the camera or a block covariance is not positive");
   }
@@ -280,8 +283,8 @@ Status refinePose(const CameraModel& camera, const ObservationBlock* blocks, int
     double cost_try = 0.0, px2_try = 0.0;
     int points_try = 0, inliers_try = 0;
     const bool ok =
-        normalEquations(camera, blocks, block_count, T_try, shifted, shift_try, options.huber_sigmas, &H_try,
-                        &g_try, &cost_try, &px2_try, &points_try, &inliers_try);
+        normalEquations(camera, blocks, block_count, T_try, shifted, shift_try, options.edge_shift_prior_px,
+                        options.huber_sigmas, &H_try, &g_try, &cost_try, &px2_try, &points_try, &inliers_try);
     if (ok && cost_try <= cost) {
       const bool settled = cost - cost_try <= options.cost_tolerance * cost;
       T = T_try;
@@ -341,6 +344,13 @@ Status refinePose(const CameraModel& camera, const ObservationBlock* blocks, int
   if (!result->cov.allFinite())
     return Status::failure(StatusCode::kDegenerate, "refinePose: singular normal matrix");
   return Status::success();
+}
+
+void addEdgeShiftPrior(double prior_px, double shift, double* information, double* rhs, double* cost) {
+  const double w = 1.0 / (prior_px * prior_px);
+  *information += w;
+  *rhs -= w * shift;
+  *cost += w * shift * shift;
 }
 
 bool edgeShiftDirections(const ObservationBlock& blk, Eigen::Vector2d out[4]) {

@@ -37,6 +37,9 @@ struct ObservationBlock {
   bool whiten();
 };
 
+/// The default standard deviation of the edge shift's prior (RefineOptions::edge_shift_prior_px), px.
+inline constexpr double kEdgeShiftPriorPx = 0.05;
+
 /// How the refinement runs.
 struct RefineOptions {
   int max_iterations = 50;
@@ -61,6 +64,10 @@ struct RefineOptions {
   /// by the markers' shapes against their spacing; the covariance is the pose's marginal, the shift's
   /// uncertainty included. Needs quad blocks; a single marker's shift is the same as its depth.
   bool fit_edge_shift = false;
+  /// The fitted shift's prior: zero-mean Gaussian of this standard deviation (px, > 0). It is wider than
+  /// the shifts the imaging-chain matrix measured (|shift| <= 0.041 px, docs/imaging_chains.md), and keeps
+  /// a far board, whose markers' shapes tell the shift poorly from its distance, from paying for it.
+  double edge_shift_prior_px = kEdgeShiftPriorPx;
 };
 
 /// The refined pose and what it rests on.
@@ -101,5 +108,9 @@ bool evaluatePose(const CameraModel& camera, const ObservationBlock* blocks, int
 /// n1.d = n2.d = 1 for their outward unit normals, taken from the observed corners (the shift is small:
 /// its direction needs no better). False when the block is no quad or two of its sides are parallel.
 bool edgeShiftDirections(const ObservationBlock& blk, Eigen::Vector2d out[4]);
+
+/// The edge shift's prior (zero mean, standard deviation `prior_px`) added at `shift` to its information,
+/// its right-hand side (J^T r) and the cost.
+void addEdgeShiftPrior(double prior_px, double shift, double* information, double* rhs, double* cost);
 
 }  // namespace fidpose

@@ -42,6 +42,9 @@ Status SlidingWindow::init(const WindowOptions& options, const CameraModel& came
                            "sliding window: acceleration PSDs must be positive");
   if (!positiveFinite(options.huber_sigmas))
     return Status::failure(StatusCode::kInvalidArgument, "sliding window: huber_sigmas must be positive");
+  if (!positiveFinite(options.edge_shift_prior_px))
+    return Status::failure(StatusCode::kInvalidArgument,
+                           "sliding window: edge_shift_prior_px must be positive");
   options_ = options;
   camera_ = &camera;
   const auto k = static_cast<std::size_t>(options.capacity_frames);
@@ -251,6 +254,12 @@ bool SlidingWindow::addFrame(int i, const TrackState& state, double shift, Mat12
         eliminated->gb += weight * P(kShiftColumn, kResidualColumn);
       }
     }
+  }
+  if (shifted) {
+    double unused_information = 0.0, unused_rhs = 0.0;
+    addEdgeShiftPrior(options_.edge_shift_prior_px, shift,
+                      D != nullptr ? &eliminated->hbb : &unused_information,
+                      D != nullptr ? &eliminated->gb : &unused_rhs, cost);
   }
   if (D != nullptr) {
     eliminated->fitted = shifted && eliminated->hbb > 0.0;

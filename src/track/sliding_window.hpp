@@ -19,6 +19,7 @@ struct WindowOptions {
   double accel_psd = 1e-3;          ///< m^2/s^3, white linear acceleration
   double angular_accel_psd = 1e-3;  ///< rad^2/s^3, white angular acceleration
   double huber_sigmas = 3.0;        ///< Huber threshold per block, as RefineOptions::huber_sigmas
+  double edge_shift_prior_px = kEdgeShiftPriorPx;  ///< a frame's edge shift prior, as RefineOptions
 };
 
 /// What the last solve found for the newest frame.
