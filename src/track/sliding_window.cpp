@@ -10,9 +10,6 @@
 namespace fidpose {
 namespace {
 
-using Mat6 = Eigen::Matrix<double, 6, 6>;
-using Mat8 = Eigen::Matrix<double, 8, 8>;
-using Vec6 = Eigen::Matrix<double, 6, 1>;
 using BlockSystem = Eigen::Matrix<double, 8, 8>;  // rows [J g r] of one block, as in pose_refine
 constexpr int kShiftColumn = 6;
 constexpr int kResidualColumn = 7;
