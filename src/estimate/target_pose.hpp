@@ -20,7 +20,8 @@ struct TargetPose {
   int markers_matched = 0;  ///< detections found in the map
   int markers_used = 0;     ///< markers whose corners are inliers of the final pose
   int ransac_iterations = 0;
-  int dof = 0;  ///< degrees of freedom of refined.chi2: two per corner used, less the pose's six
+  int dof = 0;  ///< degrees of freedom of refined.chi2: two per corner used, less the pose's six and the
+                ///< edge shift when one was fitted
   /// The a-posteriori variance factor: when the chi-square test of the consensus markers' fit fails at
   /// 95 % (the corners scatter about the pose more than their covariances say: an imaging chain the corner
   /// model does not know), the markers' median chi-square over its expectation (robust to the few markers
@@ -42,7 +43,7 @@ class TargetPoseEstimator {
  public:
   /// Sizes the estimator for `max_markers` markers per frame (1..65536). Whatever the options say, RANSAC
   /// runs without its final polish and with at most one round of local optimisation (the refinement
-  /// polishes), and the refinement with RefineOptions::stop_on_predicted_decrease.
+  /// polishes), and the refinement with RefineOptions::stop_on_predicted_decrease and fit_edge_shift.
   Status init(int max_markers, const RansacOptions& ransac = {}, const RefineOptions& refine = {});
 
   /// Detections not in the map are ignored (counted out of markers_matched). kNotFound when fewer than
